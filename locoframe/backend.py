@@ -1,0 +1,183 @@
+"""The Backend interface (one physics engine) and the snapshot it returns.
+
+Timing contract. ``snapshot()`` called after ``step()`` describes the step just taken, k:
+positions, orientations, velocities and applied torques at the *start* of step k, the contact
+forces acting during step k, and accelerations ``a_k = (v_{k+1} - v_k) / dt`` (COM linear and
+angular), so that the Newton–Euler identities of ERRATA §2 hold sample by sample.
+
+Arrays are world-frame float64, SI units; joints are in the robot's role order but joint
+convention (``role = sign * joint``); bodies follow ``body_names``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from locoframe.robot import Robot
+
+GRAVITY = 9.81  # m/s^2, magnitude; the gravity vector is (0, 0, -GRAVITY)
+
+
+@dataclass(frozen=True)
+class Bodies:
+    """Per-body state, n bodies (the robot's links)."""
+
+    mass: np.ndarray  # (n,) kg
+    com: np.ndarray  # (n, 3) m
+    lin_vel: np.ndarray  # (n, 3) m/s, COM velocity
+    ang_vel: np.ndarray  # (n, 3) rad/s
+    inertia: np.ndarray  # (n, 3, 3) kg m^2 about the COM, world axes
+    lin_acc: np.ndarray  # (n, 3) m/s^2, COM acceleration over the step
+    ang_acc: np.ndarray  # (n, 3) rad/s^2
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """Robot–ground contacts, k points; forces act on the robot."""
+
+    body: np.ndarray  # (k,) int index into body_names
+    position: np.ndarray  # (k, 3) m
+    normal: np.ndarray  # (k, 3) unit, pointing from the ground into the robot
+    force: np.ndarray  # (k, 3) N
+
+    @staticmethod
+    def empty() -> Contacts:
+        """No contact."""
+        z = np.zeros((0, 3))
+        return Contacts(np.zeros(0, dtype=int), z, z.copy(), z.copy())
+
+
+@dataclass(frozen=True)
+class ExternalForces:
+    """External (non-contact) forces applied during the step, e of them."""
+
+    body: np.ndarray  # (e,) int
+    point: np.ndarray  # (e, 3) m, point of application
+    force: np.ndarray  # (e, 3) N
+
+    @staticmethod
+    def empty() -> ExternalForces:
+        """No external force."""
+        return ExternalForces(np.zeros(0, dtype=int), np.zeros((0, 3)), np.zeros((0, 3)))
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """Full state of one step (see the module docstring for the timing contract)."""
+
+    time: float  # s, start of the step
+    dt: float  # s
+    q: np.ndarray  # (nj,) rad, joint convention, role order
+    qd: np.ndarray  # (nj,) rad/s
+    tau: np.ndarray  # (nj,) N m applied by the servos during the step
+    base_pos: np.ndarray  # (3,) root link origin
+    base_quat: np.ndarray  # (4,) root link orientation, w x y z
+    base_lin_vel: np.ndarray  # (3,) root link origin velocity
+    base_ang_vel: np.ndarray  # (3,)
+    body_names: tuple[str, ...]
+    bodies: Bodies
+    contacts: Contacts
+    external: ExternalForces
+
+
+class BackendSettings(BaseModel):
+    """Engine settings that change results; each backend subclasses this (validated)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    timestep: float = 0.001
+
+
+class Backend(ABC):
+    """One physics engine, holding one robot on flat ground (z = 0).
+
+    Per-step methods are plain method calls; ``snapshot`` is the expensive full read.
+    """
+
+    name: ClassVar[str]
+    distribution: ClassVar[str]
+    Settings: ClassVar[type[BackendSettings]] = BackendSettings
+
+    def __init__(self, settings: BackendSettings | dict[str, Any] | None = None):
+        if isinstance(settings, BackendSettings):
+            self.settings = settings
+        else:
+            self.settings = self.Settings.model_validate(settings or {})
+        self.robot: Robot | None = None
+
+    @property
+    def dt(self) -> float:
+        """Physics step, s."""
+        return self.settings.timestep
+
+    @classmethod
+    @abstractmethod
+    def engine_version(cls) -> str:
+        """Version string of the physics engine."""
+
+    @abstractmethod
+    def load(self, robot: Robot) -> None:
+        """Load ``robot`` with a floating base above a ground plane."""
+
+    @abstractmethod
+    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
+        """Put the robot at joint angles ``q`` (nj,), root pose (3,), (4,) wxyz; at rest; t = 0."""
+
+    @abstractmethod
+    def set_targets(self, q_target: np.ndarray) -> None:
+        """Servo targets (nj,) for the next steps: tau = clip(kp (q* - q) - kd qd, ±tau_max)."""
+
+    @abstractmethod
+    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
+        """Apply ``force`` (3,) N at world ``point`` (3,) (default: the body's COM), next step only."""
+
+    @abstractmethod
+    def step(self) -> None:
+        """Advance one ``dt``."""
+
+    @abstractmethod
+    def snapshot(self) -> Snapshot:
+        """Full state of the step just taken (timing contract in the module docstring)."""
+
+    @abstractmethod
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current joint angles and velocities (nj,), (nj,), joint convention (cheap)."""
+
+    @abstractmethod
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root link position (3,) and orientation (4,) wxyz (cheap)."""
+
+    @abstractmethod
+    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """Link frame position (3,) and rotation (3, 3) at the instant ``contacts()`` refers to."""
+
+    @abstractmethod
+    def contacts(self) -> Contacts:
+        """Contacts of the step just taken (cheaper than a snapshot)."""
+
+    @property
+    @abstractmethod
+    def body_names(self) -> tuple[str, ...]:
+        """Link names, in the order of the snapshot's body arrays."""
+
+    @property
+    @abstractmethod
+    def time(self) -> float:
+        """Simulated time since reset, s."""
+
+    def describe(self) -> dict[str, Any]:
+        """Engine name, version and the settings that change results (recorded in every result)."""
+        return {"backend": self.name, "engine_version": self.engine_version(),
+                "settings": self.settings.model_dump()}
+
+    def close(self) -> None:  # noqa: B027 - optional hook
+        """Release engine resources."""
+
+    def body_index(self, name: str) -> int:
+        """Index of the link called ``name`` in the snapshot's body arrays."""
+        return self.body_names.index(name)

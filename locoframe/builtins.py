@@ -1,0 +1,39 @@
+"""locoframe's own plugins, registered through the same hooks as third-party ones."""
+
+from __future__ import annotations
+
+from importlib.resources import files
+from pathlib import Path
+
+from locoframe.hookspecs import hookimpl
+
+
+@hookimpl
+def locoframe_register_robots() -> list[Path]:
+    """The bundled robots (``robots/<name>/robot.toml`` in the source tree)."""
+    root = Path(str(files("locoframe.bundled_robots")))
+    return sorted(root.glob("*/robot.toml"))
+
+
+@hookimpl
+def locoframe_register_controllers() -> list[type]:
+    """Sine (eq. 2.2)."""
+    from locoframe.controllers.sine import SineController
+
+    return [SineController]
+
+
+@hookimpl
+def locoframe_register_perturbations() -> list[type]:
+    """Random torso pushes (thesis §5.3)."""
+    from locoframe.perturbations.push import RandomPush
+
+    return [RandomPush]
+
+
+@hookimpl
+def locoframe_register_optimizers() -> list[type]:
+    """The thesis' PSO."""
+    from locoframe.optimize.pso import PSO
+
+    return [PSO]

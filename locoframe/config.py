@@ -1,0 +1,50 @@
+"""Reading TOML files and validating them with pydantic, with errors that name file and field."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from locoframe.errors import ConfigError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def load_toml(path: str | Path) -> dict[str, Any]:
+    """Parse a TOML file; a missing or malformed file raises :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError as exc:
+        raise ConfigError("file not found", file=str(path)) from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"not valid TOML: {exc}", file=str(path)) from exc
+
+
+def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = None) -> M:
+    """Validate ``data`` as ``model``; the first error becomes a :class:`ConfigError`.
+
+    The message names the field (dotted path), the bad value and what was expected.
+    """
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        field = ".".join(str(p) for p in err["loc"]) or None
+        value = err.get("input")
+        shown = "" if err["type"] == "missing" else f" (got {value!r})"
+        raise ConfigError(f"{err['msg']}{shown}", file=file and str(file), field=field) from None
+
+
+def load_model(model: type[M], path: str | Path) -> M:
+    """Load a TOML file and validate it as ``model``."""
+    return validate(model, load_toml(path), file=path)

@@ -1,0 +1,71 @@
+"""The sine controller (eq. 2.2): open-loop targets from a :class:`SineGait`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydantic import Field
+
+from locoframe.controller import Controller, ControllerParams, Observation
+from locoframe.controllers.sine_gait import HIP_ROLL_PHASE, SineGait
+from locoframe.errors import ConfigError
+from locoframe.robot import Robot
+
+REQUIRED_ROLES = ("torso_pitch", *(f"{s}_{j}" for s in "lr" for j in
+                                   ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")))
+
+
+class SineParams(ControllerParams):
+    """Parameters of the sine controller."""
+
+    gait: SineGait = Field(description="the gait (usually read from a gait file)")
+
+
+class SineController(Controller):
+    """alpha_i = A_i sin(omega t + phi_i) + c_i after a linear start-up ramp."""
+
+    name = "sine"
+    Params = SineParams
+    params: SineParams
+
+    def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
+              q0: np.ndarray) -> None:
+        """Arrays of amplitude, phase, offset (n,) over the robot's roles."""
+        missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
+        if missing:
+            raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
+                              f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
+        gait = self.params.gait
+        n = len(robot.roles)
+        self._amp, self._phase = np.zeros(n), np.zeros(n)
+        self._offset = np.array(q0, dtype=float)  # undriven roles hold the start posture
+        for role, (a, phi, c) in gait.role_sines().items():
+            i = robot.role_index[role]
+            self._amp[i], self._phase[i], self._offset[i] = a, phi, c
+        self._offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+        self._q0 = np.array(q0, dtype=float)
+        self._omega = gait.omega
+        self._startup = gait.startup_s
+        self._start = self._amp * np.sin(self._phase) + self._offset
+        self._t = 0.0
+
+    def targets(self, t: float) -> np.ndarray:
+        """Targets (n,) at time t (s since start), role convention."""
+        if t < self._startup:
+            return self._q0 + (t / self._startup) * (self._start - self._q0)
+        return self._amp * np.sin(self._omega * (t - self._startup) + self._phase) + self._offset
+
+    def step(self, t: float, obs: Observation) -> np.ndarray:
+        """Open loop: the observation is not used."""
+        self._t = t
+        return self.targets(t)
+
+    def phase(self) -> float:
+        """s = 0.25 when the hip roll is at its minimum (body over the left foot)."""
+        theta = self._omega * (self._t - self._startup) + HIP_ROLL_PHASE + math.pi / 2
+        return (theta / (2 * math.pi) + 0.25) % 1.0
+
+    def describe(self) -> dict:
+        """Name and the full gait."""
+        return {"controller": self.name, "gait": self.params.gait.model_dump()}

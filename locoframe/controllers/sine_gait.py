@@ -1,0 +1,130 @@
+"""The thesis' open-loop sine gait (§2.2, eq. 2.2, Table 2.1), expressed on joint roles.
+
+One sine per joint, alpha_i = A_i sin(omega t + phi_i) + c_i, with the thesis' symmetry:
+
+* the right leg is the mirror image of the left leg half a cycle later. Mirroring keeps pitch
+  angles and negates roll angles, so in the role convention (right-hand rotation about the body
+  axes) the pitch joints of the two legs are in anti-phase and the roll joints move together;
+  this is the thesis' "legs in anti-phase" for a robot whose two hip-roll axes are both +x;
+* each lateral ankle follows the lateral hip with the opposite sign, which keeps the sole
+  parallel to the ground; since both hip rolls are equal this is also the thesis' "lateral
+  ankle = contralateral lateral hip";
+* the lateral hip phase is fixed so that the left leg takes stance first and its offset is 0;
+  the thesis prints pi/2 (text) or -pi (Table 2.1) for its own joint convention; in the role
+  convention, left stance first means the hip roll starts at its minimum: phase -pi/2;
+* the frontal hip offset is 0; knee and frontal ankle have amplitude, phase and offset;
+* the torso is pitched forward by a fixed angle (20 degrees);
+* a start-up period ramps every joint linearly from the standing posture to the sines' values
+  at t = 0 (bounded by one period).
+
+Angles are radians; Table 2.1's degree bounds are converted below.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from locoframe.config import load_model
+
+DEG = math.pi / 180.0
+HIP_ROLL_PHASE = -math.pi / 2  # left leg first, role convention
+#: Table 2.1 bounds: parameter -> (low, high), rad (or Hz, s).
+BOUNDS: dict[str, tuple[float, float]] = {
+    "hip_roll.amplitude": (0.0, 20 * DEG),
+    "hip_pitch.amplitude": (0.0, 60 * DEG),
+    "hip_pitch.phase": (-math.pi / 2, math.pi / 2),
+    "knee.amplitude": (0.0, 60 * DEG),
+    "knee.phase": (-math.pi, math.pi),
+    "knee.offset": (0.0, 30 * DEG),
+    "ankle_pitch.amplitude": (0.0, 30 * DEG),
+    "ankle_pitch.phase": (-math.pi, math.pi),
+    "ankle_pitch.offset": (-30 * DEG, 30 * DEG),
+}
+#: Order of the search vector (PSO): BOUNDS' keys, then the start-up fraction of a period.
+SEARCH_KEYS = (*BOUNDS, "startup_fraction")
+
+
+class Sine(BaseModel):
+    """One joint's sine: amplitude (rad), phase (rad), offset (rad)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    amplitude: float = Field(0.0, ge=0)
+    phase: float = 0.0
+    offset: float = 0.0
+
+
+class SineGait(BaseModel):
+    """A gait file (``robots/<robot>/gaits/<name>.toml``)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str = "unnamed"
+    description: str = ""
+    frequency_hz: float = Field(gt=0, le=5)
+    startup_s: float = Field(ge=0, description="linear ramp from standing, at most one period")
+    torso_pitch_rad: float = Field(20 * DEG, description="fixed forward torso pitch")
+    hip_roll: Sine = Field(description="lateral hip: amplitude only (phase, offset fixed)")
+    hip_pitch: Sine = Field(description="frontal hip: amplitude and phase (offset fixed 0)")
+    knee: Sine
+    ankle_pitch: Sine
+
+    @model_validator(mode="after")
+    def _in_bounds(self) -> SineGait:
+        for key, (lo, hi) in BOUNDS.items():
+            joint, attr = key.split(".")
+            value = getattr(getattr(self, joint), attr)
+            if not lo - 1e-12 <= value <= hi + 1e-12:
+                raise ValueError(f"{key} = {value!r} is outside Table 2.1's range "
+                                 f"[{lo:.6g}, {hi:.6g}]")
+        for key in ("hip_roll.phase", "hip_roll.offset", "hip_pitch.offset"):
+            joint, attr = key.split(".")
+            if getattr(getattr(self, joint), attr) != 0.0:
+                raise ValueError(f"{key} is fixed by the thesis (0 in the file; the hip roll "
+                                 "phase is applied by the controller)")
+        if self.startup_s > 1.0 / self.frequency_hz + 1e-12:
+            raise ValueError(f"startup_s = {self.startup_s} exceeds one period "
+                             f"({1.0 / self.frequency_hz} s)")
+        return self
+
+    @property
+    def omega(self) -> float:
+        """Angular frequency, rad/s."""
+        return 2 * math.pi * self.frequency_hz
+
+    def role_sines(self) -> dict[str, tuple[float, float, float]]:
+        """Role -> (amplitude, phase, offset) of the periodic part, role convention."""
+        out: dict[str, tuple[float, float, float]] = {}
+        a_roll = self.hip_roll.amplitude
+        for side, shift in (("l", 0.0), ("r", math.pi)):
+            out[f"{side}_hip_roll"] = (a_roll, HIP_ROLL_PHASE, 0.0)
+            out[f"{side}_ankle_roll"] = (a_roll, HIP_ROLL_PHASE + math.pi, 0.0)  # = -hip roll
+            for joint in ("hip_pitch", "knee", "ankle_pitch"):
+                s: Sine = getattr(self, joint)
+                phase = math.remainder(s.phase + shift, 2 * math.pi)
+                out[f"{side}_{joint}"] = (s.amplitude, phase, s.offset)
+        return out
+
+    def to_vector(self) -> list[float]:
+        """The search vector (order ``SEARCH_KEYS``)."""
+        vec = [getattr(getattr(self, k.split(".")[0]), k.split(".")[1]) for k in BOUNDS]
+        return [*vec, self.startup_s * self.frequency_hz]
+
+    @classmethod
+    def from_vector(cls, x: list[float], *, frequency_hz: float, name: str = "candidate",
+                    torso_pitch_rad: float = 20 * DEG) -> SineGait:
+        """Inverse of :meth:`to_vector` (values kept at full precision)."""
+        joints: dict[str, dict[str, float]] = {}
+        for key, value in zip(BOUNDS, x, strict=False):
+            joint, attr = key.split(".")
+            joints.setdefault(joint, {})[attr] = float(value)
+        return cls(name=name, frequency_hz=frequency_hz, torso_pitch_rad=torso_pitch_rad,
+                   startup_s=float(x[len(BOUNDS)]) / frequency_hz, **joints)
+
+
+def load_gait(path: str | Path) -> SineGait:
+    """Read and validate a gait file."""
+    return load_model(SineGait, path)

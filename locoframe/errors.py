@@ -1,0 +1,56 @@
+"""Exceptions. Every error locoframe raises on purpose derives from :class:`LocoframeError`.
+
+The command line turns a :class:`LocoframeError` into one readable message and exit status 2;
+anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+class LocoframeError(Exception):
+    """Root of all locoframe errors."""
+
+
+class ConfigError(LocoframeError):
+    """Bad user input: a file, a field, a value. The message names all three and what is allowed."""
+
+    def __init__(self, message: str, *, file: str | None = None, field: str | None = None):
+        self.file = file
+        self.field = field
+        where = ", ".join(p for p in (file and f"file {file}", field and f"field {field!r}") if p)
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+class UnknownNameError(ConfigError):
+    """A plugin, robot or gait name that is not registered."""
+
+    def __init__(self, kind: str, name: str, known: Iterable[str], *, hint: str = ""):
+        known = sorted(known)
+        close = difflib.get_close_matches(name, known, n=1)
+        msg = f"unknown {kind} {name!r}; known: {', '.join(known) or '(none)'}"
+        if close:
+            msg += f". Did you mean {close[0]!r}?"
+        if hint:
+            msg += f" {hint}"
+        self.name = name
+        self.known = known
+        super().__init__(msg)
+
+
+class DuplicateNameError(LocoframeError):
+    """Two plugin classes registered under one name."""
+
+
+class EngineNotInstalledError(LocoframeError):
+    """A backend whose physics engine (or plugin distribution) is missing."""
+
+
+class ModelLoadError(LocoframeError):
+    """An engine could not load a robot model; carries the file and the engine's reason."""
+
+
+class SimulationDiverged(LocoframeError):
+    """The engine produced a non-finite state; the run is reported as failed."""

@@ -1,0 +1,66 @@
+"""Random horizontal pushes on the torso (thesis §5.3): constant force in a random direction for
+U(0.25, 0.75) s, then a pause of U(0, 2) s, repeated, from ``start_s`` on."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from locoframe.backend import Backend
+from locoframe.perturbation import Perturbation, PerturbationParams
+from locoframe.robot import Robot
+
+
+class PushParams(PerturbationParams):
+    """Force level and timing of the pushes."""
+
+    force_n: float = Field(1.0, ge=0, description="push magnitude, N")
+    start_s: float = Field(5.0, ge=0, description="no push before this controller time, s")
+    duration_s: tuple[float, float] = Field((0.25, 0.75), description="U(lo, hi) push length")
+    pause_s: tuple[float, float] = Field((0.0, 2.0), description="U(lo, hi) pause length")
+
+
+class RandomPush(Perturbation):
+    """Pushes at the torso COM."""
+
+    name = "push"
+    Params = PushParams
+    params: PushParams
+
+    def reset(self, rng: np.random.Generator, backend: Backend, robot: Robot) -> None:
+        """Draw the first pause; pushes act on the torso link."""
+        self._rng = rng
+        self._body = backend.body_index(robot.spec.torso_link)
+        self._events: list[dict[str, Any]] = []
+        self._force = np.zeros(3)
+        self._until = self.params.start_s + rng.uniform(*self.params.pause_s)
+        self._pushing = False
+
+    def _next(self, t: float) -> None:
+        p = self.params
+        if self._pushing:
+            self._pushing = False
+            self._until = t + self._rng.uniform(*p.pause_s)
+            return
+        angle = self._rng.uniform(-math.pi, math.pi)
+        self._force = p.force_n * np.array([math.cos(angle), math.sin(angle), 0.0])
+        length = self._rng.uniform(*p.duration_s)
+        self._events.append({"t_s": t, "duration_s": length, "force_n": self._force.tolist()})
+        self._pushing = True
+        self._until = t + length
+
+    def apply(self, t: float, backend: Backend) -> None:
+        """Push while a push lasts."""
+        if t < self.params.start_s:
+            return
+        while t >= self._until:
+            self._next(self._until)
+        if self._pushing and self.params.force_n > 0:
+            backend.apply_force(self._body, self._force)
+
+    def log(self) -> list[dict[str, Any]]:
+        """Every push: start time, length, force vector."""
+        return list(self._events)

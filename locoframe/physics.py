@@ -1,0 +1,140 @@
+"""Whole-body quantities from a snapshot: CoM, CoP, ZMP, CMP, FRI, and the ERRATA §2 identities.
+
+All on flat ground z = 0, world frame. ``g`` is the magnitude of gravity. Equations:
+
+* CoP from contacts (5.2, contact-wrench form valid for contact points off z = 0):
+  p_x = −M_Oy / F_z, p_y = M_Ox / F_z with M_O = Σ q_j × f_j (h = 0).
+* ZMP from the dynamics (ERRATA I2, with push terms), via the total rate of angular momentum
+  about the origin L̇_O = Σ (r_i × m_i a_i + Ḣ_i), Ḣ_i = I_i (ω_{k+1} − ω_k)/dt + ω_i × I_i ω_i.
+* CMP (5.5): G_xy − (F_xy / F_z) G_z with F the ground reaction force.
+* FRI (5.4 corrected): the stance foot treated as motionless.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoframe.backend import GRAVITY, Snapshot
+
+Z = np.array([0.0, 0.0, 1.0])
+
+
+def com(snap: Snapshot) -> np.ndarray:
+    """Whole-body COM G (3,)."""
+    m = snap.bodies.mass
+    return (m[:, None] * snap.bodies.com).sum(0) / m.sum()
+
+
+def body_hdot(snap: Snapshot) -> np.ndarray:
+    """Ḣ_i (n, 3) = I_i ω̇_i + ω_i × I_i ω_i, about each body's COM."""
+    b = snap.bodies
+    iw = np.einsum("nij,nj->ni", b.inertia, b.ang_vel)
+    return np.einsum("nij,nj->ni", b.inertia, b.ang_acc) + np.cross(b.ang_vel, iw)
+
+
+def grf(snap: Snapshot) -> np.ndarray:
+    """Ground reaction force F (3,): the sum of contact forces on the robot."""
+    return snap.contacts.force.sum(0)
+
+
+def contact_moment(snap: Snapshot) -> np.ndarray:
+    """Moment M_O (3,) of the contact forces about the origin."""
+    c = snap.contacts
+    return np.cross(c.position, c.force).sum(0)
+
+
+def cop(snap: Snapshot) -> np.ndarray:
+    """CoP (2,) on z = 0 from the contact wrench; NaN without vertical load."""
+    f = grf(snap)
+    if f[2] <= 0:
+        return np.full(2, np.nan)
+    m = contact_moment(snap)
+    return np.array([-m[1], m[0]]) / f[2]
+
+
+def dynamic_wrench(snap: Snapshot, *, with_push: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """The ground wrench the dynamics require: force (3,) and moment about the origin (3,).
+
+    F = Σ m_i (a_i + g ẑ) − F_e;  M_O = L̇_O + Σ r_i × m_i g ẑ − Σ (r_e × F_e).
+    """
+    b = snap.bodies
+    ma = b.mass[:, None] * (b.lin_acc + GRAVITY * Z)
+    force = ma.sum(0)
+    moment = np.cross(b.com, ma).sum(0) + body_hdot(snap).sum(0)
+    if with_push and len(snap.external.body):
+        e = snap.external
+        force = force - e.force.sum(0)
+        moment = moment - np.cross(e.point, e.force).sum(0)
+    return force, moment
+
+
+def zmp(snap: Snapshot, *, with_push: bool = True) -> np.ndarray:
+    """ZMP (2,) from the multibody dynamics (ERRATA I2), push terms included by default."""
+    f, m = dynamic_wrench(snap, with_push=with_push)
+    return np.array([-m[1], m[0]]) / f[2]
+
+
+def cmp_point(snap: Snapshot) -> np.ndarray:
+    """CMP (2,) = G_xy − (F_xy / F_z) G_z from the contact GRF."""
+    g = com(snap)
+    f = grf(snap)
+    return g[:2] - f[:2] / f[2] * g[2]
+
+
+def cmp_from_moment(snap: Snapshot) -> np.ndarray:
+    """CMP (2,) by the I5 identity: CoP + (τ_Gy, −τ_Gx) / F_z, τ_G the GRF moment about G."""
+    g = com(snap)
+    c = snap.contacts
+    f = grf(snap)
+    tau = np.cross(c.position - g, c.force).sum(0)
+    p = cop(snap)
+    return np.array([p[0] + tau[1] / f[2], p[1] - tau[0] / f[2]])
+
+
+def fri(snap: Snapshot, foot: int) -> np.ndarray:
+    """FRI (2,) with body ``foot`` the stance foot (ERRATA 5.4, push terms included)."""
+    b = snap.bodies
+    others = np.arange(len(b.mass)) != foot
+    m, r, a = b.mass[others], b.com[others], b.lin_acc[others]
+    hd = body_hdot(snap)[others].sum(0)
+    mf, rf = b.mass[foot], b.com[foot]
+    az = a[:, 2] + GRAVITY
+    den = mf * GRAVITY + (m * az).sum()
+    nx = mf * rf[0] * GRAVITY + (m * r[:, 0] * az).sum() - (m * r[:, 2] * a[:, 0]).sum() - hd[1]
+    ny = mf * rf[1] * GRAVITY + (m * r[:, 1] * az).sum() - (m * r[:, 2] * a[:, 1]).sum() + hd[0]
+    e = snap.external
+    for p, f in zip(e.point, e.force, strict=True):
+        nx += p[2] * f[0] - p[0] * f[2]
+        ny += p[2] * f[1] - p[1] * f[2]
+        den -= f[2]
+    return np.array([nx, ny]) / den
+
+
+@dataclass(frozen=True)
+class Residuals:
+    """Identity residuals of one snapshot."""
+
+    force_balance: float  # |F_contacts − F_dynamics| / (M g)
+    cop_zmp: float  # |CoP − ZMP(dyn, with push)| m
+    cop_zmp_no_push: float  # |CoP − ZMP(dyn, push ignored)| m
+    cop_gcom: float  # |CoP − G_xy| m
+    cmp_identity: float  # |CMP(5.5) − CMP(I5)| m
+    normal_load: float  # F_z / (M g)
+
+
+def residuals(snap: Snapshot) -> Residuals:
+    """The ERRATA §2 identities I1, I2, I4, I5 evaluated on one snapshot."""
+    weight = snap.bodies.mass.sum() * GRAVITY
+    f_dyn, _ = dynamic_wrench(snap)
+    f = grf(snap)
+    p = cop(snap)
+    return Residuals(
+        force_balance=float(np.linalg.norm(f - f_dyn) / weight),
+        cop_zmp=float(np.linalg.norm(p - zmp(snap))),
+        cop_zmp_no_push=float(np.linalg.norm(p - zmp(snap, with_push=False))),
+        cop_gcom=float(np.linalg.norm(p - com(snap)[:2])),
+        cmp_identity=float(np.linalg.norm(cmp_point(snap) - cmp_from_moment(snap))),
+        normal_load=float(f[2] / weight),
+    )

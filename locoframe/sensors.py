@@ -1,0 +1,63 @@
+"""The robot's own sensors, read from a backend: joint encoders, foot load sensors, torso IMU.
+
+Used by :class:`locoframe.controller.Observation`; each reading is computed only when asked for.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from locoframe.analysis.load_sensors import sensor_loads
+from locoframe.backend import Backend
+from locoframe.robot import Robot
+from locoframe.rotations import quat_to_matrix
+
+
+class RobotSensors:
+    """Readings in the robot's terms (role order and convention, sensor frames)."""
+
+    def __init__(self, backend: Backend, robot: Robot):
+        self.backend = backend
+        self.robot = robot
+        self._sign = robot.sign
+        self._feet = [(backend.body_index(f.link), f) for f in
+                      (robot.foot("left"), robot.foot("right"))]
+        self._sensor_xy = [np.asarray(f.sensors, float) for _, f in self._feet]
+        self._sole = [np.asarray(f.sole_center, float) for _, f in self._feet]
+
+    def q(self) -> np.ndarray:
+        """(n,) joint angles, role convention."""
+        return self._sign * self.backend.joint_state()[0]
+
+    def qd(self) -> np.ndarray:
+        """(n,) joint velocities, role convention."""
+        return self._sign * self.backend.joint_state()[1]
+
+    def foot_loads(self) -> np.ndarray:
+        """(2, 4) load sensors (left, right), N, from the contacts by corrected eq. 5.6."""
+        contacts = self.backend.contacts()
+        snap_pose = self._foot_poses()
+        out = np.zeros((2, 4))
+        for k, (body, _foot) in enumerate(self._feet):
+            sel = contacts.body == body
+            if not sel.any():
+                continue
+            pos, rot = snap_pose[k]
+            local = (contacts.position[sel] - pos) @ rot  # into the foot link frame
+            xy = local[:, :2] - self._sole[k][:2]
+            fn = np.einsum("ij,ij->i", contacts.force[sel], contacts.normal[sel])
+            out[k] = sensor_loads(xy, np.maximum(fn, 0.0), self._sensor_xy[k])
+        return out
+
+    def _foot_poses(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        return [self.backend.link_pose(body) for body, _ in self._feet]
+
+    def imu(self) -> dict[str, np.ndarray]:
+        """Torso orientation (4,) wxyz, gyro (3,) rad/s and specific force (3,) m/s^2, torso frame."""
+        snap = self.backend.snapshot()
+        torso = self.backend.body_index(self.robot.spec.torso_link)
+        rot = quat_to_matrix(snap.base_quat)
+        gravity = np.array([0.0, 0.0, 9.81])
+        return {"orientation": snap.base_quat.copy(),
+                "gyro": rot.T @ snap.bodies.ang_vel[torso],
+                "accel": rot.T @ (snap.bodies.lin_acc[torso] + gravity)}

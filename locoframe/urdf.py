@@ -1,0 +1,207 @@
+"""A small URDF reader: the kinematic tree, joint limits and inertials, and forward kinematics.
+
+Enough for what the core needs without a physics engine: validating a robot spec against its
+model, placing the robot on the ground (the lowest sole point at a posture) and the reference
+masses, COMs and inertias that every backend is checked against.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from locoframe.errors import ModelLoadError
+
+
+@dataclass(frozen=True)
+class Inertial:
+    """Mass (kg), COM (3,) in the link frame, inertia (3, 3) about the COM in the link frame."""
+
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+
+
+@dataclass(frozen=True)
+class Box:
+    """A collision box: centre (3,) in the link frame (no rotation), full size (3,)."""
+
+    center: np.ndarray
+    size: np.ndarray
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A URDF joint; origin is the child frame in the parent frame (xyz (3,), rotation (3, 3))."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    xyz: np.ndarray
+    rot: np.ndarray
+    axis: np.ndarray
+    lower: float
+    upper: float
+    effort: float
+    velocity: float
+
+
+@dataclass(frozen=True)
+class UrdfModel:
+    """A parsed URDF: links in file order, joints in file order (a tree rooted at ``root``)."""
+
+    path: Path
+    name: str
+    links: tuple[str, ...]
+    inertials: dict[str, Inertial]
+    boxes: dict[str, tuple[Box, ...]]
+    joints: tuple[Joint, ...]
+    root: str
+
+    @property
+    def movable_joints(self) -> tuple[Joint, ...]:
+        """Revolute and continuous joints, in file order."""
+        return tuple(j for j in self.joints if j.type in ("revolute", "continuous"))
+
+    def joint(self, name: str) -> Joint:
+        """The joint called ``name``; ``KeyError`` if there is none."""
+        for j in self.joints:
+            if j.name == name:
+                return j
+        raise KeyError(name)
+
+    @property
+    def total_mass(self) -> float:
+        """Sum of all link masses (kg)."""
+        return sum(i.mass for i in self.inertials.values())
+
+    def link_poses(self, q: dict[str, float]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """World pose (position (3,), rotation (3, 3)) of every link, root at the origin.
+
+        ``q`` maps joint names to angles (rad); missing joints are at 0.
+        """
+        poses = {self.root: (np.zeros(3), np.eye(3))}
+        for j in self.joints:  # URDF files list joints parent-first in practice; enforce it
+            if j.parent not in poses:
+                raise ModelLoadError(f"{self.path}: joint {j.name!r} comes before its parent link")
+            p, r = poses[j.parent]
+            rot = r @ j.rot
+            if j.type in ("revolute", "continuous"):
+                rot = rot @ axis_rotation(j.axis, q.get(j.name, 0.0))
+            poses[j.child] = (p + r @ j.xyz, rot)
+        return poses
+
+    def com(self, q: dict[str, float]) -> np.ndarray:
+        """Whole-body COM (3,) with the root link frame at the origin."""
+        poses = self.link_poses(q)
+        total = np.zeros(3)
+        for link, inertial in self.inertials.items():
+            p, r = poses[link]
+            total += inertial.mass * (p + r @ inertial.com)
+        return total / self.total_mass
+
+    def box_corners(self, q: dict[str, float], link: str) -> np.ndarray:
+        """Corners (8·nboxes, 3) of a link's collision boxes, root link frame at the origin."""
+        p, r = self.link_poses(q)[link]
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        out = [p + (b.center + signs * b.size / 2) @ r.T for b in self.boxes.get(link, ())]
+        return np.concatenate(out) if out else np.zeros((0, 3))
+
+
+def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation matrix (3, 3) about a unit ``axis`` (3,) by ``angle`` (rad)."""
+    x, y, z = axis
+    c, s = math.cos(angle), math.sin(angle)
+    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+def rpy_matrix(rpy: np.ndarray) -> np.ndarray:
+    """URDF roll-pitch-yaw (fixed axes x, y, z) as a rotation matrix (3, 3)."""
+    rx = axis_rotation(np.array([1.0, 0, 0]), rpy[0])
+    ry = axis_rotation(np.array([0, 1.0, 0]), rpy[1])
+    rz = axis_rotation(np.array([0, 0, 1.0]), rpy[2])
+    return rz @ ry @ rx
+
+
+def _vec(el: ET.Element | None, attr: str, default: str) -> np.ndarray:
+    text = default if el is None else el.get(attr, default)
+    return np.array([float(v) for v in text.split()], dtype=float)
+
+
+def _inertial(path: Path, link: ET.Element) -> Inertial | None:
+    el = link.find("inertial")
+    if el is None:
+        return None
+    origin = el.find("origin")
+    if origin is not None and np.any(_vec(origin, "rpy", "0 0 0")):
+        rot = rpy_matrix(_vec(origin, "rpy", "0 0 0"))
+    else:
+        rot = np.eye(3)
+    try:
+        mass = float(el.find("mass").get("value"))
+        i = el.find("inertia")
+        ixx, ixy, ixz, iyy, iyz, izz = (float(i.get(k)) for k in
+                                        ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
+    except (AttributeError, TypeError, ValueError) as exc:
+        raise ModelLoadError(f"{path}: link {link.get('name')!r}: bad <inertial>: {exc}") from exc
+    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    return Inertial(mass, _vec(origin, "xyz", "0 0 0"), rot @ inertia @ rot.T)
+
+
+def _boxes(link: ET.Element) -> tuple[Box, ...]:
+    out = []
+    for col in link.findall("collision"):
+        box = col.find("geometry/box")
+        if box is not None:
+            out.append(Box(_vec(col.find("origin"), "xyz", "0 0 0"), _vec(box, "size", "0 0 0")))
+    return tuple(out)
+
+
+def _joint(path: Path, el: ET.Element) -> Joint:
+    name = el.get("name", "?")
+    try:
+        origin = el.find("origin")
+        limit = el.find("limit")
+        axis = _vec(el.find("axis"), "xyz", "1 0 0")
+        return Joint(
+            name=name, type=el.get("type", "fixed"),
+            parent=el.find("parent").get("link"), child=el.find("child").get("link"),
+            xyz=_vec(origin, "xyz", "0 0 0"), rot=rpy_matrix(_vec(origin, "rpy", "0 0 0")),
+            axis=axis / np.linalg.norm(axis),
+            lower=float(limit.get("lower", -math.inf)) if limit is not None else -math.inf,
+            upper=float(limit.get("upper", math.inf)) if limit is not None else math.inf,
+            effort=float(limit.get("effort", math.inf)) if limit is not None else math.inf,
+            velocity=float(limit.get("velocity", math.inf)) if limit is not None else math.inf,
+        )
+    except (AttributeError, TypeError, ValueError) as exc:
+        raise ModelLoadError(f"{path}: joint {name!r} is malformed: {exc}") from exc
+
+
+def load_urdf(path: str | Path) -> UrdfModel:
+    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ModelLoadError(f"{path}: cannot read URDF: {exc}") from exc
+    if root.tag != "robot":
+        raise ModelLoadError(f"{path}: root element is <{root.tag}>, expected <robot>")
+    links = tuple(el.get("name") for el in root.findall("link"))
+    inertials = {}
+    for el in root.findall("link"):
+        inertial = _inertial(path, el)
+        if inertial is not None:
+            inertials[el.get("name")] = inertial
+    joints = tuple(_joint(path, el) for el in root.findall("joint"))
+    children = {j.child for j in joints}
+    roots = [name for name in links if name not in children]
+    if len(roots) != 1:
+        raise ModelLoadError(f"{path}: expected one root link, found {roots}")
+    boxes = {el.get("name"): _boxes(el) for el in root.findall("link")}
+    return UrdfModel(path, root.get("name", path.stem), links, inertials, boxes, joints, roots[0])

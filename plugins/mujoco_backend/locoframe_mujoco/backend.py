@@ -1,0 +1,275 @@
+"""MuJoCo backend: the robot's URDF through MjSpec, a free joint on the root link, a floor plane.
+
+Servos are MuJoCo position actuators (gain kp, bias -kp q - kv qd, force range ±tau_max), which
+with the Euler integrator and no joint damping is exactly the servo law
+tau = clip(kp (q* - q) - kd qd, ±tau_max) evaluated at the start of the step.
+
+Timing: after ``mj_step`` only qpos/qvel are post-step; positions, velocities, contacts and
+actuator forces in ``data`` describe the start of the step. ``snapshot`` reads those first, then
+recomputes the kinematics at the post-step state for v_{k+1} and differences.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import mujoco
+import numpy as np
+from pydantic import Field
+
+from locoframe.backend import (
+    GRAVITY,
+    Backend,
+    BackendSettings,
+    Bodies,
+    Contacts,
+    ExternalForces,
+    Snapshot,
+)
+from locoframe.errors import ModelLoadError, SimulationDiverged
+from locoframe.robot import Robot
+
+_INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
+                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+                "RK4": mujoco.mjtIntegrator.mjINT_RK4}
+_CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
+_SOLVERS = {"Newton": mujoco.mjtSolver.mjSOL_NEWTON, "CG": mujoco.mjtSolver.mjSOL_CG,
+            "PGS": mujoco.mjtSolver.mjSOL_PGS}
+
+
+class MujocoSettings(BackendSettings):
+    """MuJoCo settings that change results."""
+
+    integrator: Literal["Euler", "implicitfast", "RK4"] = Field(
+        "Euler", description="Euler makes the native servo identical to the explicit law")
+    solref_timeconst: float = Field(0.004, gt=0, description="contact stiffness time constant, s")
+    solref_dampratio: float = Field(1.0, gt=0, description="contact damping ratio")
+    solimp: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
+    friction: float = Field(1.0, ge=0, description="sliding friction coefficient")
+    cone: Literal["pyramidal", "elliptic"] = "pyramidal"
+    solver: Literal["Newton", "CG", "PGS"] = "Newton"
+    iterations: int = Field(100, gt=0)
+    tolerance: float = Field(1e-8, gt=0)
+    self_collision: bool = Field(False, description="robot links collide with each other")
+
+
+class MujocoBackend(Backend):
+    """MuJoCo (``mujoco`` Python bindings)."""
+
+    name = "mujoco"
+    distribution = "locoframe-mujoco"
+    Settings = MujocoSettings
+    settings: MujocoSettings
+
+    @classmethod
+    def engine_version(cls) -> str:
+        """MuJoCo's version."""
+        return mujoco.__version__
+
+    # -- loading -------------------------------------------------------------------------
+    def load(self, robot: Robot) -> None:
+        """Compile the robot's URDF with a free joint, a floor and one actuator per role."""
+        self.robot = robot
+        s = self.settings
+        try:
+            spec = mujoco.MjSpec.from_file(str(robot.urdf_path))
+        except Exception as exc:
+            raise ModelLoadError(f"{robot.urdf_path}: MuJoCo cannot load it: {exc}") from exc
+        root = spec.body(robot.urdf.root)
+        root.add_freejoint()
+        spec.option.timestep = s.timestep
+        spec.option.integrator = _INTEGRATORS[s.integrator]
+        spec.option.cone = _CONES[s.cone]
+        spec.option.solver = _SOLVERS[s.solver]
+        spec.option.iterations = s.iterations
+        spec.option.tolerance = s.tolerance
+        spec.option.gravity = [0.0, 0.0, -GRAVITY]
+        for geom in spec.geoms:
+            geom.contype, geom.conaffinity = (1, 1) if s.self_collision else (0, 1)
+        spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], name="floor",
+                                contype=1, conaffinity=1)
+        for geom in spec.geoms:
+            geom.solref = [s.solref_timeconst, s.solref_dampratio]
+            geom.solimp = list(s.solimp)
+            geom.friction = [s.friction, 0.005, 0.0001]
+        for i, joint in enumerate(robot.joint_names):
+            act = spec.add_actuator(target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                                    name=f"servo_{joint}")
+            act.set_to_position(kp=float(robot.kp[i]), kv=float(robot.kd[i]))
+            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.forcerange = [-float(robot.torque_limit[i]), float(robot.torque_limit[i])]
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        try:
+            self.model = spec.compile()
+        except Exception as exc:
+            raise ModelLoadError(f"{robot.urdf_path}: MuJoCo cannot compile it: {exc}") from exc
+        self.data = mujoco.MjData(self.model)
+        self._aux = mujoco.MjData(self.model)  # kinematics of other instants, leaves data intact
+        self._index()
+
+    def _index(self) -> None:
+        m = self.model
+        self._names = tuple(m.body(i).name for i in range(1, m.nbody))
+        self._qadr = np.array([m.joint(j).qposadr[0] for j in self.robot.joint_names])
+        self._dadr = np.array([m.joint(j).dofadr[0] for j in self.robot.joint_names])
+        self._floor = m.geom("floor").id
+        self._root_of = m.body_rootid[1:]
+        self._q_pre = np.zeros(m.nq)
+        self._v_pre = np.zeros(m.nv)
+        self._f6 = np.zeros(6)
+        self._pending: list[tuple[int, np.ndarray, np.ndarray | None]] = []
+        self._applied = ExternalForces.empty()
+        self._cache: Snapshot | None = None
+
+    # -- per step ------------------------------------------------------------------------
+    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
+        """Joint angles (nj,), root pose; at rest, t = 0; servo targets = q."""
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        d.qpos[0:3] = base_pos
+        d.qpos[3:7] = base_quat
+        d.qpos[self._qadr] = q
+        d.ctrl[:] = q
+        mujoco.mj_forward(m, d)
+        self._pending.clear()
+        self._applied = ExternalForces.empty()
+        self._cache = None
+
+    def set_targets(self, q_target: np.ndarray) -> None:
+        """Servo targets (nj,), joint convention."""
+        self.data.ctrl[:] = q_target
+
+    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
+        """Queue ``force`` (3,) at world ``point`` on body ``body`` for the next step."""
+        self._pending.append((body, np.asarray(force, float), point))
+
+    def step(self) -> None:
+        """One mj_step; queued forces act during it and are cleared after."""
+        m, d = self.model, self.data
+        np.copyto(self._q_pre, d.qpos)
+        np.copyto(self._v_pre, d.qvel)
+        self._applied = self._write_forces() if self._pending else ExternalForces.empty()
+        mujoco.mj_step(m, d)
+        if len(self._applied.body):
+            d.xfrc_applied[:] = 0.0
+        self._cache = None
+        if not np.isfinite(d.qacc).all():
+            raise SimulationDiverged(f"MuJoCo state became non-finite at t = {d.time:.4f} s")
+
+    def _write_forces(self) -> ExternalForces:
+        """Write queued forces into xfrc_applied (force at the COM plus the moment about it)."""
+        d = self.data
+        com_now = self._kinematics_at(d.qpos, d.qvel).xipos  # COMs at the start of the step
+        bodies, points, forces = [], [], []
+        for body, force, point in self._pending:
+            com = com_now[body + 1]
+            p = com.copy() if point is None else np.asarray(point, float)
+            d.xfrc_applied[body + 1, :3] += force
+            d.xfrc_applied[body + 1, 3:] += np.cross(p - com, force)
+            bodies.append(body)
+            points.append(p)
+            forces.append(force)
+        self._pending.clear()
+        return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current (post-step) joint angles and velocities."""
+        return self.data.qpos[self._qadr], self.data.qvel[self._dadr]
+
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root position (3,) and orientation (4,) wxyz."""
+        return self.data.qpos[0:3].copy(), self.data.qpos[3:7].copy()
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Link names, in snapshot order."""
+        return self._names
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return float(self.data.time)
+
+    # -- reading -------------------------------------------------------------------------
+    def contacts(self) -> Contacts:
+        """Robot–floor contacts of the step just taken, forces on the robot."""
+        m, d = self.model, self.data
+        body, pos, normal, force = [], [], [], []
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if c.efc_address < 0:
+                continue
+            g1, g2 = c.geom
+            if self._floor not in (g1, g2):
+                continue
+            mujoco.mj_contactForce(m, d, i, self._f6)
+            frame = c.frame.reshape(3, 3)
+            f = frame.T @ self._f6[:3]  # force on geom2, world frame
+            n = frame[0].copy()
+            if g2 == self._floor:  # robot is geom1: flip to the force on the robot
+                f, n = -f, -n
+            robot_geom = g1 if g2 == self._floor else g2
+            body.append(m.geom_bodyid[robot_geom] - 1)
+            pos.append(c.pos.copy())
+            normal.append(n)
+            force.append(f)
+        if not body:
+            return Contacts.empty()
+        return Contacts(np.array(body, int), np.array(pos), np.array(normal), np.array(force))
+
+    def _kinematics_at(self, qpos: np.ndarray, qvel: np.ndarray) -> mujoco.MjData:
+        """The auxiliary data with positions and velocities computed at (qpos, qvel)."""
+        m, a = self.model, self._aux
+        a.qpos[:] = qpos
+        a.qvel[:] = qvel
+        mujoco.mj_kinematics(m, a)
+        mujoco.mj_comPos(m, a)
+        mujoco.mj_comVel(m, a)
+        return a
+
+    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``."""
+        return self.data.xpos[body + 1].copy(), self.data.xmat[body + 1].reshape(3, 3).copy()
+
+    def _body_velocities(self, d: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """COM linear (n, 3) and angular (n, 3) velocities from the kinematics in ``d``."""
+        ang = d.cvel[1:, :3].copy()
+        lin = d.cvel[1:, 3:] + np.cross(ang, d.xipos[1:] - d.subtree_com[self._root_of])
+        return lin, ang
+
+    def snapshot(self) -> Snapshot:
+        """The step just taken (see the module docstring)."""
+        if self._cache is not None:
+            return self._cache
+        m, d = self.model, self.data
+        contacts = self.contacts()
+        com = d.xipos[1:].copy()
+        rot = d.ximat[1:].reshape(-1, 3, 3)
+        inertia = rot @ (m.body_inertia[1:, :, None] * np.swapaxes(rot, 1, 2))
+        lin0, ang0 = self._body_velocities(d)
+        tau = d.actuator_force.copy()
+        lin1, ang1 = self._body_velocities(self._kinematics_at(d.qpos, d.qvel))
+        dt = m.opt.timestep
+        xquat = self._q_pre[3:7]
+        base_rot = np.empty(9)
+        mujoco.mju_quat2Mat(base_rot, xquat)
+        snap = Snapshot(
+            time=float(d.time) - dt, dt=dt,
+            q=self._q_pre[self._qadr].copy(), qd=self._v_pre[self._dadr].copy(), tau=tau,
+            base_pos=self._q_pre[0:3].copy(), base_quat=xquat.copy(),
+            base_lin_vel=self._v_pre[0:3].copy(),
+            base_ang_vel=base_rot.reshape(3, 3) @ self._v_pre[3:6],  # free joint: local axes
+            body_names=self._names,
+            bodies=Bodies(mass=m.body_mass[1:].copy(), com=com, lin_vel=lin0, ang_vel=ang0,
+                          inertia=inertia, lin_acc=(lin1 - lin0) / dt,
+                          ang_acc=(ang1 - ang0) / dt),
+            contacts=contacts, external=self._applied,
+        )
+        self._cache = snap
+        return snap
+
+    def describe(self) -> dict:
+        """Engine, version, settings, and the servo implementation."""
+        out = super().describe()
+        out["servo"] = "native position actuators (identical to the explicit law with Euler)"
+        return out
