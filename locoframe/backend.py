@@ -5,6 +5,10 @@ positions, orientations, velocities and applied torques at the *start* of step k
 forces acting during step k, and accelerations ``a_k = (v_{k+1} - v_k) / dt`` (COM linear and
 angular), so that the Newton–Euler identities of ERRATA §2 hold sample by sample.
 
+Engines that only report the post-step state (PyBullet, DART) need the state before the step
+too: call ``prepare_snapshot()`` before a ``step()`` whose snapshot you will want. It costs a
+state read, so the loop does it only at the steps it samples; MuJoCo needs nothing (no-op).
+
 Arrays are world-frame float64, SI units; joints are in the robot's role order but joint
 convention (``role = sign * joint``); bodies follow ``body_names``.
 """
@@ -135,6 +139,9 @@ class Backend(ABC):
     @abstractmethod
     def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
         """Apply ``force`` (3,) N at world ``point`` (3,) (default: the body's COM), next step only."""
+
+    def prepare_snapshot(self) -> None:  # noqa: B027 - optional hook
+        """Record what ``snapshot()`` will need of the state before the next step (if anything)."""
 
     @abstractmethod
     def step(self) -> None:

@@ -94,6 +94,7 @@ def run_scenario(backend: Backend, robot: Robot, scenario: str) -> list[Residual
             backend.set_targets(targets(sway_targets(robot, t)))
         if scenario == "push":
             backend.apply_force(torso, np.array([PUSH_N, 0.6 * PUSH_N, 0.0]))
+        backend.prepare_snapshot()
         backend.step()
         snap = backend.snapshot()
         if snap.contacts.force[:, 2].sum() >= 0.2 * weight:

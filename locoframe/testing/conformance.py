@@ -133,6 +133,7 @@ class BackendConformance:
     def test_masses_equal_urdf(self, request, backend: Backend, robot: Robot) -> None:
         self._maybe_xfail(request, "masses")
         place_standing(backend, robot)
+        backend.prepare_snapshot()
         backend.step()
         snap = backend.snapshot()
         urdf_mass = {k: v.mass for k, v in robot.urdf.inertials.items()}
@@ -149,6 +150,7 @@ class BackendConformance:
         base = np.array([0.1, -0.2, 1.0])
         backend.reset(q, base, IDENTITY_QUAT)
         backend.set_targets(q)
+        backend.prepare_snapshot()
         backend.step()
         snap = backend.snapshot()
         want = expected_body_state(robot.urdf, dict(zip(robot.joint_names, q, strict=True)),
@@ -161,7 +163,9 @@ class BackendConformance:
 
     def test_snapshot_shapes_and_dtypes(self, backend: Backend, robot: Robot) -> None:
         place_standing(backend, robot)
-        hold(backend, robot.standing_joints, 0.2)
+        hold(backend, robot.standing_joints, 0.2 - backend.dt)
+        backend.prepare_snapshot()
+        backend.step()
         snap = backend.snapshot()
         n, nj, k = len(snap.body_names), len(robot.roles), len(snap.contacts.body)
         shapes = {"q": (nj,), "qd": (nj,), "tau": (nj,), "base_pos": (3,), "base_quat": (4,),
@@ -187,6 +191,7 @@ class BackendConformance:
         backend.set_targets(robot.standing_joints)
         dt, z0, vz = backend.dt, None, []
         for k in range(300):
+            backend.prepare_snapshot()
             backend.step()
             snap = backend.snapshot()
             g = com(snap)
@@ -208,6 +213,7 @@ class BackendConformance:
         hold(backend, robot.standing_joints, 0.05)
         force = np.array([30.0, -20.0, 10.0])
         backend.apply_force(torso, force)
+        backend.prepare_snapshot()
         backend.step()
         snap: Snapshot = backend.snapshot()
         m = snap.bodies.mass
@@ -217,6 +223,7 @@ class BackendConformance:
         assert np.linalg.norm(dp - want) <= IMPULSE_RTOL * scale, (dp, want)
         assert len(snap.external.body) == 1 and snap.external.body[0] == torso
         np.testing.assert_allclose(snap.external.force[0], force)
+        backend.prepare_snapshot()
         backend.step()  # the force lasts one step only
         snap = backend.snapshot()
         assert len(snap.external.body) == 0
@@ -232,6 +239,7 @@ class BackendConformance:
         target = robot.standing_joints + offsets
         backend.set_targets(target)
         for _ in range(5):
+            backend.prepare_snapshot()
             backend.step()
             snap = backend.snapshot()
             want = servo_torque(target, snap.q, snap.qd, robot.kp, robot.kd, robot.torque_limit)
