@@ -108,6 +108,12 @@ class Registry:
             why = self.broken.get(name, "its plugin is not installed")
             raise EngineNotInstalledError(f"backend {name!r} is not available ({why}); install "
                                           f"{BACKEND_PACKAGES[name]}")
+        if kind == "backends":
+            import difflib
+
+            close = difflib.get_close_matches(name, [*known, *BACKEND_PACKAGES], n=1)
+            hint = f"Did you mean {close[0]!r}?" if close and close[0] not in known else ""
+            raise UnknownNameError("backend", name, known, hint=hint)
         raise UnknownNameError(kind.rstrip("s"), name, known)
 
     def robot_path(self, name: str) -> Path:

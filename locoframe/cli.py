@@ -1,0 +1,120 @@
+"""The ``locoframe`` command line: plugins, stand, walk, check.
+
+Every command takes ``--config FILE.toml`` (keys as the long option names, with ``-`` written
+``_``, plus a ``[backend_settings]`` table for the engine); flags override the file. ``--json``
+prints one JSON object on stdout and nothing else there. Bad input exits with status 2 and one
+message naming the file, the field, the value and what was allowed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from locoframe.config import load_toml, validate
+from locoframe.errors import LocoframeError
+from locoframe.output import print_plugins, print_summary
+from locoframe.session import Session
+
+
+class CommandConfig(BaseModel):
+    """Options shared by every command; also the schema of ``--config`` files."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    backend: str = "mujoco"
+    robot: str = "hoap2"
+    backend_settings: dict[str, Any] = Field(default_factory=dict)
+    json_output: bool = Field(False, alias="json")
+    duration: float | None = Field(None, gt=0, le=3600)
+    seed: int = Field(0, ge=0)
+    controller: str = "sine"
+    gait: str | None = None
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="locoframe", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--config", help="TOML file with the same keys as the options")
+    common.add_argument("--json", action="store_const", const=True, default=None,
+                        help="print one JSON object")
+    sim = argparse.ArgumentParser(add_help=False, parents=[common])
+    sim.add_argument("--backend", help="physics engine (default mujoco)")
+    sim.add_argument("--robot", help="robot name or path to a robot.toml (default hoap2)")
+    sub.add_parser("plugins", parents=[common], help="list registered plugins")
+    stand = sub.add_parser("stand", parents=[sim], help="stand still; static balance")
+    stand.add_argument("--duration", type=float, help="seconds (default 3)")
+    walk = sub.add_parser("walk", parents=[sim], help="walk with a controller and a gait")
+    walk.add_argument("--controller", help="controller name (default sine)")
+    walk.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
+    walk.add_argument("--duration", type=float, help="seconds (default 20)")
+    walk.add_argument("--seed", type=int, help="random seed (default 0)")
+    sub.add_parser("check", parents=[sim], help="physics identities on scripted motions")
+    return p
+
+
+def _config(args: argparse.Namespace) -> CommandConfig:
+    data: dict[str, Any] = {}
+    if args.config:
+        data = load_toml(args.config)
+    flags = {k: v for k, v in vars(args).items() if v is not None and k not in
+             ("config", "command")}
+    merged = {**data, **flags}
+    return validate(CommandConfig, merged, file=args.config if set(data) else None)
+
+
+def _json_safe(obj: Any) -> Any:
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_json_safe(v) for v in obj]
+    return obj
+
+
+def run(argv: list[str] | None = None) -> int:
+    """Parse ``argv``, run the command, print its result; returns the exit status."""
+    args = _parser().parse_args(argv)
+    cfg = _config(args)
+    if args.command == "plugins":
+        from locoframe.session import plugin_table
+
+        result = plugin_table()
+        if not cfg.json_output:
+            print_plugins(result)
+    else:
+        session = Session(cfg.backend, cfg.robot, cfg.backend_settings)
+        try:
+            if args.command == "stand":
+                result = session.stand(duration_s=cfg.duration or 3.0)
+            elif args.command == "walk":
+                result = session.walk(controller=cfg.controller, gait=cfg.gait,
+                                      duration_s=cfg.duration or 20.0, seed=cfg.seed)
+            else:
+                result = session.check()
+        finally:
+            session.close()
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    if cfg.json_output:
+        print(json.dumps(_json_safe(result)))
+    if args.command == "check" and not result["passed"]:
+        return 1
+    return 0
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console entry point: errors the user can fix exit with status 2 and no traceback."""
+    try:
+        status = run(argv)
+    except LocoframeError as exc:
+        print(f"locoframe: error: {exc}", file=sys.stderr)
+        status = 2
+    sys.exit(status)

@@ -1,0 +1,56 @@
+"""Human-readable tables for the command line (rich)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+console = Console()
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    return str(v)
+
+
+def print_plugins(table: dict[str, list[dict[str, Any]]]) -> None:
+    """One table per plugin kind."""
+    for kind, rows in table.items():
+        if not rows:
+            continue
+        t = Table(title=kind)
+        for col in rows[0]:
+            t.add_column(col)
+        for row in rows:
+            t.add_row(*(_fmt(v) for v in row.values()))
+        console.print(t)
+
+
+def print_summary(command: str, result: dict[str, Any]) -> None:
+    """A key/value table; ``check`` gets one row per identity."""
+    if command == "check":
+        t = Table(title=f"check: {result['backend']} / {result['robot']}")
+        for col in ("identity", "statistic", "value", "bound", "samples", "passed"):
+            t.add_column(col)
+        for name, c in result["checks"].items():
+            bound = ("> " if c["must_exceed"] else "<= ") + f"{c['bound']:.3g}"
+            t.add_row(name, f"{c['statistic']} {c['field']}", f"{c['value']:.3g}", bound,
+                      str(c["samples"]), "yes" if c["passed"] else "NO")
+        console.print(t)
+        console.print("passed" if result["passed"] else "FAILED")
+        return
+    t = Table(title=command)
+    t.add_column("key")
+    t.add_column("value")
+    for k, v in result.items():
+        if k != "engine":
+            t.add_row(k, _fmt(v))
+    engine = result.get("engine")
+    if engine:
+        t.add_row("engine", f"{engine['backend']} {engine['engine_version']}")
+    console.print(t)

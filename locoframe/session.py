@@ -1,0 +1,107 @@
+"""Names to objects: a backend, a robot, a controller and its gait, from the registry.
+
+The command line and the Python API both go through :class:`Session`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from locoframe.backend import Backend
+from locoframe.controller import Controller
+from locoframe.controllers.sine_gait import SineGait, load_gait
+from locoframe.errors import ConfigError, UnknownNameError
+from locoframe.experiments.check import run_check
+from locoframe.experiments.stand import run_stand
+from locoframe.experiments.walk import run_walk
+from locoframe.registry import KINDS, get_registry
+from locoframe.robot import Robot, load_robot
+
+
+def resolve_gait(robot: Robot, gait: str | None) -> tuple[str, SineGait]:
+    """(name, gait) for a gait name of the robot, a .toml path, or None (the robot's default)."""
+    if gait is None:
+        if robot.spec.default_gait is None:
+            raise ConfigError(f"robot {robot.name!r} has no default_gait; pass --gait",
+                              file=str(robot.spec_path), field="default_gait")
+        gait = robot.spec.default_gait
+    if gait.endswith(".toml"):
+        return Path(gait).stem, load_gait(gait)
+    path = robot.gaits_dir / f"{gait}.toml"
+    if not path.is_file():
+        raise UnknownNameError("gait", gait, robot.gait_names(),
+                               hint=f"(gaits of robot {robot.name!r}, or a .toml path)")
+    return gait, load_gait(path)
+
+
+def make_controller(name: str, robot: Robot, gait: SineGait | None,
+                    extra: dict[str, Any] | None = None) -> Controller:
+    """Controller ``name``; the gait is passed if the controller takes one."""
+    cls = get_registry().get("controllers", name)
+    params: dict[str, Any] = dict(extra or {})
+    if "gait" in cls.Params.model_fields and gait is not None:
+        params["gait"] = gait
+    try:
+        return cls(params)
+    except ValueError as exc:
+        raise ConfigError(f"bad parameters for controller {name!r}: {exc}") from None
+
+
+class Session:
+    """One backend with one robot loaded."""
+
+    def __init__(self, backend: str, robot: str, settings: dict[str, Any] | None = None):
+        reg = get_registry()
+        self.robot = load_robot(reg.robot_path(robot))
+        cls = reg.get("backends", backend)
+        try:
+            self.backend: Backend = cls(settings or {})
+        except ValueError as exc:
+            raise ConfigError(f"bad settings for backend {backend!r}: {exc}",
+                              field="backend_settings") from None
+        self.backend.load(self.robot)
+
+    def stand(self, *, duration_s: float) -> dict:
+        """The ``stand`` summary."""
+        return run_stand(self.backend, self.robot, duration_s=duration_s) | {
+            "engine": self.backend.describe()}
+
+    def walk(self, *, controller: str, gait: str | None, duration_s: float, seed: int,
+             **kwargs: Any) -> dict:
+        """The ``walk`` summary."""
+        gait_name, sine = resolve_gait(self.robot, gait)
+        ctrl = make_controller(controller, self.robot, sine)
+        return run_walk(self.backend, self.robot, ctrl, gait=gait_name, duration_s=duration_s,
+                        seed=seed, **kwargs) | {"engine": self.backend.describe()}
+
+    def check(self) -> dict:
+        """The ``check`` report."""
+        return run_check(self.backend, self.robot)
+
+    def close(self) -> None:
+        """Release the engine."""
+        self.backend.close()
+
+
+def plugin_table() -> dict[str, list[dict[str, Any]]]:
+    """Everything registered, by kind, with distribution and version (``plugins --json``)."""
+    reg = get_registry()
+    out: dict[str, list[dict[str, Any]]] = {}
+    for kind in KINDS:
+        rows = []
+        if kind == "robots":
+            for name, path in sorted(reg.robots().items()):
+                dist, version = reg.robot_distribution(path)
+                rows.append({"name": name, "distribution": dist, "version": version,
+                             "path": str(path)})
+        else:
+            for name, cls in sorted(reg.classes(kind).items()):
+                dist, version = reg.distribution(cls)
+                row = {"name": name, "distribution": dist, "version": version}
+                if kind == "backends":
+                    row["engine_version"] = cls.engine_version()
+                rows.append(row)
+        out[kind] = rows
+    out["broken"] = [{"name": k, "error": v} for k, v in sorted(reg.broken.items())]
+    return out
