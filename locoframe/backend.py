@@ -138,7 +138,7 @@ class Backend(ABC):
 
     @abstractmethod
     def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
-        """Apply ``force`` (3,) N at world ``point`` (3,) (default: the body's COM), next step only."""
+        """Apply ``force`` (3,) N at world ``point`` (3,) (default: the COM), next step only."""
 
     def prepare_snapshot(self) -> None:  # noqa: B027 - optional hook
         """Record what ``snapshot()`` will need of the state before the next step (if anything)."""

@@ -52,5 +52,5 @@ class ModelLoadError(LocoframeError):
     """An engine could not load a robot model; carries the file and the engine's reason."""
 
 
-class SimulationDiverged(LocoframeError):
+class SimulationDivergedError(LocoframeError):
     """The engine produced a non-finite state; the run is reported as failed."""

@@ -1,4 +1,4 @@
-"""Quaternion helpers (w, x, y, z), written out: small fixed-size math is cheaper than numpy calls."""
+"""Quaternion helpers (w, x, y, z), written out: small fixed-size math beats numpy calls."""
 
 from __future__ import annotations
 

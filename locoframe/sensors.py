@@ -53,7 +53,7 @@ class RobotSensors:
         return [self.backend.link_pose(body) for body, _ in self._feet]
 
     def imu(self) -> dict[str, np.ndarray]:
-        """Torso orientation (4,) wxyz, gyro (3,) rad/s and specific force (3,) m/s^2, torso frame."""
+        """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame."""
         snap = self.backend.snapshot()
         torso = self.backend.body_index(self.robot.spec.torso_link)
         rot = quat_to_matrix(snap.base_quat)

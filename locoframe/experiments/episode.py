@@ -17,7 +17,7 @@ import numpy as np
 
 from locoframe.backend import Backend
 from locoframe.controller import Controller, Observation
-from locoframe.errors import SimulationDiverged
+from locoframe.errors import SimulationDivergedError
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.rotations import tilt, yaw
@@ -111,7 +111,7 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
             if has_fallen(robot, pos, quat):
                 fell_at = t + backend.dt
                 break
-    except SimulationDiverged as exc:
+    except SimulationDivergedError as exc:
         diverged = str(exc)
     wall = time.perf_counter() - wall
     steps = k + 1 if n else 0

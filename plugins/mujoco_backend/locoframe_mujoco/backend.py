@@ -26,7 +26,7 @@ from locoframe.backend import (
     ExternalForces,
     Snapshot,
 )
-from locoframe.errors import ModelLoadError, SimulationDiverged
+from locoframe.errors import ModelLoadError, SimulationDivergedError
 from locoframe.robot import Robot
 
 _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -154,7 +154,8 @@ class MujocoBackend(Backend):
             d.xfrc_applied[:] = 0.0
         self._cache = None
         if not np.isfinite(d.qacc).all():
-            raise SimulationDiverged(f"MuJoCo state became non-finite at t = {d.time:.4f} s")
+            raise SimulationDivergedError(
+                f"MuJoCo state became non-finite at t = {d.time:.4f} s")
 
     def _write_forces(self) -> ExternalForces:
         """Write queued forces into xfrc_applied (force at the COM plus the moment about it)."""

@@ -1,0 +1,30 @@
+# Set-up is part of every target: a fresh clone needs only `make demo` or `make test`.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+BACKENDS := $(wildcard plugins/*_backend)
+
+.PHONY: setup demo test bench lint
+
+$(BIN)/python:
+	$(PY) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+
+setup: $(BIN)/python
+	$(BIN)/pip install -q -e ".[test]" $(foreach b,$(BACKENDS),-e $(b))
+
+# The main job on the defaults: a 20 s walk of the HOAP-2 and the physics identities, on MuJoCo.
+demo: setup
+	$(BIN)/locoframe walk
+	$(BIN)/locoframe check
+
+# The whole test suite: core, every backend's conformance suite, examples.
+test: setup
+	$(BIN)/python -m pytest
+
+bench: setup
+	$(BIN)/python benchmarks/bench_step_rate.py
+	$(BIN)/python benchmarks/bench_cpg.py
+
+lint: setup
+	$(BIN)/ruff check .

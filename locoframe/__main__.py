@@ -1,0 +1,5 @@
+"""python -m locoframe"""
+
+from locoframe.cli import main
+
+main()
