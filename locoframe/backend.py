@@ -87,6 +87,8 @@ class Snapshot:
     bodies: Bodies
     contacts: Contacts
     external: ExternalForces
+    link_pos: np.ndarray | None = None  # (n, 3) link frame origins (URDF frames)
+    link_rot: np.ndarray | None = None  # (n, 3, 3) link frame orientations, world axes
 
 
 class BackendSettings(BaseModel):

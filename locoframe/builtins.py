@@ -17,10 +17,28 @@ def locoframe_register_robots() -> list[Path]:
 
 @hookimpl
 def locoframe_register_controllers() -> list[type]:
-    """Sine (eq. 2.2)."""
+    """Sine (eq. 2.2) and the CPG (thesis ch. 4, load feedback §5.5)."""
+    from locoframe.controllers.cpg import CpgController
     from locoframe.controllers.sine import SineController
 
-    return [SineController]
+    return [SineController, CpgController]
+
+
+@hookimpl
+def locoframe_register_indicators() -> list[type]:
+    """The thesis' indicators (§5.2) and the support margins."""
+    from locoframe.indicators.body import (
+        ControllerState,
+        FootLoads,
+        Gyro,
+        Posture,
+        TorsoAcceleration,
+    )
+    from locoframe.indicators.margins import SupportMargins
+    from locoframe.indicators.points import CMP, FRI, ZMP, CoM, CoPContacts, CoPSensors, GroundCoM
+
+    return [CoM, GroundCoM, CoPContacts, CoPSensors, ZMP, FRI, CMP, Posture, Gyro,
+            TorsoAcceleration, FootLoads, SupportMargins, ControllerState]
 
 
 @hookimpl

@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -19,6 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from locoframe.config import load_toml, validate
 from locoframe.errors import LocoframeError
 from locoframe.output import print_plugins, print_summary
+from locoframe.perturbations.push import RandomPush
 from locoframe.session import Session
 
 
@@ -35,6 +37,14 @@ class CommandConfig(BaseModel):
     seed: int = Field(0, ge=0)
     controller: str = "sine"
     gait: str | None = None
+    out: str | None = None
+    indicators: list[str] | None = None
+    sample_after: float = Field(5.0, ge=0)
+    max_cycles: int | None = Field(None, gt=0)
+    push: float = Field(0.0, ge=0, description="random torso pushes of this force, N")
+    network: str | None = None
+    feedback_gains: tuple[float, float] | None = None
+    integrator: str | None = None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -55,8 +65,39 @@ def _parser() -> argparse.ArgumentParser:
     walk.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
     walk.add_argument("--duration", type=float, help="seconds (default 20)")
     walk.add_argument("--seed", type=int, help="random seed (default 0)")
+    walk.add_argument("--out", help="sample indicators; write samples.parquet, run.json, plots")
+    walk.add_argument("--indicators", type=_names, help="comma-separated (default: all)")
+    walk.add_argument("--sample-after", type=float, help="start sampling at (s, default 5)")
+    walk.add_argument("--max-cycles", type=int, help="sample at most this many gait cycles")
+    walk.add_argument("--push", type=float, help="random torso pushes of this force (N)")
+    walk.add_argument("--network", help="CPG network file (cpg controller)")
+    walk.add_argument("--feedback-gains", type=_pair, help="γl,γf (cpg controller)")
+    walk.add_argument("--integrator", help="euler or rk4 (cpg controller)")
     sub.add_parser("check", parents=[sim], help="physics identities on scripted motions")
     return p
+
+
+def _names(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        a, b = (float(t) for t in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers 'a,b', got {text!r}") from None
+    return a, b
+
+
+def _controller_params(cfg: CommandConfig) -> dict[str, Any]:
+    params: dict[str, Any] = {}
+    if cfg.network is not None:
+        params["network"] = cfg.network
+    if cfg.feedback_gains is not None:
+        params["feedback_gains"] = cfg.feedback_gains
+    if cfg.integrator is not None:
+        params["integrator"] = cfg.integrator
+    return params
 
 
 def _config(args: argparse.Namespace) -> CommandConfig:
@@ -95,8 +136,13 @@ def run(argv: list[str] | None = None) -> int:
             if args.command == "stand":
                 result = session.stand(duration_s=cfg.duration or 3.0)
             elif args.command == "walk":
-                result = session.walk(controller=cfg.controller, gait=cfg.gait,
-                                      duration_s=cfg.duration or 20.0, seed=cfg.seed)
+                pushes = [RandomPush({"force_n": cfg.push})] if cfg.push > 0 else []
+                result = session.walk(
+                    controller=cfg.controller, gait=cfg.gait, duration_s=cfg.duration or 20.0,
+                    seed=cfg.seed, controller_params=_controller_params(cfg),
+                    out=Path(cfg.out) if cfg.out else None, indicators=cfg.indicators,
+                    sample_after_s=cfg.sample_after, max_cycles=cfg.max_cycles,
+                    perturbations=pushes)
             else:
                 result = session.check()
         finally:

@@ -54,6 +54,17 @@ def cop(snap: Snapshot) -> np.ndarray:
     return np.array([-m[1], m[0]]) / f[2]
 
 
+def cop_points(snap: Snapshot) -> np.ndarray:
+    """CoP (2,) as the normal-load-weighted mean of the contact points (eq. 5.2 as printed),
+    contacts with positive normal load only: a convex combination, so inside their hull."""
+    c = snap.contacts
+    fz = c.force[:, 2]
+    w = np.where(fz > 0, fz, 0.0)
+    if w.sum() <= 0:
+        return np.full(2, np.nan)
+    return (c.position[:, :2] * w[:, None]).sum(0) / w.sum()
+
+
 def dynamic_wrench(snap: Snapshot, *, with_push: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """The ground wrench the dynamics require: force (3,) and moment about the origin (3,).
 

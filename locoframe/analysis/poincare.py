@@ -71,6 +71,11 @@ class SectionDetector:
         """Φ = cycles + s at the last step (NaN before the first step)."""
         return float("nan") if self._last_s is None else self._cycles + self._last_s
 
+    @property
+    def next_target(self) -> float:
+        """Unwrapped phase Φ of the next section to be crossed."""
+        return self._target
+
     def _first_target(self, phi: float) -> None:
         """Point the target at the first section strictly after Φ = ``phi``."""
         self._n = int(phi // 1.0)

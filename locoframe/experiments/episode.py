@@ -28,7 +28,14 @@ IDENTITY_QUAT = np.array([1.0, 0.0, 0.0, 0.0])
 
 
 class Observer(Protocol):
-    """Called after every controller step (e.g. indicator sampling)."""
+    """Called around every physics step (e.g. indicator sampling).
+
+    ``before_step`` runs after the controller has set the targets for time ``t`` and before the
+    physics step (the place to ``prepare_snapshot``); ``on_step`` runs after it.
+    """
+
+    def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
+        """``t``: controller time at the start of the coming step."""
 
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """``t``: controller time at the start of the step just taken."""
@@ -104,6 +111,8 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
             backend.set_targets(targets(controller.step(t, obs)))
             for p in perturbations:
                 p.apply(t, backend)
+            for o in observers:
+                o.before_step(t, backend, controller)
             backend.step()
             for o in observers:
                 o.on_step(t, backend, controller)

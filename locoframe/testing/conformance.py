@@ -89,6 +89,9 @@ def trajectory_digest(backend_name: str, robot_spec: str) -> dict:
     h = hashlib.sha256()
 
     class Recorder:
+        def before_step(self, t, b, c):
+            pass
+
         def on_step(self, t, b, c):
             q, qd = b.joint_state()
             pos, quat = b.base_pose()
@@ -155,10 +158,16 @@ class BackendConformance:
         snap = backend.snapshot()
         want = expected_body_state(robot.urdf, dict(zip(robot.joint_names, q, strict=True)),
                                    base)
+        frames = robot.urdf.link_poses(dict(zip(robot.joint_names, q, strict=True)))
+        assert snap.link_pos is not None and snap.link_rot is not None, "link frames missing"
         for i, name in enumerate(snap.body_names):
             c, inertia = want[name]
             np.testing.assert_allclose(snap.bodies.com[i], c, atol=POSE_ATOL, err_msg=name)
             np.testing.assert_allclose(snap.bodies.inertia[i], inertia, atol=INERTIA_ATOL,
+                                       err_msg=name)
+            np.testing.assert_allclose(snap.link_pos[i], base + frames[name][0], atol=POSE_ATOL,
+                                       err_msg=name)
+            np.testing.assert_allclose(snap.link_rot[i], frames[name][1], atol=1e-9,
                                        err_msg=name)
 
     def test_snapshot_shapes_and_dtypes(self, backend: Backend, robot: Robot) -> None:

@@ -265,6 +265,7 @@ class MujocoBackend(Backend):
                           inertia=inertia, lin_acc=(lin1 - lin0) / dt,
                           ang_acc=(ang1 - ang0) / dt),
             contacts=contacts, external=self._applied,
+            link_pos=d.xpos[1:].copy(), link_rot=d.xmat[1:].reshape(-1, 3, 3).copy(),
         )
         self._cache = snap
         return snap

@@ -1,0 +1,207 @@
+"""Poincaré sampling of indicators during a run, and the tidy samples table after it.
+
+The sampler is an episode observer. Before each physics step it feeds the gait phase at the
+step's start to a :class:`SectionDetector`; when a section is crossed it asks the backend to
+prepare a snapshot, and after the step it measures every indicator on that one snapshot. So the
+full state is read only at the sample instants (about 12 per second at 1 Hz).
+
+Each sample also records ``contact_change``: whether the set of feet in contact changed within
+±5 steps (ERRATA §2 excludes such samples from the CoP = ZMP check: finite-differenced
+accelerations are unreliable across impacts). The contacts are read only in that window.
+
+The gait phase comes from the controller (``Controller.phase()``) where it has one, from foot
+contacts otherwise (:class:`ContactPhase`). Mid-stance sole positions (sections 0.25 left and
+0.75 right) are recorded for the gait reference frame, built after the run.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from locoframe.analysis.gait_frame import GaitFrame
+from locoframe.analysis.poincare import SECTIONS, SectionDetector
+from locoframe.backend import GRAVITY, Backend
+from locoframe.controller import Controller
+from locoframe.indicator import Indicator
+from locoframe.robot import Robot
+
+
+class ContactPhase:
+    """Gait phase from foot contacts: s = 0 at left touch-down, 0.5 at right touch-down,
+    interpolated in time between touch-downs using the last measured half-periods."""
+
+    def __init__(self, backend: Backend, robot: Robot, load_fraction: float = 0.05):
+        self._feet = [backend.body_index(robot.foot(s).link) for s in ("left", "right")]
+        self._f_min = load_fraction * robot.mass * GRAVITY
+        self._loaded = [True, True]
+        self._last_td: list[float | None] = [None, None]
+        self._half = math.nan
+
+    def update(self, t: float, backend: Backend) -> float:
+        """Phase at ``t`` from the contacts of the last step (NaN until two touch-downs)."""
+        c = backend.contacts()
+        for k, body in enumerate(self._feet):
+            loaded = c.force[c.body == body, 2].sum() > self._f_min
+            if loaded and not self._loaded[k]:
+                other = self._last_td[1 - k]
+                if other is not None:
+                    self._half = t - other
+                self._last_td[k] = t
+            self._loaded[k] = loaded
+        last = [x for x in self._last_td if x is not None]
+        if not last or not math.isfinite(self._half):
+            return math.nan
+        k = int(np.argmax([-1e9 if x is None else x for x in self._last_td]))
+        frac = min((t - self._last_td[k]) / self._half, 0.999)
+        return (0.5 * k + 0.5 * frac) % 1.0
+
+
+CONTACT_WINDOW_STEPS = 5
+
+
+class ContactWindow:
+    """Which feet touch the ground, tracked only in ±5-step windows around the samples."""
+
+    def __init__(self, feet: list[int]):
+        self._feet = feet
+        self._history: list[tuple[int, frozenset[int]]] = []  # (step, bodies in contact)
+        self.open_until = -1
+
+    def record(self, step: int, backend: Backend) -> None:
+        """Read which feet are in contact after ``step``."""
+        bodies = frozenset(int(b) for b in backend.contacts().body) & frozenset(self._feet)
+        self._history.append((step, bodies))  # about 11 entries per sample
+
+    def changed(self, step: int) -> bool:
+        """Did the set change between ``step`` − 5 and ``step`` + 5 (as far as recorded)?"""
+        sets = {b for k, b in self._history if abs(k - step) <= CONTACT_WINDOW_STEPS}
+        return len(sets) > 1
+
+
+class PoincareSampler:
+    """Samples ``indicators`` at the Poincaré sections after ``start_s``."""
+
+    def __init__(self, robot: Robot, backend: Backend, indicators: Sequence[Indicator], *,
+                 start_s: float = 5.0, max_cycles: int | None = None,
+                 sections: Sequence[float] = SECTIONS):
+        self.robot = robot
+        self.indicators = list(indicators)
+        for ind in self.indicators:
+            ind.reset(robot, backend.body_names)
+        self.detector = SectionDetector(sections, start_time=start_s)
+        self.max_cycles = max_cycles
+        self._contact_phase: ContactPhase | None = None
+        self._pending: list[tuple[int, float]] = []
+        self._first_cycle: int | None = None
+        self.rows: list[tuple[float, int, float, str, str, float]] = []
+        self.midstance: dict[str, list[tuple[float, np.ndarray]]] = {"left": [], "right": []}
+        self._feet = {s: (backend.body_index(robot.foot(s).link), robot.foot(s))
+                      for s in ("left", "right")}
+        self._window = ContactWindow([b for b, _ in self._feet.values()])
+        self._step = 0
+        self._last_phi = math.nan
+        self._sample_steps: list[tuple[int, int, int]] = []  # (step, first row, end row)
+
+    def _phase(self, backend: Backend, controller: Controller, t: float) -> float:
+        s = controller.phase()
+        if math.isfinite(s):
+            return s
+        if self._contact_phase is None:
+            self._contact_phase = ContactPhase(backend, self.robot)
+        return self._contact_phase.update(t, backend)
+
+    def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
+        """Detect section crossings at the start of the coming step; prepare its snapshot."""
+        crossed = self.detector.update(t, self._phase(backend, controller, t))
+        phi = self.detector.unwrapped_phase
+        rate = phi - self._last_phi
+        self._last_phi = phi
+        ahead = self.detector.next_target - phi
+        if rate > 0 and ahead <= (CONTACT_WINDOW_STEPS + 1) * rate:
+            self._window.open_until = self._step + 2 * CONTACT_WINDOW_STEPS + 2
+        if crossed and self._first_cycle is None:
+            self._first_cycle = crossed[0][0]
+        if self.max_cycles is not None and self._first_cycle is not None:
+            crossed = [c for c in crossed if c[0] - self._first_cycle < self.max_cycles]
+        if crossed:
+            backend.prepare_snapshot()
+            self._pending = crossed
+
+    def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
+        """Measure every indicator on the prepared snapshot; track contacts near samples."""
+        step = self._step
+        self._step += 1
+        if step <= self._window.open_until:
+            self._window.record(step, backend)
+        if not self._pending:
+            return
+        snap = backend.snapshot()
+        state = controller.state()
+        first = len(self.rows)
+        for cycle, section in self._pending:
+            for ind in self.indicators:
+                values = np.asarray(ind.measure(snap, self.robot, state), float)
+                for comp, v in zip(ind.components, values, strict=True):
+                    self.rows.append((t, cycle, section, ind.name, comp, float(v)))
+            for side, s_mid in (("left", 0.25), ("right", 0.75)):
+                if abs(section - s_mid) < 1e-9:
+                    body, foot = self._feet[side]
+                    center = snap.link_pos[body] + snap.link_rot[body] @ np.asarray(
+                        foot.sole_center)
+                    self.midstance[side].append((t, center[:2].copy()))
+        self._pending = []
+        self._sample_steps.append((step, first, len(self.rows)))
+
+    def gait_frame(self) -> GaitFrame | None:
+        """The gait reference frame from the recorded mid-stance soles (None if too few)."""
+        left, right = self.midstance["left"], self.midstance["right"]
+        if len(left) < 2 or len(right) < 2:
+            return None
+        return GaitFrame.from_midstance(np.array([t for t, _ in left]),
+                                        np.array([p for _, p in left]),
+                                        np.array([t for t, _ in right]),
+                                        np.array([p for _, p in right]))
+
+    def table(self, run: int = 0) -> pd.DataFrame:
+        """Tidy samples: run, time, cycle, section, indicator, component, value, world_value,
+        contact_change. ``time`` is controller time (s since the controller started).
+
+        ``value`` of a position indicator's x and y is in the gait frame (NaN outside the span
+        of the mid-stance records); ``world_value`` keeps the world-frame number.
+        """
+        df = pd.DataFrame(self.rows, columns=["time", "cycle", "section", "indicator",
+                                              "component", "world_value"])
+        df.insert(0, "run", run)
+        df["value"] = df["world_value"]
+        flags = np.zeros(len(df), bool)
+        for step, a, b in self._sample_steps:
+            flags[a:b] = self._window.changed(step)
+        df["contact_change"] = flags
+        positional = {i.name for i in self.indicators if i.position}
+        frame = self.gait_frame()
+        for name in positional:
+            sel = df["indicator"] == name
+            wide = df[sel].pivot_table(index="time", columns="component",
+                                       values="world_value", aggfunc="first", dropna=False)
+            if frame is None or wide.empty:
+                df.loc[sel & df["component"].isin(["x", "y"]), "value"] = np.nan
+                continue
+            times = wide.index.to_numpy()
+            local = frame.transform(times, wide[["x", "y"]].to_numpy())
+            lookup = {(t, "x"): v[0] for t, v in zip(times, local, strict=True)}
+            lookup.update({(t, "y"): v[1] for t, v in zip(times, local, strict=True)})
+            rows = df[sel & df["component"].isin(["x", "y"])]
+            df.loc[rows.index, "value"] = [lookup[(t, c)] for t, c in
+                                           zip(rows["time"], rows["component"], strict=True)]
+        return df
+
+
+def describe_indicators(indicators: Sequence[Indicator]) -> list[dict[str, Any]]:
+    """Name, components and observability of each indicator (recorded in run.json)."""
+    return [{"name": i.name, "components": list(i.components), "observable": i.observable,
+             "position": i.position} for i in indicators]

@@ -1,0 +1,46 @@
+"""Writing a sampled run to disk: ``samples.parquet``, ``run.json`` and plots."""
+
+from __future__ import annotations
+
+import json
+import math
+from importlib.metadata import version
+from pathlib import Path
+from typing import Any
+
+from locoframe.analysis.plots import plot_sections
+from locoframe.analysis.poincare import section_spread
+from locoframe.analysis.sampler import PoincareSampler, describe_indicators
+
+
+def _clean(obj: Any) -> Any:
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],
+              sampler: PoincareSampler, *, run: int = 0) -> dict[str, Any]:
+    """Write the samples, the run record (summary, configuration, versions, spread) and plots."""
+    out.mkdir(parents=True, exist_ok=True)
+    samples = sampler.table(run)
+    samples.to_parquet(out / "samples.parquet", index=False)
+    spread = section_spread(samples) if len(samples) else samples
+    plots = plot_sections(samples, out / "plots") if len(samples) else []
+    record = {
+        "summary": summary,
+        "config": config,
+        "versions": {"locoframe": version("locoframe"),
+                     "engine": summary.get("engine", {}).get("engine_version")},
+        "indicators": describe_indicators(sampler.indicators),
+        "samples": len(samples),
+        "gait_frame": sampler.gait_frame() is not None,
+        "spread": spread.to_dict(orient="records"),
+        "plots": [str(p.relative_to(out)) for p in plots],
+    }
+    (out / "run.json").write_text(json.dumps(_clean(record), indent=2))
+    return record
