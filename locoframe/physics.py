@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from locoframe.backend import GRAVITY, Snapshot
+from locoframe.rotations import cross
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -31,7 +32,7 @@ def body_hdot(snap: Snapshot) -> np.ndarray:
     """Ḣ_i (n, 3) = I_i ω̇_i + ω_i × I_i ω_i, about each body's COM."""
     b = snap.bodies
     iw = np.einsum("nij,nj->ni", b.inertia, b.ang_vel)
-    return np.einsum("nij,nj->ni", b.inertia, b.ang_acc) + np.cross(b.ang_vel, iw)
+    return np.einsum("nij,nj->ni", b.inertia, b.ang_acc) + cross(b.ang_vel, iw)
 
 
 def grf(snap: Snapshot) -> np.ndarray:
@@ -42,7 +43,7 @@ def grf(snap: Snapshot) -> np.ndarray:
 def contact_moment(snap: Snapshot) -> np.ndarray:
     """Moment M_O (3,) of the contact forces about the origin."""
     c = snap.contacts
-    return np.cross(c.position, c.force).sum(0)
+    return cross(c.position, c.force).sum(0)
 
 
 def cop(snap: Snapshot) -> np.ndarray:
@@ -73,11 +74,11 @@ def dynamic_wrench(snap: Snapshot, *, with_push: bool = True) -> tuple[np.ndarra
     b = snap.bodies
     ma = b.mass[:, None] * (b.lin_acc + GRAVITY * Z)
     force = ma.sum(0)
-    moment = np.cross(b.com, ma).sum(0) + body_hdot(snap).sum(0)
+    moment = cross(b.com, ma).sum(0) + body_hdot(snap).sum(0)
     if with_push and len(snap.external.body):
         e = snap.external
         force = force - e.force.sum(0)
-        moment = moment - np.cross(e.point, e.force).sum(0)
+        moment = moment - cross(e.point, e.force).sum(0)
     return force, moment
 
 
@@ -99,7 +100,7 @@ def cmp_from_moment(snap: Snapshot) -> np.ndarray:
     g = com(snap)
     c = snap.contacts
     f = grf(snap)
-    tau = np.cross(c.position - g, c.force).sum(0)
+    tau = cross(c.position - g, c.force).sum(0)
     p = cop(snap)
     return np.array([p[0] + tau[1] / f[2], p[1] - tau[0] / f[2]])
 

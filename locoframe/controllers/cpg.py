@@ -218,6 +218,11 @@ class CpgController(Controller):
     # --- inspection ----------------------------------------------------------------------------
 
     @property
+    def start_time(self) -> float:
+        """Controller time at which the oscillators start (startup_s, or 0 from the posture), s."""
+        return self._t_on
+
+    @property
     def network(self) -> HopfNetwork:
         """The oscillator network (nodes in :attr:`nodes` order); e.g. for phase kicks."""
         return self._net

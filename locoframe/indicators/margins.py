@@ -13,9 +13,10 @@ from typing import Any
 
 import numpy as np
 
-from locoframe.analysis.support_polygon import signed_distance, support_polygon
+from locoframe.analysis.support_polygon import signed_distances, support_polygon
 from locoframe.backend import Snapshot
 from locoframe.indicator import Indicator
+from locoframe.indicators.memo import memo
 from locoframe.indicators.points import FRI
 from locoframe.physics import cmp_point, cop_points, zmp
 from locoframe.robot import Robot
@@ -38,7 +39,10 @@ class SupportMargins(Indicator):
         hull = support_polygon(c.position, c.force[:, 2], 0.0)
         if len(hull) == 0:
             return np.full(4, np.nan)
-        points = (cop_points(snap), zmp(snap), self._fri.measure(snap, robot, controller_state),
-                  cmp_point(snap))
-        return np.array([signed_distance(p, hull) if np.isfinite(p).all() else np.nan
-                         for p in points])
+        points = np.array([cop_points(snap), memo(snap, "zmp", lambda: zmp(snap)),
+                           self._fri.measure(snap, robot, controller_state),
+                           memo(snap, "cmp", lambda: cmp_point(snap))])
+        finite = np.isfinite(points).all(axis=1)
+        out = np.full(4, np.nan)
+        out[finite] = signed_distances(points[finite], hull)
+        return out

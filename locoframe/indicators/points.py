@@ -12,6 +12,7 @@ import numpy as np
 from locoframe.analysis.load_sensors import sensor_loads
 from locoframe.backend import Snapshot
 from locoframe.indicator import Indicator
+from locoframe.indicators.memo import memo
 from locoframe.physics import cmp_point, com, cop, fri, zmp
 from locoframe.robot import Robot
 
@@ -28,7 +29,7 @@ class CoM(Indicator):
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """G (3,)."""
-        return com(snap)
+        return memo(snap, "com", lambda: com(snap))
 
 
 class GroundCoM(Indicator):
@@ -40,7 +41,7 @@ class GroundCoM(Indicator):
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """G_xy (2,)."""
-        return com(snap)[:2]
+        return memo(snap, "com", lambda: com(snap))[:2]
 
 
 class CoPContacts(Indicator):
@@ -52,7 +53,7 @@ class CoPContacts(Indicator):
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """CoP (2,); NaN in flight."""
-        return cop(snap)
+        return memo(snap, "cop", lambda: cop(snap))
 
 
 class ZMP(Indicator):
@@ -64,7 +65,7 @@ class ZMP(Indicator):
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """ZMP (2,)."""
-        return zmp(snap)
+        return memo(snap, "zmp", lambda: zmp(snap))
 
 
 class CMP(Indicator):
@@ -78,7 +79,7 @@ class CMP(Indicator):
         """CMP (2,); NaN in flight."""
         if snap.contacts.force[:, 2].sum() <= 0:
             return np.full(2, np.nan)
-        return cmp_point(snap)
+        return memo(snap, "cmp", lambda: cmp_point(snap))
 
 
 def loaded_feet(snap: Snapshot, feet: list[int]) -> list[int]:
@@ -101,10 +102,13 @@ class FRI(Indicator):
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """FRI (2,) of the single stance foot."""
-        stance = loaded_feet(snap, self._feet)
-        if len(stance) != 1:
-            return np.full(2, np.nan)
-        return fri(snap, self._feet[stance[0]])
+        def compute() -> np.ndarray:
+            stance = loaded_feet(snap, self._feet)
+            if len(stance) != 1:
+                return np.full(2, np.nan)
+            return fri(snap, self._feet[stance[0]])
+
+        return memo(snap, "fri", compute)
 
 
 def sensor_world(snap: Snapshot, body: int, foot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -117,6 +121,10 @@ def sensor_world(snap: Snapshot, body: int, foot) -> tuple[np.ndarray, np.ndarra
 
 def foot_sensor_loads(snap: Snapshot, body: int, foot) -> np.ndarray:
     """The four load sensors (4,) of one foot, N, by the corrected eq. 5.6."""
+    return memo(snap, f"loads{body}", lambda: _foot_sensor_loads(snap, body, foot))
+
+
+def _foot_sensor_loads(snap: Snapshot, body: int, foot) -> np.ndarray:
     c = snap.contacts
     sel = c.body == body
     if not sel.any():

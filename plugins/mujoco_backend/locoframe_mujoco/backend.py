@@ -28,6 +28,7 @@ from locoframe.backend import (
 )
 from locoframe.errors import ModelLoadError, SimulationDivergedError
 from locoframe.robot import Robot
+from locoframe.rotations import cross
 
 _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
                 "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -166,7 +167,7 @@ class MujocoBackend(Backend):
             com = com_now[body + 1]
             p = com.copy() if point is None else np.asarray(point, float)
             d.xfrc_applied[body + 1, :3] += force
-            d.xfrc_applied[body + 1, 3:] += np.cross(p - com, force)
+            d.xfrc_applied[body + 1, 3:] += cross(p - com, force)
             bodies.append(body)
             points.append(p)
             forces.append(force)
@@ -235,7 +236,7 @@ class MujocoBackend(Backend):
     def _body_velocities(self, d: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """COM linear (n, 3) and angular (n, 3) velocities from the kinematics in ``d``."""
         ang = d.cvel[1:, :3].copy()
-        lin = d.cvel[1:, 3:] + np.cross(ang, d.xipos[1:] - d.subtree_com[self._root_of])
+        lin = d.cvel[1:, 3:] + cross(ang, d.xipos[1:] - d.subtree_com[self._root_of])
         return lin, ang
 
     def snapshot(self) -> Snapshot:
