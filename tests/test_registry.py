@@ -39,7 +39,7 @@ def test_unknown_name_lists_known_and_closest() -> None:
     reg = Registry(load_entry_points=False)
     with pytest.raises(UnknownNameError) as exc:
         reg.get("controllers", "sinus")
-    assert "known: sine" in str(exc.value) and "Did you mean 'sine'" in str(exc.value)
+    assert "sine" in exc.value.known and "Did you mean 'sine'" in str(exc.value)
 
 
 def test_missing_backend_plugin_names_the_package() -> None:
