@@ -1,18 +1,25 @@
-"""µs per step of the Hopf CPG networks: the 10-node HOAP-2 network and a 13-node one.
+"""µs per step of the Hopf CPG networks (the 10-node HOAP-2 network and a 13-node one), of the
+CPG controller, and the walk-loop rate with the CPG versus the sine controller on MuJoCo.
 
-Run: ``python benchmarks/bench_cpg.py [--steps N] [--repeats R]``. Prints the best of R runs of
-N steps each (dt = 1 ms), for both forms and both integrators, plus the encoding error of the
-Cartesian form against the sine gait over 20 s.
+Run: ``python benchmarks/bench_cpg.py [--steps N] [--repeats R] [--walk-s S] [--no-walk]``.
+Prints the best of R runs of N steps each (dt = 1 ms), for both forms and both integrators, the
+encoding error of the Cartesian form against the sine gait over 20 s, µs per
+``CpgController.step`` (HOAP-2 starter gait, after the start-up ramp, no feedback) next to
+``SineController.step``, and ``run_episode`` steps/s with sine, cpg Euler and cpg RK4, interleaved
+R times; the ratios are of medians measured in this one run (the machine is shared and noisy).
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from pathlib import Path
 
 import numpy as np
 
+from locoframe.controller import Controller
+from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.cpg_network import CpgNetwork
 from locoframe.controllers.hopf import (
     CartesianHopfNetwork,
@@ -20,6 +27,11 @@ from locoframe.controllers.hopf import (
     HopfParams,
     PhaseHopfNetwork,
 )
+from locoframe.controllers.sine import SineController
+from locoframe.controllers.sine_gait import load_gait
+from locoframe.experiments.episode import run_episode
+from locoframe.registry import get_registry
+from locoframe.robot import Robot, load_robot
 
 DT = 1e-3
 NETWORK_FILE = Path(__file__).resolve().parents[1] / "robots" / "hoap2" / "cpg_network.toml"
@@ -71,10 +83,54 @@ def encoding_error(params: HopfParams, phase: np.ndarray, integrator: str) -> np
     return np.abs(out - (params.mu * np.sin(params.omega * t + phase) + params.C)).max(axis=0)
 
 
+def controller_us_per_step(ctrl: Controller, robot: Robot, steps: int, repeats: int) -> float:
+    """Best-of-``repeats`` wall time of one ``ctrl.step`` (no observation) after the ramp, µs."""
+    ctrl.reset(robot, np.random.default_rng(0), dt=DT, q0=robot.standing_roles)
+    k = 0
+    for _ in range(3000):  # through the start-up ramp (≤ one period of a 1 Hz gait)
+        ctrl.step(k * DT, None)
+        k += 1
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            ctrl.step(k * DT, None)
+            k += 1
+        best = min(best, (time.perf_counter() - t0) / steps)
+    return best * 1e6
+
+
+def controller_variants(gait: object) -> dict[str, Controller]:
+    """Sine and the CPG (Cartesian Euler, Cartesian RK4, phase Euler) on ``gait``."""
+    return {"sine": SineController({"gait": gait}),
+            "cpg euler": CpgController({"gait": gait}),
+            "cpg rk4": CpgController({"gait": gait, "integrator": "rk4"}),
+            "cpg phase euler": CpgController({"gait": gait, "form": "phase"})}
+
+
+def walk_rates(robot: Robot, gait: object, seconds: float, repeats: int) -> None:
+    """Print median run_episode steps/s per controller on MuJoCo and the ratios to sine."""
+    backend = get_registry().get("backends", "mujoco")()
+    backend.load(robot)
+    rates: dict[str, list[float]] = {}
+    for _ in range(repeats):  # interleaved
+        for label, ctrl in controller_variants(gait).items():
+            res = run_episode(backend, robot, ctrl, duration_s=seconds, seed=0, settle_s=0.2)
+            rates.setdefault(label, []).append(res.steps_per_second)
+    backend.close()
+    sine = statistics.median(rates["sine"])
+    print(f"walk loop, MuJoCo {backend.engine_version()}, {seconds:g} s x {repeats}, median:")
+    for label, values in rates.items():
+        med = statistics.median(values)
+        print(f"  {label:16s} {med:8.0f} steps/s  ratio to sine {med / sine:5.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=20_000)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--walk-s", type=float, default=10.0, help="walk length, s")
+    parser.add_argument("--no-walk", action="store_true", help="skip the MuJoCo walk loop")
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     print(f"numpy {np.__version__}; best of {args.repeats} x {args.steps} steps, dt = 1 ms")
@@ -91,6 +147,13 @@ def main() -> None:
         print(f"Cartesian {integrator:5s} encoding error over 20 s: max {err.max():.2e} rad "
               f"(mu = {params.mu.min():.2f}: {err[params.mu.argmin()]:.2e}, "
               f"mu = {params.mu.max():.2f}: {err[params.mu.argmax()]:.2e})")
+    robot = load_robot(get_registry().robot_path("hoap2"))
+    gait = load_gait(robot.gaits_dir / "starter.toml")
+    for label, ctrl in controller_variants(gait).items():
+        us = controller_us_per_step(ctrl, robot, args.steps, args.repeats)
+        print(f"controller step, HOAP-2 starter  {label:16s} {us:6.2f} us/step")
+    if not args.no_walk and "mujoco" in get_registry().classes("backends"):
+        walk_rates(robot, gait, args.walk_s, args.repeats)
 
 
 if __name__ == "__main__":

@@ -18,9 +18,10 @@ def locoframe_register_robots() -> list[Path]:
 @hookimpl
 def locoframe_register_controllers() -> list[type]:
     """Sine (eq. 2.2) and the CPG (thesis ch. 4, load feedback §5.5)."""
+    from locoframe.controllers.cpg import CpgController
     from locoframe.controllers.sine import SineController
 
-    return [SineController]
+    return [SineController, CpgController]
 
 
 @hookimpl

@@ -9,18 +9,22 @@ message naming the file, the field, the value and what was allowed.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import LocoframeError
-from locoframe.output import print_plugins, print_summary
+from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
+from locoframe.quiet import flush_c_stdio
 from locoframe.session import Session
 
 
@@ -45,6 +49,9 @@ class CommandConfig(BaseModel):
     network: str | None = None
     feedback_gains: tuple[float, float] | None = None
     integrator: str | None = None
+    form: str | None = None
+    kick: tuple[str, float, float] | None = None
+    backends: list[str] | None = None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -73,7 +80,25 @@ def _parser() -> argparse.ArgumentParser:
     walk.add_argument("--network", help="CPG network file (cpg controller)")
     walk.add_argument("--feedback-gains", type=_pair, help="γl,γf (cpg controller)")
     walk.add_argument("--integrator", help="euler or rk4 (cpg controller)")
+    walk.add_argument("--form", help="phase or cartesian (cpg controller)")
+    plot = sub.add_parser("cpg-plot", parents=[common],
+                          help="CPG outputs against the sine targets, and phase locking")
+    plot.add_argument("--out", required=True, help="folder for the PNGs")
+    plot.add_argument("--robot", help="robot name or path to a robot.toml (default hoap2)")
+    plot.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
+    plot.add_argument("--duration", type=float, help="seconds (default 10)")
+    plot.add_argument("--kick", type=_kick, help="role,time_s,dphi: a phase kick to show recovery")
+    plot.add_argument("--form", help="phase or cartesian")
+    plot.add_argument("--integrator", help="euler or rk4")
     sub.add_parser("check", parents=[sim], help="physics identities on scripted motions")
+    cmp = sub.add_parser("compare", parents=[common],
+                         help="stand, check and walk on several backends, side by side")
+    cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
+    cmp.add_argument("--robot", help="robot name or path to a robot.toml (default hoap2)")
+    cmp.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
+    cmp.add_argument("--controller", help="controller name (default sine)")
+    cmp.add_argument("--duration", type=float, help="walk seconds (default 20)")
+    cmp.add_argument("--seed", type=int, help="random seed (default 0)")
     return p
 
 
@@ -89,8 +114,18 @@ def _pair(text: str) -> tuple[float, float]:
     return a, b
 
 
+def _kick(text: str) -> tuple[str, float, float]:
+    try:
+        role, t, dphi = text.split(",")
+        return role.strip(), float(t), float(dphi)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected 'role,time_s,dphi', got {text!r}") from None
+
+
 def _controller_params(cfg: CommandConfig) -> dict[str, Any]:
     params: dict[str, Any] = {}
+    if cfg.form is not None:
+        params["form"] = cfg.form
     if cfg.network is not None:
         params["network"] = cfg.network
     if cfg.feedback_gains is not None:
@@ -120,16 +155,66 @@ def _json_safe(obj: Any) -> Any:
     return obj
 
 
+@contextlib.contextmanager
+def _stdout_reserved_for_json() -> Iterator[TextIO]:
+    """Send everything else written to stdout (engines' C code included) to stderr; yield a
+    stream on the real stdout for the one JSON object."""
+    sys.stdout.flush()
+    real = os.dup(1)
+    os.dup2(2, 1)
+    out = os.fdopen(real, "w")
+    try:
+        yield out
+    finally:
+        sys.stdout.flush()
+        flush_c_stdio()  # engines' buffered C output goes to stderr too
+        out.flush()
+        os.dup2(real, 1)
+        out.close()
+
+
+def _cpg_plot(cfg: CommandConfig) -> dict[str, Any]:
+    from locoframe.experiments.cpg_plots import plot_cpg
+    from locoframe.registry import get_registry
+    from locoframe.robot import load_robot
+    from locoframe.session import resolve_gait
+
+    robot = load_robot(get_registry().robot_path(cfg.robot))
+    name, gait = resolve_gait(robot, cfg.gait)
+    params = {k: v for k, v in _controller_params(cfg).items() if k in ("form", "integrator")}
+    paths = plot_cpg(Path(cfg.out), robot, gait, duration_s=cfg.duration or 10.0,
+                     kick=cfg.kick, params=params)
+    return {"robot": robot.name, "gait": name, "plots": [str(p) for p in paths]}
+
+
 def run(argv: list[str] | None = None) -> int:
     """Parse ``argv``, run the command, print its result; returns the exit status."""
     args = _parser().parse_args(argv)
     cfg = _config(args)
+    if not cfg.json_output:
+        return _run(args, cfg, None)
+    with _stdout_reserved_for_json() as out:
+        return _run(args, cfg, out)
+
+
+def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) -> int:
     if args.command == "plugins":
         from locoframe.session import plugin_table
 
         result = plugin_table()
         if not cfg.json_output:
             print_plugins(result)
+    elif args.command == "cpg-plot":
+        result = _cpg_plot(cfg)
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "compare":
+        from locoframe.experiments.compare import run_compare
+
+        result = run_compare(cfg.backends, cfg.robot, gait=cfg.gait, controller=cfg.controller,
+                             duration_s=cfg.duration or 20.0, seed=cfg.seed)
+        if not cfg.json_output:
+            print_comparison(result)
     else:
         session = Session(cfg.backend, cfg.robot, cfg.backend_settings)
         try:
@@ -149,9 +234,11 @@ def run(argv: list[str] | None = None) -> int:
             session.close()
         if not cfg.json_output:
             print_summary(args.command, result)
-    if cfg.json_output:
-        print(json.dumps(_json_safe(result)))
+    if json_out is not None:
+        json_out.write(json.dumps(_json_safe(result)) + "\n")
     if args.command == "check" and not result["passed"]:
+        return 1
+    if args.command == "walk" and result.get("failed"):
         return 1
     return 0
 

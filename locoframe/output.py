@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 console = Console(width=None if Console().is_terminal else 120)
@@ -14,8 +15,8 @@ def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, list):
-        return "[" + ", ".join(_fmt(x) for x in v) + "]"
-    return str(v)
+        return escape("[" + ", ".join(_fmt(x) for x in v) + "]")
+    return escape(str(v))
 
 
 def print_plugins(table: dict[str, list[dict[str, Any]]]) -> None:
@@ -53,4 +54,18 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     engine = result.get("engine")
     if engine:
         t.add_row("engine", f"{engine['backend']} {engine['engine_version']}")
+    console.print(t)
+
+
+def print_comparison(result: dict[str, Any]) -> None:
+    """Backends as columns, measurements as rows."""
+    from locoframe.experiments.compare import comparison_rows
+
+    t = Table(title=f"compare: robot {result['robot']}, gait {result['gait']}, "
+                    f"controller {result['controller']}, seed {result['seed']}")
+    t.add_column("")
+    for row in result["backends"]:
+        t.add_column(row["backend"])
+    for label, cells in comparison_rows(result):
+        t.add_row(label, *cells)
     console.print(t)

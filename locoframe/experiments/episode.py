@@ -88,17 +88,23 @@ def has_fallen(robot: Robot, pos: np.ndarray, quat: np.ndarray) -> bool:
 def run_episode(backend: Backend, robot: Robot, controller: Controller, *, duration_s: float,
                 seed: int, settle_s: float = 0.5, perturbations: Sequence[Perturbation] = (),
                 observers: Sequence[Observer] = ()) -> EpisodeResult:
-    """One seeded run on a loaded backend; the same seed gives identical results."""
+    """One seeded run on a loaded backend; the same seed gives identical results.
+
+    A diverging engine ends the run: the result has ``diverged`` set (and ``fell``), never
+    numbers from a state the engine has lost.
+    """
     rng = np.random.default_rng(seed)
     ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
-    place_standing(backend, robot)
-    hold(backend, robot.standing_joints, settle_s)
+    try:
+        place_standing(backend, robot)
+        hold(backend, robot.standing_joints, settle_s)
+    except SimulationDivergedError as exc:
+        return EpisodeResult(0.0, True, 0.0, math.nan, math.nan, 0, 0.0, diverged=str(exc))
     q0 = robot.sign * backend.joint_state()[0]
     controller.reset(robot, ctrl_rng, dt=backend.dt, q0=q0)
     for p, r in zip(perturbations, pert_rngs, strict=True):
         p.reset(r, backend, robot)
     start, quat0 = backend.base_pose()
-    heading = yaw(quat0)
     obs = Observation(RobotSensors(backend, robot))
     targets = TargetFilter(robot, backend.dt, backend.joint_state()[0])
     n = round(duration_s / backend.dt)
@@ -124,11 +130,19 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
         diverged = str(exc)
     wall = time.perf_counter() - wall
     steps = k + 1 if n else 0
-    end, _ = backend.base_pose()
-    d = end[:2] - start[:2]
-    c, s = math.cos(heading), math.sin(heading)
+    forward, lateral = _displacement(start, quat0, backend.base_pose()[0])
+    if diverged:
+        forward = lateral = math.nan
     return EpisodeResult(
         sim_time_s=steps * backend.dt, fell=fell_at is not None or diverged is not None,
-        fall_time_s=fell_at, forward_m=float(c * d[0] + s * d[1]),
-        lateral_m=float(-s * d[0] + c * d[1]), steps=steps, wall_time_s=wall,
-        diverged=diverged, perturbation_log=[e for p in perturbations for e in p.log()])
+        fall_time_s=fell_at if not diverged else (k * backend.dt), forward_m=forward,
+        lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged,
+        perturbation_log=[e for p in perturbations for e in p.log()])
+
+
+def _displacement(start: np.ndarray, quat0: np.ndarray, end: np.ndarray) -> tuple[float, float]:
+    """Forward and lateral ground displacement (m) along the initial heading."""
+    heading = yaw(quat0)
+    d = end[:2] - start[:2]
+    c, s = math.cos(heading), math.sin(heading)
+    return float(c * d[0] + s * d[1]), float(-s * d[0] + c * d[1])

@@ -25,6 +25,7 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
         "forward_m": res.forward_m, "lateral_m": res.lateral_m, "steps": res.steps,
         "wall_time_s": res.wall_time_s, "steps_per_second": res.steps_per_second,
     }
-    if res.diverged:
-        out["error"] = res.diverged
+    if res.diverged:  # a failed run: no numbers that could be mistaken for results
+        out.update(error=res.diverged, failed=True, distance_m=None, forward_m=None,
+                   lateral_m=None)
     return out

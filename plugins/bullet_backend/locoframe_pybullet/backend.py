@@ -37,12 +37,13 @@ from locoframe.backend import (
     Snapshot,
 )
 from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
+from locoframe.quiet import quiet_stdout, silence_stdout_at_exit
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
-from locoframe_pybullet.quiet import quiet_stdout
 
 with quiet_stdout():
     import pybullet as p
+silence_stdout_at_exit()
 
 #: Mass given to links without ``<inertial>`` (PyBullet would give them 1 kg); they are left out
 #: of the snapshot's bodies.
@@ -168,7 +169,8 @@ class PybulletBackend(Backend):
                 self._client = p.connect(p.DIRECT)
             if self._client < 0:
                 raise ModelLoadError("PyBullet could not start a DIRECT physics client")
-        self._build()
+        with quiet_stdout():
+            self._build()
         self._index()
         self._target = robot.standing_joints.copy()
         self.reset(robot.standing_joints, np.array([0.0, 0.0, robot.standing_base_height()]),
@@ -290,7 +292,8 @@ class PybulletBackend(Backend):
         """Rebuild the world; joint angles (nj,), root link pose; at rest, t = 0; targets = q."""
         c, rid = self._client, self._rid
         if not self._fresh:
-            self._build()
+            with quiet_stdout():  # a rebuilt world prints PyBullet's banner
+                self._build()
             rid = self._rid
         q = np.asarray(q, dtype=float)
         for j, angle in zip(self._jidx, q, strict=True):
@@ -518,7 +521,8 @@ class PybulletBackend(Backend):
         """Disconnect the physics client."""
         if self._client is not None:
             if p.isConnected(physicsClientId=self._client):
-                p.disconnect(physicsClientId=self._client)
+                with quiet_stdout():  # PyBullet prints its build banner on disconnect
+                    p.disconnect(physicsClientId=self._client)
             self._client = None
 
     def __del__(self) -> None:

@@ -38,6 +38,9 @@ _SOLVERS = {"Newton": mujoco.mjtSolver.mjSOL_NEWTON, "CG": mujoco.mjtSolver.mjSO
             "PGS": mujoco.mjtSolver.mjSOL_PGS}
 
 
+_BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
+
+
 class MujocoSettings(BackendSettings):
     """MuJoCo settings that change results."""
 
@@ -154,9 +157,11 @@ class MujocoBackend(Backend):
         if len(self._applied.body):
             d.xfrc_applied[:] = 0.0
         self._cache = None
-        if not np.isfinite(d.qacc).all():
+        if d.warning[_BADQACC].number or not np.isfinite(d.qacc).all():
+            # MuJoCo resets the state itself after a NaN/Inf acceleration: stop the run
             raise SimulationDivergedError(
-                f"MuJoCo state became non-finite at t = {d.time:.4f} s")
+                f"MuJoCo state became non-finite (NaN/Inf acceleration) at t = {d.time:.4f} s; "
+                "the run is void (try a smaller timestep or softer contacts)")
 
     def _write_forces(self) -> ExternalForces:
         """Write queued forces into xfrc_applied (force at the COM plus the moment about it)."""

@@ -1,0 +1,262 @@
+"""The CPG controller (thesis ch. 4, §5.5): the sine gait encoded on a Hopf oscillator network.
+
+One oscillator per node of the robot's network file (``robots/<robot>/cpg_network.toml``), each
+encoding its role's sine ``A sin(ω t + φ) + C`` of :meth:`SineGait.role_sines`
+(:mod:`locoframe.controllers.hopf`, ERRATA 4.12 corrected). Every other role (torso pitch, arms,
+neck, and any gait role without an oscillator) behaves exactly as in :class:`SineController`.
+
+Start (``start``):
+
+- ``"limit_cycle"`` (default): the sine controller's start-up ramp from the standing posture to
+  the sines' t = 0 values over ``startup_s``, then the oscillators, placed exactly on their limit
+  cycle at the end of the ramp, run at ``τ = t − startup_s``. The targets are the sine
+  controller's up to the integrator's error (phase form + Euler: exact up to rounding).
+- ``"posture"`` (§4.4.1): the oscillators start at t = 0 from the measured posture ``q0``:
+  amplitude ``r0`` (r = 0 is an equilibrium of 4.2, see :meth:`HopfNetwork.start_of_locomotion`)
+  and offset ``c = q0 − r0 sin φ``, so that the output starts exactly at ``q0``; r then grows
+  to μ at rate ≈ γ_r μ² and c converges to C at rate γ_c. The roles without an oscillator still
+  ramp over ``startup_s``. ``gamma_r``/``gamma_c`` override the network's gains per group
+  (HOAP-2: ``lateral``, ``hip_pitch``, ``ankle_pitch``, ``knee``) or per node, in either mode.
+
+Load feedback (§5.5, eq. 5.8 and corrected 5.9, ERRATA): from ``obs.foot_loads`` only,
+ε_l, ε_f = :func:`load_errors` (both feet, W = robot weight), optionally low-passed with time
+constant ``feedback_filter_s``, and the learned ankle offsets ``C_l`` (added to the offset target
+C of both ankle-roll oscillators) and ``C_f`` (both ankle-pitch oscillators) follow
+``C_{k+1} = C_k + s γ (Δt ε_k + T_d (ε_k − ε_{k−1}))`` with ``γ = feedback_gains`` and
+s = ``FEEDBACK_SIGN`` = +1 in the role convention: a positive ankle-roll angle (foot about +x)
+presses the foot's right edge and moves the load right (ε_l ↓); a positive ankle-pitch angle
+leans the body back and moves the load back (ε_f ↓). Verified on MuJoCo in
+``tests/controllers/test_cpg_controller.py`` (the reversed sign makes the robot fall). On the
+MuJoCo HOAP-2 the sagittal rocking about the ankles is lightly damped: unfiltered ε with
+γ_f ≳ 0.05, or any T_d ≳ 0.1 s (the print's reading is T_d = 1 s), makes it grow; γ = (0.1, 0.1),
+T_d = 0 and a 0.5 s filter centre the load of a static posture within ~4 s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from locoframe.analysis.load_sensors import load_errors
+from locoframe.controller import Controller, ControllerParams, Observation
+from locoframe.controllers.cpg_network import CpgNetwork
+from locoframe.controllers.hopf import CartesianHopfNetwork, HopfNetwork, PhaseHopfNetwork
+from locoframe.controllers.sine import REQUIRED_ROLES
+from locoframe.controllers.sine_gait import SineGait
+from locoframe.errors import ConfigError
+from locoframe.robot import Robot
+
+G = 9.81
+FORMS: dict[str, type[HopfNetwork]] = {"cartesian": CartesianHopfNetwork,
+                                       "phase": PhaseHopfNetwork}
+#: Roles whose offset target learns from (ε_l, ε_f), and the sign of the law (role convention).
+FEEDBACK_ROLES = (("l_ankle_roll", "r_ankle_roll"), ("l_ankle_pitch", "r_ankle_pitch"))
+FEEDBACK_SIGN = np.array([1.0, 1.0])
+PHASE_ROLE = "l_hip_roll"  # gait phase reference (s = 0.25 at its minimum)
+
+
+class CpgParams(ControllerParams):
+    """Parameters of the CPG controller."""
+
+    gait: SineGait = Field(description="the encoded sine gait (usually read from a gait file)")
+    network: str | None = Field(None, description="network TOML; None: the robot's "
+                                "cpg_network (relative paths: cwd, else the robot folder)")
+    form: Literal["cartesian", "phase"] = Field(
+        "phase", description="4.2/4.6 (default: Euler is exact on its limit cycle) or 4.10/4.11 "
+        "(Cartesian: Euler settles at r = μ + Δt ω²/(4 γ_r μ), several mrad too wide)")
+    integrator: Literal["euler", "rk4"] = Field("euler", description="thesis: Euler at 1 ms")
+    start: Literal["limit_cycle", "posture"] = Field(
+        "limit_cycle", description="sine ramp then the limit cycle, or §4.4.1 from the posture")
+    r0: float = Field(0.01, ge=0, description="posture start: initial amplitude, rad")
+    gamma_r: dict[str, float] = Field(default_factory=dict,
+                                      description="group or node -> γ_r override")
+    gamma_c: dict[str, float] = Field(default_factory=dict,
+                                      description="group or node -> γ_c override, 1/s")
+    offset_trim: dict[str, float] = Field(
+        default_factory=dict, description="role -> added to the gait's offset, rad")
+    feedback_gains: tuple[float, float] = Field(
+        (0.0, 0.0), description="(γ_l, γ_f) of corrected eq. 5.9, rad per unit ε per s")
+    feedback_td: float = Field(0.0, ge=0, description="T_d of corrected eq. 5.9, s")
+    feedback_filter_s: float = Field(
+        0.0, ge=0, description="time constant of a first-order low-pass on ε, s (0: none)")
+
+
+class CpgController(Controller):
+    """Joint targets from a Hopf oscillator network encoding the sine gait."""
+
+    name = "cpg"
+    Params = CpgParams
+    params: CpgParams
+
+    # --- set-up --------------------------------------------------------------------------------
+
+    def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
+              q0: np.ndarray) -> None:
+        """Load the network, encode the gait and place the oscillators; ``q0`` (n,) role conv."""
+        p = self.params
+        missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
+        if missing:
+            raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
+                              f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
+        gait, n = p.gait, len(robot.roles)
+        amp, phase = np.zeros(n), np.zeros(n)
+        offset = np.array(q0, dtype=float)  # undriven roles hold the start posture
+        for role, (a, phi, c) in gait.role_sines().items():
+            i = robot.role_index[role]
+            amp[i], phase[i], offset[i] = a, phi, c
+        offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+        for role, trim in p.offset_trim.items():
+            if role not in robot.role_index:
+                raise ConfigError(f"{role!r} is not a joint role of {robot.name!r}",
+                                  field=f"offset_trim.{role}")
+            offset[robot.role_index[role]] += trim
+        net, file = self._load_network(robot)
+        idx = np.array([robot.role_index[r] for r in net.nodes], dtype=np.intp)
+        self.nodes: tuple[str, ...] = tuple(net.nodes)
+        self._net = self._build(net, file, amp[idx], phase[idx], offset[idx], q0[idx])
+        self._idx, self._omega, self._phi0 = idx, gait.omega, phase[idx]
+        self._q0 = np.array(q0, dtype=float)
+        self._startup = gait.startup_s
+        self._start = amp * np.sin(phase) + offset  # the sine controller's ramp end
+        self._t_on = self._startup if p.start == "limit_cycle" else 0.0
+        # roles outside the network: the sine controller's open-loop values
+        sine = np.setdiff1d(np.flatnonzero(amp), idx)
+        self._sine_idx, self._sine = sine, (amp[sine], phase[sine], offset[sine])
+        self._hold = offset.copy()
+        self._setup_feedback(robot, dt)
+        self._t, self._dt = 0.0, dt
+
+    def _load_network(self, robot: Robot) -> tuple[CpgNetwork, str]:
+        name = self.params.network or robot.spec.cpg_network
+        if name is None:
+            raise ConfigError(f"robot {robot.name!r} has no cpg_network; pass network=",
+                              file=str(robot.spec_path), field="cpg_network")
+        path = Path(name)
+        if not path.is_absolute() and (self.params.network is None or not path.exists()):
+            path = robot.directory / path
+        net = CpgNetwork.from_toml(path)
+        net.check_roles(robot.roles, file=str(path))
+        return net, str(path)
+
+    def _build(self, net: CpgNetwork, file: str, amp: np.ndarray, phase: np.ndarray,
+               offset: np.ndarray, q0: np.ndarray) -> HopfNetwork:
+        """The network (N oscillators); amp, phase, offset, q0 (N,) in node order."""
+        p = self.params
+        hp = net.hopf_params(amplitude=amp, phase=phase, offset=offset,
+                             frequency=p.gait.frequency_hz)
+        gr, gc = hp.gamma_r.copy(), hp.gamma_c.copy()
+        for gains, over, what in ((gr, p.gamma_r, "gamma_r"), (gc, p.gamma_c, "gamma_c")):
+            for key in sorted(over, key=lambda k: k in net.nodes):  # groups first, then nodes
+                if key in net.groups:
+                    gains[[net.index(m) for m in net.groups[key].nodes]] = over[key]
+                elif key in net.nodes:
+                    gains[net.index(key)] = over[key]
+                else:
+                    raise ConfigError(f"{key!r} is neither a group ({', '.join(net.groups)}) "
+                                      "nor a node of the network", file=file,
+                                      field=f"{what}.{key}")
+        hp = dataclasses.replace(hp, gamma_r=gr, gamma_c=gc)
+        cls = FORMS[p.form]
+        if p.start == "limit_cycle":
+            return cls(hp, phase, integrator=p.integrator)
+        c0 = q0 - p.r0 * np.sin(phase)  # output = c + r sin φ starts exactly at q0
+        return cls.start_of_locomotion(hp, c0, phase, r0=p.r0, integrator=p.integrator)
+
+    def _setup_feedback(self, robot: Robot, dt: float) -> None:
+        gains = np.asarray(self.params.feedback_gains, dtype=float)
+        self._fb_on = bool(np.any(gains != 0.0))
+        self._fb_gain = FEEDBACK_SIGN * gains
+        self._fb_rows: list[np.ndarray] = []
+        for axis, roles in enumerate(FEEDBACK_ROLES):
+            have = [self.nodes.index(r) for r in roles if r in self.nodes]
+            if self._fb_on and gains[axis] != 0.0 and len(have) != len(roles):
+                raise ConfigError(f"feedback needs oscillators for {', '.join(roles)}",
+                                  field="feedback_gains")
+            self._fb_rows.append(np.array(have, dtype=np.intp))
+        self._C0 = self._net.offset_target
+        self._learned = np.zeros(2)  # (C_l, C_f), rad
+        self._eps = np.zeros(2)
+        self._eps_prev: np.ndarray | None = None
+        self._weight = robot.mass * G
+
+    # --- running -------------------------------------------------------------------------------
+
+    def step(self, t: float, obs: Observation | None) -> np.ndarray:
+        """Targets (n,) for time t; reads ``obs.foot_loads`` only when feedback is on."""
+        self._t = t
+        if t < self._startup:
+            q = self._q0 + (t / self._startup) * (self._start - self._q0)
+        else:
+            q = self._hold.copy()
+            if self._sine_idx.size:
+                a, phi, _ = self._sine
+                q[self._sine_idx] += a * np.sin(self._omega * (t - self._startup) + phi)
+        if t >= self._t_on:
+            tau = t - self._t_on
+            h = tau - self._net.time
+            if self._fb_on and obs is not None:
+                self._feedback(obs, h)
+            if h > 0.0:
+                n = max(1, math.ceil(h / self._dt - 1e-9))  # sub-steps if t jumped ahead
+                for _ in range(n):
+                    self._net.step(h / n)
+            q[self._idx] = self._net.outputs()
+        return q
+
+    def _feedback(self, obs: Observation, h: float) -> None:
+        """Corrected eq. 5.9 on the learned ankle offsets (C_l, C_f) from eq. 5.8's ε."""
+        loads = obs.foot_loads
+        eps = np.array(load_errors(loads[0], loads[1], self._weight))
+        prev = eps if self._eps_prev is None else self._eps_prev
+        tau = self.params.feedback_filter_s
+        if tau > 0.0 and self._eps_prev is not None:  # backward-Euler low-pass
+            eps = prev + (h / (tau + h)) * (eps - prev)
+        self._learned += self._fb_gain * (h * eps + self.params.feedback_td * (eps - prev))
+        self._eps_prev, self._eps = eps, eps
+        C = self._C0.copy()
+        for axis, rows in enumerate(self._fb_rows):
+            C[rows] += self._learned[axis]
+        self._net.set_offset_target(C)
+
+    # --- inspection ----------------------------------------------------------------------------
+
+    @property
+    def start_time(self) -> float:
+        """Controller time at which the oscillators start (startup_s, or 0 from the posture), s."""
+        return self._t_on
+
+    @property
+    def network(self) -> HopfNetwork:
+        """The oscillator network (nodes in :attr:`nodes` order); e.g. for phase kicks."""
+        return self._net
+
+    def state(self) -> dict[str, float]:
+        """``<node>.r``, ``<node>.phase`` (sine phase φ, rad), ``<node>.c`` per oscillator, and
+        ``feedback.C_l``, ``feedback.C_f`` (learned offsets, rad), ``feedback.eps_l/eps_f``."""
+        r, phi, c = self._net.amplitudes(), self._net.phases(), self._net.offsets()
+        out: dict[str, float] = {}
+        for k, node in enumerate(self.nodes):
+            out[f"{node}.r"], out[f"{node}.phase"], out[f"{node}.c"] = r[k], phi[k], c[k]
+        out["feedback.C_l"], out["feedback.C_f"] = self._learned
+        out["feedback.eps_l"], out["feedback.eps_f"] = self._eps
+        return {k: float(v) for k, v in out.items()}
+
+    def phase(self) -> float:
+        """s from the l_hip_roll oscillator (its clock before it starts or while r ≈ 0)."""
+        k = self.nodes.index(PHASE_ROLE) if PHASE_ROLE in self.nodes else None
+        if k is None or self._t < self._t_on or self._net.amplitudes()[k] < 1e-9:
+            phi0 = self._phi0[k] if k is not None else -math.pi / 2
+            phi = self._omega * (self._t - self._t_on) + phi0
+        else:
+            phi = float(self._net.phases()[k])
+        return ((phi + math.pi / 2) / (2 * math.pi) + 0.25) % 1.0
+
+    def describe(self) -> dict:
+        """Name, the full gait and the other parameters."""
+        return {"controller": self.name, "gait": self.params.gait.model_dump(),
+                "params": self.params.model_dump(exclude={"gait"})}

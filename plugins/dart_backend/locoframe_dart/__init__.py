@@ -1,0 +1,5 @@
+"""DART backend for locoframe (distribution ``locoframe-dart``, backend name ``dart``)."""
+
+from locoframe_dart.backend import DartBackend, DartSettings
+
+__all__ = ["DartBackend", "DartSettings"]

@@ -1,0 +1,517 @@
+"""DART backend: the robot's URDF through ``DartLoader`` (free root joint), a ground box.
+
+Servos are explicit: each step applies tau = clip(kp (q* - q) - kd qd, ±tau_max) as joint forces
+(FORCE actuators), computed from the state at the start of the step. DART's own joint damping,
+springs, Coulomb friction and velocity limits are switched off so nothing else acts on the joints;
+position limits are enforced (``setLimitEnforcement(True)`` with the velocity limits set to ±inf:
+DART would otherwise also enforce the URDF ``velocity`` limit as a constraint).
+
+Timing: DART reports the post-step state (semi-implicit Euler: v_{k+1} from the forces and
+constraint impulses at q_k, then q_{k+1} = q_k + dt v_{k+1}); the contacts of
+``getLastCollisionResult()`` were detected at q_k. ``prepare_snapshot()`` therefore reads the
+pre-step body state; ``snapshot()`` after the step adds the post-step velocities and the contacts.
+The snapshot's link frames are those of q_k too; ``link_pose`` (no snapshot needed) evaluates
+the link pose at q_k on an auxiliary copy of the skeleton.
+
+Determinism: every ``reset`` builds a fresh world from clones of the loaded skeletons, so no
+solver or collision cache survives from one episode to the next.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+from typing import ClassVar, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from locoframe.backend import (
+    GRAVITY,
+    Backend,
+    BackendSettings,
+    Bodies,
+    Contacts,
+    ExternalForces,
+    Snapshot,
+)
+from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
+from locoframe.quiet import quiet_stdout, silence_stdout_at_exit
+from locoframe.robot import Robot
+from locoframe.servo import servo_torque
+
+with quiet_stdout():  # dartpy's bundled Bullet prints "pybullet build time" on stdout
+    import dartpy
+silence_stdout_at_exit()
+
+_DETECTORS = {"dart": dartpy.simulation.CollisionDetectorType.DART,
+              "fcl": dartpy.simulation.CollisionDetectorType.FCL,
+              "bullet": dartpy.simulation.CollisionDetectorType.BULLET,
+              "ode": dartpy.simulation.CollisionDetectorType.ODE}
+_WORLD = dartpy.dynamics.Frame.World()
+_LCP_TYPES = {"dantzig": "DantzigBoxedLcpSolver", "pgs": "PgsBoxedLcpSolver"}
+_GROUND_NAME = "locoframe_ground"
+GROUND_SIZE = (20.0, 20.0, 1.0)  # m, the ground box; its top face is z = 0
+#: Links without <inertial>: DART would give them 1 kg; this keeps them (nearly) massless.
+DEFAULT_LINK_MASS = 1e-9  # kg
+
+
+class _ContactConstraintGlobals:
+    """DART's contact ERP / CFM / error allowance: process-wide statics of
+    ``dart::constraint::ContactConstraint`` that dartpy does not bind. They are set through the
+    (exported, public) C++ static setters in dartpy's own shared object with ctypes."""
+
+    _PREFIX: ClassVar[str] = "_ZN4dart10constraint17ContactConstraint"
+    _NAMES: ClassVar[dict[str, tuple[str, str]]] = {
+        "erp": ("26setErrorReductionParameterEd", "26getErrorReductionParameterEv"),
+        "cfm": ("24setConstraintForceMixingEd", "24getConstraintForceMixingEv"),
+        "allowance": ("17setErrorAllowanceEd", "17getErrorAllowanceEv")}
+
+    def __init__(self) -> None:
+        self._fns: dict | None = None
+        self.active: tuple[float, float, float] | None = None  # (erp, cfm, allowance) in effect
+
+    def _load(self) -> dict:
+        if self._fns is None:
+            try:
+                lib = ctypes.CDLL(dartpy.__file__)  # the already-loaded module: same statics
+                fns = {}
+                for key, (setter, getter) in self._NAMES.items():
+                    fset = getattr(lib, self._PREFIX + setter)
+                    fset.restype, fset.argtypes = None, [ctypes.c_double]
+                    fget = getattr(lib, self._PREFIX + getter)
+                    fget.restype, fget.argtypes = ctypes.c_double, []
+                    fns[key] = (fset, fget)
+            except (OSError, AttributeError) as exc:
+                raise ModelLoadError(f"dartpy {dartpy.__version__}: cannot reach DART's "
+                                     f"ContactConstraint parameters ({exc}); this backend is "
+                                     "tested with dartpy 6.20") from exc
+            self._fns = fns
+        return self._fns
+
+    def get(self) -> dict[str, float]:
+        """The values now in effect."""
+        return {k: float(fget()) for k, (_, fget) in self._load().items()}
+
+    def apply(self, values: tuple[float, float, float]) -> None:
+        """Set (erp, cfm, allowance) for every DART world of this process."""
+        fns = self._load()
+        for key, value in zip(("erp", "cfm", "allowance"), values, strict=True):
+            fns[key][0](value)
+            if fns[key][1]() != value:
+                raise ModelLoadError(f"DART did not accept contact {key} = {value}")
+        self.active = values
+
+
+_CONTACT = _ContactConstraintGlobals()
+
+
+class DartSettings(BackendSettings):
+    """DART settings that change results."""
+
+    friction: float = Field(1.0, ge=0, description="Coulomb friction coefficient (all shapes)")
+    restitution: float = Field(0.0, ge=0, le=1, description="restitution coefficient")
+    collision_detector: Literal["dart", "fcl", "bullet", "ode"] = Field(
+        "dart", description="DART's collision detector")
+    ground_shape: Literal["box", "plane"] = Field(
+        "box", description="ground collision shape (plane: not with the dart detector)")
+    fcl_primitive_shapes: bool = Field(
+        True, description="fcl only: primitive shapes (True) or their meshes (False)")
+    lcp_solver: Literal["dantzig", "pgs"] = Field("dantzig", description="boxed LCP solver")
+    lcp_fallback: bool = Field(True, description="retry with PGS when the primary solver fails")
+    pgs_iterations: int = Field(30, gt=0, description="PGS iteration limit (primary or fallback)")
+    pgs_tolerance: float = Field(1e-6, gt=0, description="PGS absolute delta-x tolerance")
+    contact_erp: float = Field(0.01, ge=0, le=1,
+                               description="contact error reduction (penetration) parameter")
+    contact_cfm: float = Field(
+        5e-3, ge=1e-9, le=1,
+        description="contact constraint force mixing; > DART's 1e-5 keeps loaded contacts "
+        "slightly penetrating, so an edge-supported foot does not drop out of contact")
+    contact_error_allowance: float = Field(0.0, ge=0, description="penetration left alone, m")
+    split_impulse: bool = Field(False, description="position correction by split impulse")
+    deactivation: bool = Field(False, description="let resting bodies sleep (changes results)")
+    self_collision: bool = Field(False, description="robot links collide with each other")
+
+    @model_validator(mode="after")
+    def _plane_needs_a_plane_detector(self) -> DartSettings:
+        if self.ground_shape == "plane" and self.collision_detector == "dart":
+            raise ValueError("ground_shape 'plane' needs collision_detector fcl, bullet or ode "
+                             "(DART's own detector has no plane collisions)")
+        return self
+
+
+def _quat_from_rotvec(r: np.ndarray) -> np.ndarray:
+    """Unit quaternion (4,) wxyz of a rotation vector (3,)."""
+    x, y, z = float(r[0]), float(r[1]), float(r[2])
+    theta = math.sqrt(x * x + y * y + z * z)
+    half = 0.5 * theta
+    s = math.sin(half) / theta if theta > 1e-8 else 0.5 - theta * theta / 48.0
+    return np.array([math.cos(half), s * x, s * y, s * z])
+
+
+def _rotvec_from_quat(q: np.ndarray) -> np.ndarray:
+    """Rotation vector (3,) of a quaternion (4,) wxyz (normalised here)."""
+    q = np.asarray(q, float)
+    q = q / np.linalg.norm(q)
+    if q[0] < 0:
+        q = -q
+    v = q[1:]
+    n = float(np.linalg.norm(v))
+    if n < 1e-12:
+        return 2.0 * v
+    return (2.0 * math.atan2(n, float(q[0])) / n) * v
+
+
+def _isometry(rotation: np.ndarray, translation: np.ndarray) -> dartpy.math.Isometry3:
+    t = dartpy.math.Isometry3()
+    t.set_identity()
+    t.set_rotation(np.asarray(rotation, float))
+    t.set_translation(np.asarray(translation, float))
+    return t
+
+
+class DartBackend(Backend):
+    """DART (``dartpy``)."""
+
+    name = "dart"
+    distribution = "locoframe-dart"
+    Settings = DartSettings
+    settings: DartSettings
+
+    @classmethod
+    def engine_version(cls) -> str:
+        """dartpy's version."""
+        return str(dartpy.__version__)
+
+    # -- loading -------------------------------------------------------------------------
+    def load(self, robot: Robot) -> None:
+        """Parse the URDF once (free root joint) and build the world around a copy of it."""
+        self.robot = robot
+        loader = dartpy.utils.DartLoader()
+        opts = loader.getOptions()
+        opts.mDefaultRootJointType = dartpy.utils.DartLoaderRootJointType.FLOATING
+        opts.mDefaultInertia = dartpy.dynamics.Inertia(
+            DEFAULT_LINK_MASS, np.zeros(3), DEFAULT_LINK_MASS * 1e-3 * np.eye(3))
+        loader.setOptions(opts)
+        try:
+            skel = loader.parseSkeleton(str(robot.urdf_path))
+        except Exception as exc:
+            raise ModelLoadError(f"{robot.urdf_path}: DART cannot load it: {exc}") from exc
+        if skel is None:
+            raise ModelLoadError(f"{robot.urdf_path}: DART cannot load it (see its log)")
+        root = skel.getRootBodyNode()
+        if root.getName() != robot.urdf.root or skel.getRootJoint().getType() != "FreeJoint":
+            raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "
+                                 f"{skel.getRootJoint().getType()}, want {robot.urdf.root!r} free")
+        self._configure(skel)
+        self._template = skel
+        self._ground_template = self._make_ground()
+        self._aux = skel.clone()  # kinematics at other instants; never simulated
+        self._names = tuple(bn.getName() for bn in skel.getBodyNodes())
+        self._dofs = np.array([skel.getJoint(j).getIndexInSkeleton(0)
+                               for j in robot.joint_names])
+        self._ndof = skel.getNumDofs()
+        self._mass = np.array([bn.getMass() for bn in skel.getBodyNodes()])
+        self._moment = np.array([bn.getInertia().getMoment() for bn in skel.getBodyNodes()])
+        self._forces = np.zeros(self._ndof)
+        self._targets = np.zeros(len(self._dofs))
+        self.reset(robot.standing_joints, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0, 0, 0]))
+
+    def _configure(self, skel: dartpy.dynamics.Skeleton) -> None:
+        """Joints: position limits only, no damping, spring, friction; contact coefficients."""
+        s = self.settings
+        inf = math.inf
+        for joint in skel.getJoints():
+            n = joint.getNumDofs()
+            if n == 0 or joint.getType() == "FreeJoint":
+                continue
+            joint.setActuatorType(dartpy.dynamics.ActuatorType.FORCE)
+            joint.setLimitEnforcement(True)
+            for i in range(n):
+                joint.setVelocityLowerLimit(i, -inf)
+                joint.setVelocityUpperLimit(i, inf)
+                joint.setForceLowerLimit(i, -inf)
+                joint.setForceUpperLimit(i, inf)
+                joint.setDampingCoefficient(i, 0.0)
+                joint.setSpringStiffness(i, 0.0)
+                joint.setCoulombFriction(i, 0.0)
+        for bn in skel.getBodyNodes():
+            for sn in bn.getShapeNodes():
+                if sn.hasDynamicsAspect():
+                    sn.getDynamicsAspect().setFrictionCoeff(s.friction)
+                    sn.getDynamicsAspect().setRestitutionCoeff(s.restitution)
+        if s.self_collision:
+            skel.enableSelfCollisionCheck()
+            skel.disableAdjacentBodyCheck()
+        else:
+            skel.disableSelfCollisionCheck()
+
+    def _make_ground(self) -> dartpy.dynamics.Skeleton:
+        """A static skeleton: one box welded to the world, top face at z = 0."""
+        s = self.settings
+        ground = dartpy.dynamics.Skeleton(_GROUND_NAME)
+        joint, body = ground.createWeldJointAndBodyNodePair()
+        body.setName(_GROUND_NAME)
+        if s.ground_shape == "box":
+            joint.setTransformFromParentBodyNode(
+                _isometry(np.eye(3), np.array([0.0, 0.0, -GROUND_SIZE[2] / 2])))
+            geometry = dartpy.dynamics.BoxShape(np.array(GROUND_SIZE))
+        else:
+            geometry = dartpy.dynamics.PlaneShape(np.array([0.0, 0.0, 1.0]), 0.0)
+        shape = body.createShapeNode(geometry, _GROUND_NAME)
+        shape.createVisualAspect()
+        shape.createCollisionAspect()
+        dyn = shape.createDynamicsAspect()
+        dyn.setFrictionCoeff(s.friction)
+        dyn.setRestitutionCoeff(s.restitution)
+        ground.setMobile(False)
+        return ground
+
+    def _build_world(self) -> None:
+        """A fresh world holding fresh clones of the robot and the ground."""
+        s = self.settings
+        self._contact_params = (s.contact_erp, s.contact_cfm, s.contact_error_allowance)
+        _CONTACT.apply(self._contact_params)
+        world = dartpy.simulation.World()
+        world.setGravity(np.array([0.0, 0.0, -GRAVITY]))
+        world.setTimeStep(s.timestep)
+        world.setCollisionDetector(_DETECTORS[s.collision_detector])
+        detector = world.getCollisionDetector()
+        if s.collision_detector == "fcl":
+            shape = dartpy.collision.FCLCollisionDetector.PrimitiveShape
+            detector.setPrimitiveShapeType(shape.PRIMITIVE if s.fcl_primitive_shapes
+                                           else shape.MESH)
+        deact = world.getDeactivationOptions()
+        deact.mEnabled = s.deactivation
+        world.setDeactivationOptions(deact)
+        solver = world.getConstraintSolver()
+        # dartpy cannot construct LCP solvers: the default solver pair is Dantzig with a PGS
+        # fallback; PGS alone is that fallback promoted to primary.
+        pgs = solver.getSecondaryBoxedLcpSolver()
+        if pgs is None or pgs.getType() != "PgsBoxedLcpSolver":
+            raise ModelLoadError(f"dartpy {dartpy.__version__}: no PGS solver in the default "
+                                 "constraint solver")
+        pgs.setOption(dartpy.constraint.PgsBoxedLcpSolverOption(s.pgs_iterations,
+                                                                s.pgs_tolerance))
+        if s.lcp_solver == "pgs":
+            solver.setSecondaryBoxedLcpSolver(None)
+            solver.setBoxedLcpSolver(pgs)
+        elif not s.lcp_fallback:
+            solver.setSecondaryBoxedLcpSolver(None)
+        if solver.getBoxedLcpSolver().getType() != _LCP_TYPES[s.lcp_solver]:
+            raise ModelLoadError(f"dartpy {dartpy.__version__}: cannot select the "
+                                 f"{s.lcp_solver} LCP solver")
+        solver.setSplitImpulseEnabled(s.split_impulse)
+        skel = self._template.clone()
+        ground = self._ground_template.clone()
+        world.addSkeleton(skel)
+        world.addSkeleton(ground)
+        self.world = world
+        self.skel = skel
+        self._bodies = list(skel.getBodyNodes())
+        # Contacts name their shapes; dartpy hands back the same Python object for a shape
+        # that is alive, so the shapes are kept here and looked up by identity (fast).
+        self._shapes = [sn.getShape() for bn in self._bodies for sn in bn.getShapeNodes()]
+        self._shape_body = {id(sn.getShape()): i for i, bn in enumerate(self._bodies)
+                            for sn in bn.getShapeNodes()}
+        self._ground_shape = ground.getBodyNode(0).getShapeNode(0).getShape()
+        self._ground_shape_id = id(self._ground_shape)
+
+    # -- per step ------------------------------------------------------------------------
+    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
+        """Joint angles (nj,), root link pose; at rest, t = 0; servo targets = q."""
+        self._build_world()
+        pos = np.zeros(self._ndof)
+        pos[0:3] = _rotvec_from_quat(base_quat)
+        pos[3:6] = np.asarray(base_pos, float)
+        pos[self._dofs] = q
+        self.skel.setPositions(pos)
+        self.skel.setVelocities(np.zeros(self._ndof))
+        self._targets = np.array(q, dtype=float)
+        self._q = self.skel.getPositions()
+        self._v = self.skel.getVelocities()
+        self._q_pre: np.ndarray | None = None  # generalised positions at the last step's start
+        self._tau = np.zeros(len(self._dofs))
+        self._pending: list[tuple[int, np.ndarray, np.ndarray | None]] = []
+        self._applied = ExternalForces.empty()
+        self._pre: dict | None = None  # pre-step state read for the next step
+        self._last_pre: dict | None = None  # ... and for the step just taken
+        self._pre_for_last = False
+        self._cache: Snapshot | None = None
+
+    def set_targets(self, q_target: np.ndarray) -> None:
+        """Servo targets (nj,), joint convention."""
+        self._targets = np.array(q_target, dtype=float)
+
+    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
+        """Queue ``force`` (3,) at world ``point`` on body ``body`` for the next step."""
+        self._pending.append((body, np.array(force, dtype=float),
+                              None if point is None else np.array(point, dtype=float)))
+
+    def step(self) -> None:
+        """One world step with the servo torques of the current state; queued forces act once."""
+        q, v = self._q, self._v
+        tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self.robot.kp,
+                           self.robot.kd, self.robot.torque_limit)
+        self._forces[self._dofs] = tau
+        self.skel.setForces(self._forces)
+        self._applied = self._write_forces() if self._pending else ExternalForces.empty()
+        if _CONTACT.active != self._contact_params:  # another backend in this process
+            _CONTACT.apply(self._contact_params)
+        self._pre_for_last = self._pre is not None
+        self._last_pre, self._pre = self._pre, None
+        self.world.step()
+        self._q_pre, self._tau = q, tau
+        self._q = self.skel.getPositions()
+        self._v = self.skel.getVelocities()
+        self._cache = None
+        if not (np.isfinite(self._q).all() and np.isfinite(self._v).all()):
+            raise SimulationDivergedError(f"DART state became non-finite at t = {self.time:.4f} s")
+
+    def _write_forces(self) -> ExternalForces:
+        """External forces on the bodies (DART clears them in ``world.step``)."""
+        bodies, points, forces = [], [], []
+        for body, force, point in self._pending:
+            bn = self._bodies[body]
+            if point is None:
+                p = bn.getCOM()
+                offset = bn.getLocalCOM()
+            else:
+                p = point
+                tf = bn.getWorldTransform()
+                offset = tf.rotation().T @ (p - tf.translation())
+            bn.addExtForce(force, offset, False, True)
+            bodies.append(body)
+            points.append(np.array(p, dtype=float))
+            forces.append(force)
+        self._pending.clear()
+        return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current (post-step) joint angles and velocities."""
+        return self._q[self._dofs], self._v[self._dofs]
+
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root link position (3,) and orientation (4,) wxyz."""
+        return self._q[3:6].copy(), _quat_from_rotvec(self._q[0:3])
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Link names, in snapshot order."""
+        return self._names
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return float(self.world.getTime())
+
+    # -- reading -------------------------------------------------------------------------
+    def prepare_snapshot(self) -> None:
+        """Read the pre-step body state the next step's snapshot needs (about 0.1 ms)."""
+        n = len(self._bodies)
+        com = np.empty((n, 3))
+        pos = np.empty((n, 3))
+        rot = np.empty((n, 3, 3))
+        lin = np.empty((n, 3))
+        ang = np.empty((n, 3))
+        world = _WORLD
+        for i, bn in enumerate(self._bodies):
+            com[i] = bn.getCOM()
+            tf = bn.getTransform(world, world)
+            pos[i] = tf.translation()
+            rot[i] = tf.rotation()
+            vel = bn.getCOMSpatialVelocity(world, world)  # [angular, COM linear], world
+            ang[i] = vel[:3]
+            lin[i] = vel[3:]
+        root = self._bodies[0]
+        self._pre = {
+            "time": self.time, "q": self._q.copy(), "v": self._v.copy(), "com": com,
+            "inertia": rot @ self._moment @ np.swapaxes(rot, 1, 2), "lin": lin, "ang": ang,
+            "base_lin_vel": np.array(root.getLinearVelocity(), dtype=float),
+            "base_ang_vel": ang[0].copy(), "link_pos": pos, "link_rot": rot,
+        }
+
+    def contacts(self) -> Contacts:
+        """Robot–ground contacts of the step just taken, forces on the robot (world frame)."""
+        result = self.world.getLastCollisionResult()
+        body, pos, normal, force = [], [], [], []
+        shape_body, ground = self._shape_body, self._ground_shape_id
+        for c in result.getContacts():
+            s1 = id(c.collisionObject1.getShape())
+            s2 = id(c.collisionObject2.getShape())
+            if s2 == ground and s1 in shape_body:
+                b, sign = shape_body[s1], 1.0
+            elif s1 == ground and s2 in shape_body:
+                b, sign = shape_body[s2], -1.0
+            else:
+                continue
+            body.append(b)
+            pos.append(c.point)
+            normal.append(sign * c.normal)  # normal: object2 -> object1
+            force.append(sign * c.force)  # force: on object1
+        if not body:
+            return Contacts.empty()
+        return Contacts(np.array(body, int), np.array(pos, dtype=float),
+                        np.array(normal, dtype=float), np.array(force, dtype=float))
+
+    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``."""
+        q = self._q if self._q_pre is None else self._q_pre
+        self._aux.setPositions(q)
+        tf = self._aux.getBodyNode(body).getWorldTransform()
+        return np.array(tf.translation(), dtype=float), np.array(tf.rotation(), dtype=float)
+
+    def snapshot(self) -> Snapshot:
+        """The step just taken (see the module docstring)."""
+        if self._cache is not None:
+            return self._cache
+        if self._q_pre is None:
+            raise LocoframeError("DART snapshot(): no step has been taken since reset")
+        if not self._pre_for_last:
+            raise LocoframeError("DART snapshot(): call prepare_snapshot() before the step() "
+                                 "whose snapshot you want (DART reports post-step state only)")
+        pre = self._last_pre
+        n = len(self._bodies)
+        vel1 = np.empty((n, 6))
+        world = _WORLD
+        for i, bn in enumerate(self._bodies):
+            vel1[i] = bn.getCOMSpatialVelocity(world, world)
+        ang1, lin1 = vel1[:, :3], vel1[:, 3:]
+        dt = self.dt
+        q, v = pre["q"], pre["v"]
+        snap = Snapshot(
+            time=pre["time"], dt=dt,
+            q=q[self._dofs], qd=v[self._dofs], tau=self._tau.copy(),
+            base_pos=q[3:6].copy(), base_quat=_quat_from_rotvec(q[0:3]),
+            base_lin_vel=pre["base_lin_vel"], base_ang_vel=pre["base_ang_vel"],
+            body_names=self._names,
+            bodies=Bodies(mass=self._mass.copy(), com=pre["com"], lin_vel=pre["lin"],
+                          ang_vel=pre["ang"], inertia=pre["inertia"],
+                          lin_acc=(lin1 - pre["lin"]) / dt, ang_acc=(ang1 - pre["ang"]) / dt),
+            contacts=self.contacts(), external=self._applied,
+            link_pos=pre["link_pos"], link_rot=pre["link_rot"],
+        )
+        self._cache = snap
+        return snap
+
+    def describe(self) -> dict:
+        """Engine, version, settings, and the servo and limit implementation."""
+        out = super().describe()
+        out["servo"] = "explicit law applied as joint forces (FORCE actuators)"
+        out["joint_limits"] = "position limits enforced; velocity limits, damping, springs off"
+        out["ground"] = (f"box {list(GROUND_SIZE)} m, top face z = 0"
+                         if self.settings.ground_shape == "box" else "plane z = 0")
+        if _CONTACT.active != self._contact_params:
+            _CONTACT.apply(self._contact_params)
+        out["contact_constraint"] = _CONTACT.get()  # as DART reads them back
+        joint = dartpy.constraint.JointConstraint
+        out["joint_limit_constraint"] = {"erp": joint.getErrorReductionParameter(),
+                                         "cfm": joint.getConstraintForceMixing(),
+                                         "allowance": joint.getErrorAllowance()}
+        return out
+
+    def close(self) -> None:
+        """Drop the world (DART frees it with the last reference)."""
+        self.world = None
+        self.skel = None
+        self._bodies = []

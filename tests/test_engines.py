@@ -1,0 +1,90 @@
+"""Across engines: the same robot has the same mass properties everywhere; compare; failures."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from locoframe.errors import ModelLoadError
+from locoframe.experiments.episode import IDENTITY_QUAT
+from locoframe.registry import get_registry
+from locoframe.robot import load_robot
+from locoframe.session import Session
+
+from .conftest import installed_backends
+
+BACKENDS = installed_backends()
+
+
+def snapshot_at_posture(name: str, robot):
+    backend = get_registry().get("backends", name)()
+    backend.load(robot)
+    q = np.clip(np.linspace(-0.3, 0.3, len(robot.roles)), robot.joint_lower, robot.joint_upper)
+    backend.reset(q, np.array([0.0, 0.0, 1.0]), IDENTITY_QUAT)
+    backend.set_targets(q)
+    backend.prepare_snapshot()
+    backend.step()
+    snap = backend.snapshot()
+    backend.close()
+    return snap
+
+
+@pytest.mark.skipif(len(BACKENDS) < 2, reason="needs two backends")
+def test_mass_com_inertia_agree_across_engines(hoap2) -> None:
+    snaps = {b: snapshot_at_posture(b, hoap2) for b in BACKENDS}
+    for a, b in itertools.combinations(BACKENDS, 2):
+        sa, sb = snaps[a], snaps[b]
+        order = [sb.body_names.index(n) for n in sa.body_names]
+        np.testing.assert_allclose(sa.bodies.mass, sb.bodies.mass[order], rtol=1e-12)
+        np.testing.assert_allclose(sa.bodies.com, sb.bodies.com[order], atol=1e-9)
+        np.testing.assert_allclose(sa.bodies.inertia, sb.bodies.inertia[order], atol=1e-12)
+
+
+def test_compare_json_lists_every_installed_backend() -> None:
+    out = subprocess.run([sys.executable, "-m", "locoframe", "compare", "--duration", "1",
+                          "--json"], capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert {"robot", "gait", "backends"} <= set(data)
+    assert [b["backend"] for b in data["backends"]] == BACKENDS
+    masses = [b["stand"]["mass_kg"] for b in data["backends"]]
+    assert max(masses) - min(masses) < 1e-9
+    for b in data["backends"]:
+        assert {"stand", "check", "walk"} <= set(b)
+        assert b["check"]["passed"], b["backend"]
+        assert abs(b["stand"]["normal_force_n"] / b["stand"]["weight_n"] - 1) < 0.01
+
+
+def test_diverging_engine_is_a_failed_run_not_a_number() -> None:
+    s = Session("mujoco", "hoap2", {"timestep": 0.02, "solref_timeconst": 0.04})
+    w = s.walk(controller="sine", gait=None, duration_s=2.0, seed=0)
+    assert w["failed"] and "non-finite" in w["error"]
+    assert w["forward_m"] is None and w["distance_m"] is None
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_model_the_engine_cannot_load_names_file_and_reason(tmp_path, hoap2, backend) -> None:
+    """A URDF that locoframe parses but whose mesh file is missing."""
+    dst = tmp_path / "robot"
+    shutil.copytree(hoap2.directory, dst)
+    urdf = dst / "hoap2.urdf"
+    text = urdf.read_text().replace(
+        '<link name="head">',
+        '<link name="head">\n    <collision><geometry><mesh filename="missing_head.stl"/>'
+        "</geometry></collision>", 1)
+    urdf.write_text(text)
+    robot = load_robot(dst / "robot.toml")
+    engine = get_registry().get("backends", backend)()
+    try:
+        engine.load(robot)
+    except ModelLoadError as exc:
+        assert str(urdf) in str(exc)
+    else:  # an engine that tolerates a missing mesh must still load the rest correctly
+        engine.close()
+        pytest.skip(f"{backend} loads a URDF with a missing mesh (ignores it)")
