@@ -162,6 +162,10 @@ class Backend(ABC):
         """Current root link position (3,) and orientation (4,) wxyz (cheap)."""
 
     @abstractmethod
+    def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root link origin velocity (3,) and angular velocity (3,), world (cheap)."""
+
+    @abstractmethod
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
         """Link frame position (3,) and rotation (3, 3) at the instant ``contacts()`` refers to."""
 

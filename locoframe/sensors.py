@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from locoframe.analysis.load_sensors import sensor_loads
-from locoframe.backend import Backend
+from locoframe.backend import GRAVITY, Backend
+from locoframe.errors import ConfigError
 from locoframe.robot import Robot
 from locoframe.rotations import quat_to_matrix
 
@@ -24,6 +25,7 @@ class RobotSensors:
                       (robot.foot("left"), robot.foot("right"))]
         self._sensor_xy = [np.asarray(f.sensors, float) for _, f in self._feet]
         self._sole = [np.asarray(f.sole_center, float) for _, f in self._feet]
+        self._last_imu: tuple[float, np.ndarray] | None = None
 
     def q(self) -> np.ndarray:
         """(n,) joint angles, role convention."""
@@ -53,11 +55,23 @@ class RobotSensors:
         return [self.backend.link_pose(body) for body, _ in self._feet]
 
     def imu(self) -> dict[str, np.ndarray]:
-        """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame."""
-        snap = self.backend.snapshot()
-        torso = self.backend.body_index(self.robot.spec.torso_link)
-        rot = quat_to_matrix(snap.base_quat)
-        gravity = np.array([0.0, 0.0, 9.81])
-        return {"orientation": snap.base_quat.copy(),
-                "gyro": rot.T @ snap.bodies.ang_vel[torso],
-                "accel": rot.T @ (snap.bodies.lin_acc[torso] + gravity)}
+        """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame.
+
+        The IMU sits at the torso link origin, which must be the model's root link. The
+        accelerometer differences the root velocity between two readings (the first reading, or
+        one after a gap, reads gravity only).
+        """
+        if self.robot.spec.torso_link != self.robot.urdf.root:
+            raise ConfigError(f"the IMU needs torso_link {self.robot.spec.torso_link!r} to be "
+                              f"the URDF root {self.robot.urdf.root!r}",
+                              file=str(self.robot.spec_path), field="torso_link")
+        _, quat = self.backend.base_pose()
+        lin, ang = self.backend.base_velocity()
+        t = self.backend.time
+        acc = np.zeros(3)
+        if self._last_imu is not None and t > self._last_imu[0]:
+            acc = (lin - self._last_imu[1]) / (t - self._last_imu[0])
+        self._last_imu = (t, lin)
+        rot = quat_to_matrix(quat)
+        return {"orientation": quat, "gyro": rot.T @ ang,
+                "accel": rot.T @ (acc + np.array([0.0, 0.0, GRAVITY]))}

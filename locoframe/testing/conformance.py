@@ -192,6 +192,21 @@ class BackendConformance:
         assert set(snap.contacts.body) <= {backend.body_index(f.link) for f in robot.spec.feet}
         assert snap.time == pytest.approx(0.2 - backend.dt, abs=1e-12)
 
+    def test_base_velocity_is_the_next_steps_start(self, request, backend: Backend,
+                                                   robot: Robot) -> None:
+        """The cheap ``base_velocity()`` after a step = the next snapshot's start velocities."""
+        self._maybe_xfail(request, "base_velocity")
+        place_standing(backend, robot)
+        backend.set_targets(robot.standing_joints + 0.05)
+        hold(backend, robot.standing_joints + 0.05, 0.05)
+        lin, ang = backend.base_velocity()
+        backend.prepare_snapshot()
+        backend.step()
+        snap = backend.snapshot()
+        assert np.linalg.norm(lin) > 1e-4, "the motion must be visible"
+        np.testing.assert_allclose(snap.base_lin_vel, lin, atol=1e-9)
+        np.testing.assert_allclose(snap.base_ang_vel, ang, atol=1e-9)
+
     # -- dynamics ------------------------------------------------------------------------
     def test_free_fall(self, request, backend: Backend, robot: Robot) -> None:
         """COM: v_z = −g t per step, z within the first-order integrator bound g·dt·t/2."""

@@ -378,6 +378,16 @@ class PybulletBackend(Backend):
         pos, orn = self._root_from_com(raw)
         return np.array(pos), _wxyz(orn)
 
+    def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root origin velocity and angular velocity, world (from the base COM's)."""
+        raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
+        bv, w = p.getBaseVelocity(self._rid, physicsClientId=self._client)
+        pos, _ = self._root_from_com(raw)
+        r = np.array(pos) - np.array(raw[0])
+        w = np.array(w)
+        return np.array(bv) + np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
+                                        w[0] * r[1] - w[1] * r[0]]), w
+
     def _root_from_com(self, raw: tuple) -> tuple:
         """Root link frame (pos, xyzw) from PyBullet's base COM frame pose."""
         orn = _qmul(raw[1], self._base_orn_inv)

@@ -395,6 +395,12 @@ class DartBackend(Backend):
         """Current root link position (3,) and orientation (4,) wxyz."""
         return self._q[3:6].copy(), _quat_from_rotvec(self._q[0:3])
 
+    def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root origin velocity and angular velocity, world."""
+        root = self.skel.getRootBodyNode()
+        return (np.asarray(root.getLinearVelocity(), float).copy(),
+                np.asarray(root.getAngularVelocity(), float).copy())
+
     @property
     def body_names(self) -> tuple[str, ...]:
         """Link names, in snapshot order."""

@@ -187,6 +187,12 @@ class MujocoBackend(Backend):
         """Current root position (3,) and orientation (4,) wxyz."""
         return self.data.qpos[0:3].copy(), self.data.qpos[3:7].copy()
 
+    def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current root origin velocity and angular velocity, world (free joint: local ω)."""
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, self.data.qpos[3:7])
+        return self.data.qvel[0:3].copy(), rot.reshape(3, 3) @ self.data.qvel[3:6]
+
     @property
     def body_names(self) -> tuple[str, ...]:
         """Link names, in snapshot order."""
@@ -199,30 +205,46 @@ class MujocoBackend(Backend):
 
     # -- reading -------------------------------------------------------------------------
     def contacts(self) -> Contacts:
-        """Robot–floor contacts of the step just taken, forces on the robot."""
-        m, d = self.model, self.data
-        body, pos, normal, force = [], [], [], []
-        for i in range(d.ncon):
-            c = d.contact[i]
-            if c.efc_address < 0:
-                continue
-            g1, g2 = c.geom
-            if self._floor not in (g1, g2):
-                continue
-            mujoco.mj_contactForce(m, d, i, self._f6)
-            frame = c.frame.reshape(3, 3)
-            f = frame.T @ self._f6[:3]  # force on geom2, world frame
-            n = frame[0].copy()
-            if g2 == self._floor:  # robot is geom1: flip to the force on the robot
-                f, n = -f, -n
-            robot_geom = g1 if g2 == self._floor else g2
-            body.append(m.geom_bodyid[robot_geom] - 1)
-            pos.append(c.pos.copy())
-            normal.append(n)
-            force.append(f)
-        if not body:
+        """Robot–floor contacts of the step just taken, forces on the robot (world frame).
+
+        Vectorised decode of the pyramidal cone (mju_decodePyramid): normal = Σ edge forces,
+        tangential_j = μ_j (f_2j − f_2j+1); other cones fall back to ``mj_contactForce``.
+        """
+        d = self.data
+        n = d.ncon
+        if n == 0:
             return Contacts.empty()
-        return Contacts(np.array(body, int), np.array(pos), np.array(normal), np.array(force))
+        con = d.contact
+        geom = con.geom[:n]
+        adr = con.efc_address[:n]
+        floor = self._floor
+        keep = (adr >= 0) & ((geom[:, 0] == floor) | (geom[:, 1] == floor))
+        if not keep.any():
+            return Contacts.empty()
+        idx = np.flatnonzero(keep)
+        local = self._local_forces(idx, adr[idx], con.dim[idx], con.friction[idx])
+        frame = con.frame[idx].reshape(-1, 3, 3)
+        force = np.einsum("kji,kj->ki", frame, local)  # frame.T @ f: force on geom2
+        normal = frame[:, 0].copy()
+        robot_is_1 = geom[idx, 1] == floor  # flip to the force on the robot
+        force[robot_is_1] *= -1.0
+        normal[robot_is_1] *= -1.0
+        robot_geom = np.where(robot_is_1, geom[idx, 0], geom[idx, 1])
+        return Contacts(self.model.geom_bodyid[robot_geom] - 1, con.pos[idx].copy(), normal,
+                        force)
+
+    def _local_forces(self, idx: np.ndarray, adr: np.ndarray, dim: np.ndarray,
+                      mu: np.ndarray) -> np.ndarray:
+        """Contact-frame forces (k, 3): normal, tangential 1, tangential 2."""
+        if self.model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL and np.all(dim == 3):
+            pf = self.data.efc_force[adr[:, None] + np.arange(4)]  # (k, 4) pyramid edges
+            return np.column_stack([pf.sum(axis=1), (pf[:, 0] - pf[:, 1]) * mu[:, 0],
+                                    (pf[:, 2] - pf[:, 3]) * mu[:, 1]])
+        out = np.empty((len(idx), 3))
+        for row, i in enumerate(idx):
+            mujoco.mj_contactForce(self.model, self.data, int(i), self._f6)
+            out[row] = self._f6[:3]
+        return out
 
     def _kinematics_at(self, qpos: np.ndarray, qvel: np.ndarray) -> mujoco.MjData:
         """The auxiliary data with positions and velocities computed at (qpos, qvel)."""
