@@ -13,10 +13,10 @@ $(BIN)/python:
 setup: $(BIN)/python
 	$(BIN)/pip install -q -e ".[test]" $(foreach b,$(BACKENDS),-e $(b))
 
-# The main job on the defaults: a 20 s walk of the HOAP-2 and the physics identities, on MuJoCo.
+# The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
+# engine, side by side.
 demo: setup
-	$(BIN)/locoframe walk
-	$(BIN)/locoframe check
+	$(BIN)/locoframe compare
 
 # The whole test suite: core, every backend's conformance suite, examples.
 test: setup

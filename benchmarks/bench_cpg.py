@@ -103,9 +103,10 @@ def controller_us_per_step(ctrl: Controller, robot: Robot, steps: int, repeats: 
 def controller_variants(gait: object) -> dict[str, Controller]:
     """Sine and the CPG (Cartesian Euler, Cartesian RK4, phase Euler) on ``gait``."""
     return {"sine": SineController({"gait": gait}),
-            "cpg euler": CpgController({"gait": gait}),
-            "cpg rk4": CpgController({"gait": gait, "integrator": "rk4"}),
-            "cpg phase euler": CpgController({"gait": gait, "form": "phase"})}
+            "cpg phase euler (default)": CpgController({"gait": gait}),
+            "cpg cartesian euler": CpgController({"gait": gait, "form": "cartesian"}),
+            "cpg cartesian rk4": CpgController({"gait": gait, "form": "cartesian",
+                                                "integrator": "rk4"})}
 
 
 def walk_rates(robot: Robot, gait: object, seconds: float, repeats: int) -> None:
@@ -122,7 +123,7 @@ def walk_rates(robot: Robot, gait: object, seconds: float, repeats: int) -> None
     print(f"walk loop, MuJoCo {backend.engine_version()}, {seconds:g} s x {repeats}, median:")
     for label, values in rates.items():
         med = statistics.median(values)
-        print(f"  {label:16s} {med:8.0f} steps/s  ratio to sine {med / sine:5.2f}")
+        print(f"  {label:26s} {med:8.0f} steps/s  ratio to sine {med / sine:5.2f}")
 
 
 def main() -> None:
@@ -151,7 +152,7 @@ def main() -> None:
     gait = load_gait(robot.gaits_dir / "starter.toml")
     for label, ctrl in controller_variants(gait).items():
         us = controller_us_per_step(ctrl, robot, args.steps, args.repeats)
-        print(f"controller step, HOAP-2 starter  {label:16s} {us:6.2f} us/step")
+        print(f"controller step, HOAP-2 starter  {label:26s} {us:6.2f} us/step")
     if not args.no_walk and "mujoco" in get_registry().classes("backends"):
         walk_rates(robot, gait, args.walk_s, args.repeats)
 

@@ -105,6 +105,7 @@ def comparison_rows(result: dict[str, Any]) -> list[tuple[str, list[str]]]:
 
 
 CONTACT_KEYS = ("friction", "solref_timeconst", "solref_dampratio", "cone", "contact_stiffness",
+                "contact_cfm",
                 "contact_damping", "contact_erp", "solver_iterations", "iterations",
                 "collision_detector", "lcp_solver", "restitution")
 
