@@ -173,6 +173,10 @@ class Backend(ABC):
     def contacts(self) -> Contacts:
         """Contacts of the step just taken (cheaper than a snapshot)."""
 
+    def contact_bodies(self) -> frozenset[int]:
+        """Bodies touching the ground in the step just taken (engines may do this cheaply)."""
+        return frozenset(int(b) for b in self.contacts().body)
+
     @property
     @abstractmethod
     def body_names(self) -> tuple[str, ...]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoframe.analysis.load_sensors import sensor_loads
+from locoframe.analysis.load_sensors import AT_SENSOR_TOL_M
 from locoframe.backend import GRAVITY, Backend
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
@@ -36,23 +36,27 @@ class RobotSensors:
         return self._sign * self.backend.joint_state()[1]
 
     def foot_loads(self) -> np.ndarray:
-        """(2, 4) load sensors (left, right), N, from the contacts by corrected eq. 5.6."""
+        """(2, 4) load sensors (left, right), N, from the contacts by corrected eq. 5.6.
+
+        Inlined :func:`locoframe.analysis.load_sensors.sensor_loads` (same weights, tested
+        against it): a feedback controller reads this every step.
+        """
         contacts = self.backend.contacts()
-        snap_pose = self._foot_poses()
         out = np.zeros((2, 4))
         for k, (body, _foot) in enumerate(self._feet):
             sel = contacts.body == body
             if not sel.any():
                 continue
-            pos, rot = snap_pose[k]
-            local = (contacts.position[sel] - pos) @ rot  # into the foot link frame
-            xy = local[:, :2] - self._sole[k][:2]
-            fn = np.einsum("ij,ij->i", contacts.force[sel], contacts.normal[sel])
-            out[k] = sensor_loads(xy, np.maximum(fn, 0.0), self._sensor_xy[k])
+            pos, rot = self.backend.link_pose(body)
+            xy = ((contacts.position[sel] - pos) @ rot)[:, :2] - self._sole[k][:2]
+            fn = (contacts.force[sel] * contacts.normal[sel]).sum(axis=1)
+            diff = self._sensor_xy[k][:, None, :] - xy[None, :, :]  # (4, m, 2)
+            delta = np.sqrt((diff * diff).sum(axis=2))
+            at = delta <= AT_SENSOR_TOL_M
+            inv = np.where(at, 1.0, 1.0 / np.where(at, 1.0, delta))
+            inv = np.where(at.any(axis=0), at.astype(float), inv)
+            out[k] = (inv / inv.sum(axis=0)) @ np.maximum(fn, 0.0)
         return out
-
-    def _foot_poses(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        return [self.backend.link_pose(body) for body, _ in self._feet]
 
     def imu(self) -> dict[str, np.ndarray]:
         """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame.

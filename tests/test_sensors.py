@@ -47,3 +47,20 @@ def test_imu_standing_reads_gravity_and_no_rotation(standing, hoap2) -> None:
 def test_joint_encoders_in_role_convention(standing, hoap2) -> None:
     obs = Observation(RobotSensors(standing, hoap2))
     np.testing.assert_allclose(obs.q, hoap2.standing_roles, atol=0.02)
+
+
+def test_inlined_sensor_loads_equal_the_reference(standing, hoap2) -> None:
+    """The per-step sensor code matches analysis.load_sensors.sensor_loads."""
+    from locoframe.analysis.load_sensors import sensor_loads
+
+    sensors = RobotSensors(standing, hoap2)
+    c = standing.contacts()
+    for k, side in enumerate(("left", "right")):
+        foot = hoap2.foot(side)
+        body = standing.body_index(foot.link)
+        sel = c.body == body
+        pos, rot = standing.link_pose(body)
+        xy = ((c.position[sel] - pos) @ rot)[:, :2] - np.asarray(foot.sole_center)[:2]
+        fn = np.maximum((c.force[sel] * c.normal[sel]).sum(axis=1), 0.0)
+        want = sensor_loads(xy, fn, np.asarray(foot.sensors))
+        np.testing.assert_allclose(sensors.foot_loads()[k], want, rtol=1e-12, atol=1e-12)

@@ -74,7 +74,7 @@ class ContactWindow:
 
     def record(self, step: int, backend: Backend) -> None:
         """Read which feet are in contact after ``step``."""
-        bodies = frozenset(int(b) for b in backend.contacts().body) & frozenset(self._feet)
+        bodies = backend.contact_bodies() & frozenset(self._feet)
         self._history.append((step, bodies))  # about 11 entries per sample
 
     def changed(self, step: int) -> bool:

@@ -20,125 +20,32 @@ bit-identical.
 from __future__ import annotations
 
 import contextlib
-import math
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
-from pydantic import Field, model_validator
 
-from locoframe.backend import (
-    GRAVITY,
-    Backend,
-    BackendSettings,
-    Bodies,
-    Contacts,
-    ExternalForces,
-    Snapshot,
-)
+from locoframe.backend import Backend, Bodies, Contacts, ExternalForces, Snapshot
 from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
-from locoframe.quiet import quiet_stdout, silence_stdout_at_exit
+from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
+from locoframe_pybullet.bodies import _PreStep, read_bodies, write_forces
+from locoframe_pybullet.contacts import decode_contacts
+from locoframe_pybullet.engine import p
+from locoframe_pybullet.kinematics import chain_pose, fk_chains, link_from_com, root_from_com
+from locoframe_pybullet.quaternions import (
+    _qmul,
+    _qrot,
+    _quat_matrix,
+    _quats_to_matrices,
+    _wxyz,
+    _xyzw,
+)
+from locoframe_pybullet.settings import PybulletSettings
+from locoframe_pybullet.world import build_world, link_name
 
-with quiet_stdout():
-    import pybullet as p
-silence_stdout_at_exit()
-
-#: Mass given to links without ``<inertial>`` (PyBullet would give them 1 kg); they are left out
-#: of the snapshot's bodies.
-_MASSLESS_KG = 1e-9
-#: Bullet's default contact stiffness (BT_LARGE_FLOAT): rigid, in series with the robot's.
-_RIGID = 1e18
-
-
-class PybulletSettings(BackendSettings):
-    """PyBullet settings that change results (defaults: PyBullet 3.2's own, except friction)."""
-
-    friction: float = Field(1.0, ge=0, description="lateral (Coulomb) friction coefficient")
-    rolling_friction: float = Field(0.0, ge=0, description="rolling friction coefficient")
-    spinning_friction: float = Field(0.0, ge=0, description="torsional friction coefficient")
-    restitution: float = Field(0.0, ge=0, le=1, description="coefficient of restitution")
-    contact_stiffness: float | None = Field(
-        None, gt=0, description="contact spring, N/m (None: PyBullet's rigid contact)")
-    contact_damping: float | None = Field(
-        None, ge=0, description="contact damper, N s/m (None: PyBullet's rigid contact)")
-    solver_iterations: int = Field(50, gt=0, description="numSolverIterations")
-    solver_residual_threshold: float = Field(
-        1e-7, ge=0, description="solver stops when the least-squares residual is below this")
-    erp: float = Field(0.2, ge=0, le=1, description="non-contact ERP (joint limits)")
-    contact_erp: float = Field(0.08, ge=0, le=1, description="contact ERP")
-    friction_erp: float = Field(0.2, ge=0, le=1, description="friction anchor ERP")
-    global_cfm: float = Field(0.0, ge=0, description="constraint force mixing")
-    split_impulse: bool = Field(True, description="penetration recovery outside the velocities")
-    split_impulse_threshold: float = Field(
-        -0.04, le=0, description="penetration (m, negative) below which split impulse applies")
-    max_joint_velocity: float = Field(
-        100.0, gt=0, description="Bullet clamps every joint speed to this, rad/s")
-    self_collision: bool = Field(False, description="robot links collide with each other")
-
-    @model_validator(mode="after")
-    def _stiffness_with_damping(self) -> PybulletSettings:
-        if (self.contact_stiffness is None) != (self.contact_damping is None):
-            raise ValueError("contact_stiffness and contact_damping go together: give both "
-                             "(a soft contact) or neither (PyBullet's rigid contact)")
-        return self
-
-
-def _quats_to_matrices(quats: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of quaternions (n, 4) in PyBullet's x y z w order."""
-    x, y, z, w = quats.T
-    return np.stack([
-        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
-    ], axis=1).reshape(-1, 3, 3)
-
-
-def _quat_matrix(q: tuple[float, ...]) -> np.ndarray:
-    """Rotation matrix (3, 3) of one quaternion x y z w."""
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def _qmul(a: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, float, float, float]:
-    """Quaternion product a b, x y z w (in double precision: PyBullet's multiplyTransforms
-    works in single precision)."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
-
-
-def _qrot(q: tuple[float, ...], v: tuple[float, ...]) -> tuple[float, float, float]:
-    """Vector v rotated by the unit quaternion q (x y z w)."""
-    x, y, z, w = q
-    vx, vy, vz = v
-    # t = 2 (q_vec x v); v' = v + w t + q_vec x t
-    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)
-    return (vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz,
-            vz + w * tz + x * ty - y * tx)
-
-
-def _wxyz(q: tuple[float, ...]) -> np.ndarray:
-    return np.array([q[3], q[0], q[1], q[2]])
-
-
-def _xyzw(q: np.ndarray) -> list[float]:
-    return [float(q[1]), float(q[2]), float(q[3]), float(q[0])]
-
-
-class _PreStep:
-    """The body state read by ``prepare_snapshot`` before step ``k``."""
-
-    __slots__ = ("ang_vel", "base_ang_vel", "base_lin_vel", "base_pos", "base_quat", "com", "k",
-                 "lin_vel", "orn")
-
-    def __init__(self, **kw: Any):
-        for key, value in kw.items():
-            setattr(self, key, value)
+__all__ = ["PybulletBackend", "PybulletSettings"]
 
 
 class PybulletBackend(Backend):
@@ -178,58 +85,11 @@ class PybulletBackend(Backend):
 
     def _build(self) -> None:
         """An empty world with the ground and the robot, every setting applied (also on reset)."""
-        c, s = self._client, self.settings
-        p.resetSimulation(physicsClientId=c)
-        p.setGravity(0.0, 0.0, -GRAVITY, physicsClientId=c)
-        p.setTimeStep(s.timestep, physicsClientId=c)
-        p.setPhysicsEngineParameter(
-            numSubSteps=0, numSolverIterations=s.solver_iterations,
-            solverResidualThreshold=s.solver_residual_threshold, erp=s.erp,
-            contactERP=s.contact_erp, frictionERP=s.friction_erp, globalCFM=s.global_cfm,
-            useSplitImpulse=int(s.split_impulse),
-            splitImpulsePenetrationThreshold=s.split_impulse_threshold,
-            deterministicOverlappingPairs=1, physicsClientId=c)
-        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
-        self._ground = p.createMultiBody(0, plane, physicsClientId=c)
-        flags = p.URDF_USE_INERTIA_FROM_FILE
-        if s.self_collision:
-            flags |= p.URDF_USE_SELF_COLLISION
-        try:
-            self._rid = p.loadURDF(str(self.robot.urdf_path), useFixedBase=False, flags=flags,
-                                   physicsClientId=c)
-        except p.error as exc:
-            raise ModelLoadError(f"{self.robot.urdf_path}: PyBullet cannot load it: {exc}") from exc
-        rid = self._rid
-        nlinks = p.getNumJoints(rid, physicsClientId=c)
-        p.setJointMotorControlArray(rid, list(range(nlinks)), p.VELOCITY_CONTROL,
-                                    forces=[0.0] * nlinks, physicsClientId=c)
-        # Bullet combines the two bodies' coefficients (friction and restitution multiply,
-        # rolling/spinning friction r0 f1 + r1 f0, stiffness in series, damping adds): the robot
-        # carries the settings and the ground is neutral.
-        p.changeDynamics(self._ground, -1, lateralFriction=1.0, rollingFriction=0.0,
-                         spinningFriction=0.0, restitution=1.0, physicsClientId=c,
-                         **({} if s.contact_stiffness is None else
-                            {"contactStiffness": _RIGID, "contactDamping": 0.0}))
-        contact = ({} if s.contact_stiffness is None else
-                   {"contactStiffness": s.contact_stiffness, "contactDamping": s.contact_damping})
-        p.changeDynamics(rid, -1, maxJointVelocity=s.max_joint_velocity, physicsClientId=c)
-        inertials = self.robot.urdf.inertials
-        for link in range(-1, nlinks):
-            p.changeDynamics(rid, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                             lateralFriction=s.friction, rollingFriction=s.rolling_friction,
-                             spinningFriction=s.spinning_friction, restitution=s.restitution,
-                             physicsClientId=c, **contact)
-            if self._link_name(link) not in inertials:
-                p.changeDynamics(rid, link, mass=_MASSLESS_KG,
-                                 localInertiaDiagonal=[_MASSLESS_KG * 1e-4] * 3,
-                                 physicsClientId=c)
+        self._ground, self._rid = build_world(self._client, self.settings, self.robot)
         self._fresh = True  # built, not stepped yet
 
     def _link_name(self, link: int) -> str:
-        c = self._client
-        if link < 0:
-            return p.getBodyInfo(self._rid, physicsClientId=c)[0].decode()
-        return p.getJointInfo(self._rid, link, physicsClientId=c)[12].decode()
+        return link_name(self._client, self._rid, link)
 
     def _index(self) -> None:
         """Link and joint indices, masses, inertias and the FK chains (fixed for the robot)."""
@@ -260,32 +120,7 @@ class PybulletBackend(Backend):
         self._base_orn_inv = (-x, -y, -z, w)
         self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
         self._dt = self.settings.timestep
-        self._chains = self._fk_chains()
-
-    def _fk_chains(self) -> list[list[tuple[int | None, np.ndarray, np.ndarray, np.ndarray,
-                                            np.ndarray]]]:
-        """Per body, the URDF joints from the root: (role index or None, xyz, J, J K, J K²).
-
-        J is the joint origin's rotation and K the cross-product matrix of its axis, so that the
-        child frame is rotated by J R(q) = J + sin q (J K) + (1 - cos q) (J K²) (Rodrigues).
-        """
-        urdf = self.robot.urdf
-        role = {j: i for i, j in enumerate(self.robot.joint_names)}
-        parent_joint = {j.child: j for j in urdf.joints}
-        chains = []
-        for name in self._names:
-            chain = []
-            link = name
-            while link in parent_joint:
-                j = parent_joint[link]
-                x, y, z = j.axis
-                k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-                movable = j.type in ("revolute", "continuous")
-                chain.append((role.get(j.name) if movable else None, j.xyz, j.rot, j.rot @ k,
-                              j.rot @ k @ k))
-                link = j.parent
-            chains.append(chain[::-1])
-        return chains
+        self._chains = fk_chains(self.robot, self._names)
 
     # -- per step ------------------------------------------------------------------------
     def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
@@ -354,23 +189,9 @@ class PybulletBackend(Backend):
 
     def _write_forces(self) -> ExternalForces:
         """Apply the queued forces (world frame) at their points, the COM by default."""
-        c, rid = self._client, self._rid
-        bodies, points, forces = [], [], []
-        for body, force, point in self._pending:
-            link = self._links[body]
-            if point is None:
-                if link < 0:
-                    point = np.array(p.getBasePositionAndOrientation(rid, physicsClientId=c)[0])
-                else:
-                    point = np.array(p.getLinkState(rid, link, computeForwardKinematics=1,
-                                                    physicsClientId=c)[0])
-            p.applyExternalForce(rid, link, force.tolist(), point.tolist(), p.WORLD_FRAME,
-                                 physicsClientId=c)
-            bodies.append(body)
-            points.append(point)
-            forces.append(force)
+        applied = write_forces(self._client, self._rid, self._links, self._pending)
         self._pending.clear()
-        return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+        return applied
 
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root link position (3,) and orientation (4,) wxyz."""
@@ -390,10 +211,7 @@ class PybulletBackend(Backend):
 
     def _root_from_com(self, raw: tuple) -> tuple:
         """Root link frame (pos, xyzw) from PyBullet's base COM frame pose."""
-        orn = _qmul(raw[1], self._base_orn_inv)
-        offset = _qrot(orn, self._base_com)
-        pos = raw[0]
-        return (pos[0] - offset[0], pos[1] - offset[1], pos[2] - offset[2]), orn
+        return root_from_com(raw, self._base_orn_inv, self._base_com)
 
     @property
     def body_names(self) -> tuple[str, ...]:
@@ -425,40 +243,16 @@ class PybulletBackend(Backend):
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """COM (n, 3), inertial-frame quaternions (n, 4) xyzw, COM velocities (n, 3), (n, 3).
 
-        ``base``: the base row (COM position, quaternion, velocities) if already read. Only the
-        COM (inertial) frames are used: getLinkStates' link frames ([4], [5]) are composed in
-        single precision by the client.
+        ``base``: the base row (COM position, quaternion, velocities) if already read (see
+        :func:`~locoframe_pybullet.bodies.read_bodies`).
         """
-        c, rid = self._client, self._rid
-        states = p.getLinkStates(rid, self._child_links, computeLinkVelocity=1,
-                                 computeForwardKinematics=1, physicsClientId=c)
-        rows = [(*s[0], *s[1], *s[6], *s[7]) for s in states]
-        if self._has_base:
-            if base is None:
-                bpos, born = p.getBasePositionAndOrientation(rid, physicsClientId=c)
-                bv, bw = p.getBaseVelocity(rid, physicsClientId=c)
-                base = (*bpos, *born, *bv, *bw)
-            rows.insert(0, base)
-        a = np.array(rows)
-        return a[:, 0:3], a[:, 3:7], a[:, 7:10], a[:, 10:13]
+        return read_bodies(self._client, self._rid, self._child_links, self._has_base, base)
 
     def contacts(self) -> Contacts:
         """Robot–ground contacts of the step just taken, forces on the robot (world frame)."""
         pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
                                  physicsClientId=self._client)
-        rows = [(pt[3], *pt[5], *pt[7], pt[9], pt[10], *pt[11], pt[12], *pt[13]) for pt in pts]
-        if not rows:
-            return Contacts.empty()
-        a = np.array(rows)
-        n = a[:, 4:7]
-        force = a[:, 7:8] * n + a[:, 8:9] * a[:, 9:12] + a[:, 12:13] * a[:, 13:16]
-        keep = np.any(force != 0.0, axis=1)
-        if not keep.all():
-            a, n, force = a[keep], n[keep], force[keep]
-            if not len(a):
-                return Contacts.empty()
-        body = np.array([self._body_of_link[int(lk)] for lk in a[:, 0]], dtype=int)
-        return Contacts(body, a[:, 1:4].copy(), n.copy(), force)
+        return decode_contacts(pts, self._body_of_link)
 
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
         """Link frame position (3,) and rotation (3, 3) at the start of the step just taken.
@@ -469,10 +263,8 @@ class PybulletBackend(Backend):
         """
         pre = self._pre
         if pre is not None and pre.k == self._k - 1:
-            orn = _qmul(tuple(pre.orn[body]), self._inertial_inv[body])
-            offset = _qrot(orn, self._inertial_com[body])
-            pos = pre.com[body] - offset
-            return pos, _quat_matrix(orn)
+            return link_from_com(pre.com[body], tuple(pre.orn[body]), self._inertial_inv[body],
+                                 self._inertial_com[body])
         if self._last is None:  # not stepped since reset: the current pose
             q = self.joint_state()[0]
             raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
@@ -480,15 +272,7 @@ class PybulletBackend(Backend):
             q, raw = self._last[0], self._base_raw
         pos, orn = self._root_from_com(raw)
         rot = _quat_matrix(orn)
-        pos = np.array(pos)
-        for role, xyz, jrot, jk, jk2 in self._chains[body]:
-            pos = pos + rot @ xyz
-            if role is None:
-                rot = rot @ jrot
-            else:
-                angle = float(q[role])
-                rot = rot @ (jrot + math.sin(angle) * jk + (1.0 - math.cos(angle)) * jk2)
-        return pos, rot
+        return chain_pose(np.array(pos), rot, self._chains[body], q)
 
     def snapshot(self) -> Snapshot:
         """The step just taken (see the module docstring); needs ``prepare_snapshot()`` first."""
@@ -538,4 +322,3 @@ class PybulletBackend(Backend):
     def __del__(self) -> None:
         with contextlib.suppress(Exception):  # interpreter shutdown: pybullet may be gone
             self.close()
-

@@ -19,155 +19,24 @@ solver or collision cache survives from one episode to the next.
 
 from __future__ import annotations
 
-import ctypes
-import math
-from typing import ClassVar, Literal
-
 import numpy as np
-from pydantic import Field, model_validator
 
-from locoframe.backend import (
-    GRAVITY,
-    Backend,
-    BackendSettings,
-    Bodies,
-    Contacts,
-    ExternalForces,
-    Snapshot,
-)
+from locoframe.backend import Backend, Bodies, Contacts, ExternalForces, Snapshot
 from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
-from locoframe.quiet import quiet_stdout, silence_stdout_at_exit
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
+from locoframe_dart.contact_constraint import _CONTACT
+from locoframe_dart.contacts import decode_contacts
+from locoframe_dart.engine import dartpy
+from locoframe_dart.rotations import _quat_from_rotvec, _rotvec_from_quat
+from locoframe_dart.settings import DartSettings
+from locoframe_dart.world import GROUND_SIZE, configure_skeleton, make_ground, make_world
 
-with quiet_stdout():  # dartpy's bundled Bullet prints "pybullet build time" on stdout
-    import dartpy
-silence_stdout_at_exit()
+__all__ = ["DEFAULT_LINK_MASS", "GROUND_SIZE", "DartBackend", "DartSettings"]
 
-_DETECTORS = {"dart": dartpy.simulation.CollisionDetectorType.DART,
-              "fcl": dartpy.simulation.CollisionDetectorType.FCL,
-              "bullet": dartpy.simulation.CollisionDetectorType.BULLET,
-              "ode": dartpy.simulation.CollisionDetectorType.ODE}
 _WORLD = dartpy.dynamics.Frame.World()
-_LCP_TYPES = {"dantzig": "DantzigBoxedLcpSolver", "pgs": "PgsBoxedLcpSolver"}
-_GROUND_NAME = "locoframe_ground"
-GROUND_SIZE = (20.0, 20.0, 1.0)  # m, the ground box; its top face is z = 0
 #: Links without <inertial>: DART would give them 1 kg; this keeps them (nearly) massless.
 DEFAULT_LINK_MASS = 1e-9  # kg
-
-
-class _ContactConstraintGlobals:
-    """DART's contact ERP / CFM / error allowance: process-wide statics of
-    ``dart::constraint::ContactConstraint`` that dartpy does not bind. They are set through the
-    (exported, public) C++ static setters in dartpy's own shared object with ctypes."""
-
-    _PREFIX: ClassVar[str] = "_ZN4dart10constraint17ContactConstraint"
-    _NAMES: ClassVar[dict[str, tuple[str, str]]] = {
-        "erp": ("26setErrorReductionParameterEd", "26getErrorReductionParameterEv"),
-        "cfm": ("24setConstraintForceMixingEd", "24getConstraintForceMixingEv"),
-        "allowance": ("17setErrorAllowanceEd", "17getErrorAllowanceEv")}
-
-    def __init__(self) -> None:
-        self._fns: dict | None = None
-        self.active: tuple[float, float, float] | None = None  # (erp, cfm, allowance) in effect
-
-    def _load(self) -> dict:
-        if self._fns is None:
-            try:
-                lib = ctypes.CDLL(dartpy.__file__)  # the already-loaded module: same statics
-                fns = {}
-                for key, (setter, getter) in self._NAMES.items():
-                    fset = getattr(lib, self._PREFIX + setter)
-                    fset.restype, fset.argtypes = None, [ctypes.c_double]
-                    fget = getattr(lib, self._PREFIX + getter)
-                    fget.restype, fget.argtypes = ctypes.c_double, []
-                    fns[key] = (fset, fget)
-            except (OSError, AttributeError) as exc:
-                raise ModelLoadError(f"dartpy {dartpy.__version__}: cannot reach DART's "
-                                     f"ContactConstraint parameters ({exc}); this backend is "
-                                     "tested with dartpy 6.20") from exc
-            self._fns = fns
-        return self._fns
-
-    def get(self) -> dict[str, float]:
-        """The values now in effect."""
-        return {k: float(fget()) for k, (_, fget) in self._load().items()}
-
-    def apply(self, values: tuple[float, float, float]) -> None:
-        """Set (erp, cfm, allowance) for every DART world of this process."""
-        fns = self._load()
-        for key, value in zip(("erp", "cfm", "allowance"), values, strict=True):
-            fns[key][0](value)
-            if fns[key][1]() != value:
-                raise ModelLoadError(f"DART did not accept contact {key} = {value}")
-        self.active = values
-
-
-_CONTACT = _ContactConstraintGlobals()
-
-
-class DartSettings(BackendSettings):
-    """DART settings that change results."""
-
-    friction: float = Field(1.0, ge=0, description="Coulomb friction coefficient (all shapes)")
-    restitution: float = Field(0.0, ge=0, le=1, description="restitution coefficient")
-    collision_detector: Literal["dart", "fcl", "bullet", "ode"] = Field(
-        "dart", description="DART's collision detector")
-    ground_shape: Literal["box", "plane"] = Field(
-        "box", description="ground collision shape (plane: not with the dart detector)")
-    fcl_primitive_shapes: bool = Field(
-        True, description="fcl only: primitive shapes (True) or their meshes (False)")
-    lcp_solver: Literal["dantzig", "pgs"] = Field("dantzig", description="boxed LCP solver")
-    lcp_fallback: bool = Field(True, description="retry with PGS when the primary solver fails")
-    pgs_iterations: int = Field(30, gt=0, description="PGS iteration limit (primary or fallback)")
-    pgs_tolerance: float = Field(1e-6, gt=0, description="PGS absolute delta-x tolerance")
-    contact_erp: float = Field(0.01, ge=0, le=1,
-                               description="contact error reduction (penetration) parameter")
-    contact_cfm: float = Field(
-        5e-3, ge=1e-9, le=1,
-        description="contact constraint force mixing; > DART's 1e-5 keeps loaded contacts "
-        "slightly penetrating, so an edge-supported foot does not drop out of contact")
-    contact_error_allowance: float = Field(0.0, ge=0, description="penetration left alone, m")
-    split_impulse: bool = Field(False, description="position correction by split impulse")
-    deactivation: bool = Field(False, description="let resting bodies sleep (changes results)")
-    self_collision: bool = Field(False, description="robot links collide with each other")
-
-    @model_validator(mode="after")
-    def _plane_needs_a_plane_detector(self) -> DartSettings:
-        if self.ground_shape == "plane" and self.collision_detector == "dart":
-            raise ValueError("ground_shape 'plane' needs collision_detector fcl, bullet or ode "
-                             "(DART's own detector has no plane collisions)")
-        return self
-
-
-def _quat_from_rotvec(r: np.ndarray) -> np.ndarray:
-    """Unit quaternion (4,) wxyz of a rotation vector (3,)."""
-    x, y, z = float(r[0]), float(r[1]), float(r[2])
-    theta = math.sqrt(x * x + y * y + z * z)
-    half = 0.5 * theta
-    s = math.sin(half) / theta if theta > 1e-8 else 0.5 - theta * theta / 48.0
-    return np.array([math.cos(half), s * x, s * y, s * z])
-
-
-def _rotvec_from_quat(q: np.ndarray) -> np.ndarray:
-    """Rotation vector (3,) of a quaternion (4,) wxyz (normalised here)."""
-    q = np.asarray(q, float)
-    q = q / np.linalg.norm(q)
-    if q[0] < 0:
-        q = -q
-    v = q[1:]
-    n = float(np.linalg.norm(v))
-    if n < 1e-12:
-        return 2.0 * v
-    return (2.0 * math.atan2(n, float(q[0])) / n) * v
-
-
-def _isometry(rotation: np.ndarray, translation: np.ndarray) -> dartpy.math.Isometry3:
-    t = dartpy.math.Isometry3()
-    t.set_identity()
-    t.set_rotation(np.asarray(rotation, float))
-    t.set_translation(np.asarray(translation, float))
-    return t
 
 
 class DartBackend(Backend):
@@ -203,9 +72,9 @@ class DartBackend(Backend):
         if root.getName() != robot.urdf.root or skel.getRootJoint().getType() != "FreeJoint":
             raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "
                                  f"{skel.getRootJoint().getType()}, want {robot.urdf.root!r} free")
-        self._configure(skel)
+        configure_skeleton(skel, self.settings)
         self._template = skel
-        self._ground_template = self._make_ground()
+        self._ground_template = make_ground(self.settings)
         self._aux = skel.clone()  # kinematics at other instants; never simulated
         self._names = tuple(bn.getName() for bn in skel.getBodyNodes())
         self._dofs = np.array([skel.getJoint(j).getIndexInSkeleton(0)
@@ -217,91 +86,12 @@ class DartBackend(Backend):
         self._targets = np.zeros(len(self._dofs))
         self.reset(robot.standing_joints, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0, 0, 0]))
 
-    def _configure(self, skel: dartpy.dynamics.Skeleton) -> None:
-        """Joints: position limits only, no damping, spring, friction; contact coefficients."""
-        s = self.settings
-        inf = math.inf
-        for joint in skel.getJoints():
-            n = joint.getNumDofs()
-            if n == 0 or joint.getType() == "FreeJoint":
-                continue
-            joint.setActuatorType(dartpy.dynamics.ActuatorType.FORCE)
-            joint.setLimitEnforcement(True)
-            for i in range(n):
-                joint.setVelocityLowerLimit(i, -inf)
-                joint.setVelocityUpperLimit(i, inf)
-                joint.setForceLowerLimit(i, -inf)
-                joint.setForceUpperLimit(i, inf)
-                joint.setDampingCoefficient(i, 0.0)
-                joint.setSpringStiffness(i, 0.0)
-                joint.setCoulombFriction(i, 0.0)
-        for bn in skel.getBodyNodes():
-            for sn in bn.getShapeNodes():
-                if sn.hasDynamicsAspect():
-                    sn.getDynamicsAspect().setFrictionCoeff(s.friction)
-                    sn.getDynamicsAspect().setRestitutionCoeff(s.restitution)
-        if s.self_collision:
-            skel.enableSelfCollisionCheck()
-            skel.disableAdjacentBodyCheck()
-        else:
-            skel.disableSelfCollisionCheck()
-
-    def _make_ground(self) -> dartpy.dynamics.Skeleton:
-        """A static skeleton: one box welded to the world, top face at z = 0."""
-        s = self.settings
-        ground = dartpy.dynamics.Skeleton(_GROUND_NAME)
-        joint, body = ground.createWeldJointAndBodyNodePair()
-        body.setName(_GROUND_NAME)
-        if s.ground_shape == "box":
-            joint.setTransformFromParentBodyNode(
-                _isometry(np.eye(3), np.array([0.0, 0.0, -GROUND_SIZE[2] / 2])))
-            geometry = dartpy.dynamics.BoxShape(np.array(GROUND_SIZE))
-        else:
-            geometry = dartpy.dynamics.PlaneShape(np.array([0.0, 0.0, 1.0]), 0.0)
-        shape = body.createShapeNode(geometry, _GROUND_NAME)
-        shape.createVisualAspect()
-        shape.createCollisionAspect()
-        dyn = shape.createDynamicsAspect()
-        dyn.setFrictionCoeff(s.friction)
-        dyn.setRestitutionCoeff(s.restitution)
-        ground.setMobile(False)
-        return ground
-
     def _build_world(self) -> None:
         """A fresh world holding fresh clones of the robot and the ground."""
         s = self.settings
         self._contact_params = (s.contact_erp, s.contact_cfm, s.contact_error_allowance)
         _CONTACT.apply(self._contact_params)
-        world = dartpy.simulation.World()
-        world.setGravity(np.array([0.0, 0.0, -GRAVITY]))
-        world.setTimeStep(s.timestep)
-        world.setCollisionDetector(_DETECTORS[s.collision_detector])
-        detector = world.getCollisionDetector()
-        if s.collision_detector == "fcl":
-            shape = dartpy.collision.FCLCollisionDetector.PrimitiveShape
-            detector.setPrimitiveShapeType(shape.PRIMITIVE if s.fcl_primitive_shapes
-                                           else shape.MESH)
-        deact = world.getDeactivationOptions()
-        deact.mEnabled = s.deactivation
-        world.setDeactivationOptions(deact)
-        solver = world.getConstraintSolver()
-        # dartpy cannot construct LCP solvers: the default solver pair is Dantzig with a PGS
-        # fallback; PGS alone is that fallback promoted to primary.
-        pgs = solver.getSecondaryBoxedLcpSolver()
-        if pgs is None or pgs.getType() != "PgsBoxedLcpSolver":
-            raise ModelLoadError(f"dartpy {dartpy.__version__}: no PGS solver in the default "
-                                 "constraint solver")
-        pgs.setOption(dartpy.constraint.PgsBoxedLcpSolverOption(s.pgs_iterations,
-                                                                s.pgs_tolerance))
-        if s.lcp_solver == "pgs":
-            solver.setSecondaryBoxedLcpSolver(None)
-            solver.setBoxedLcpSolver(pgs)
-        elif not s.lcp_fallback:
-            solver.setSecondaryBoxedLcpSolver(None)
-        if solver.getBoxedLcpSolver().getType() != _LCP_TYPES[s.lcp_solver]:
-            raise ModelLoadError(f"dartpy {dartpy.__version__}: cannot select the "
-                                 f"{s.lcp_solver} LCP solver")
-        solver.setSplitImpulseEnabled(s.split_impulse)
+        world = make_world(s)
         skel = self._template.clone()
         ground = self._ground_template.clone()
         world.addSkeleton(skel)
@@ -439,26 +229,8 @@ class DartBackend(Backend):
 
     def contacts(self) -> Contacts:
         """Robot–ground contacts of the step just taken, forces on the robot (world frame)."""
-        result = self.world.getLastCollisionResult()
-        body, pos, normal, force = [], [], [], []
-        shape_body, ground = self._shape_body, self._ground_shape_id
-        for c in result.getContacts():
-            s1 = id(c.collisionObject1.getShape())
-            s2 = id(c.collisionObject2.getShape())
-            if s2 == ground and s1 in shape_body:
-                b, sign = shape_body[s1], 1.0
-            elif s1 == ground and s2 in shape_body:
-                b, sign = shape_body[s2], -1.0
-            else:
-                continue
-            body.append(b)
-            pos.append(c.point)
-            normal.append(sign * c.normal)  # normal: object2 -> object1
-            force.append(sign * c.force)  # force: on object1
-        if not body:
-            return Contacts.empty()
-        return Contacts(np.array(body, int), np.array(pos, dtype=float),
-                        np.array(normal, dtype=float), np.array(force, dtype=float))
+        return decode_contacts(self.world.getLastCollisionResult(), self._shape_body,
+                               self._ground_shape_id)
 
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
         """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``."""

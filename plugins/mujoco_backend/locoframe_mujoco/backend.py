@@ -233,6 +233,18 @@ class MujocoBackend(Backend):
         return Contacts(self.model.geom_bodyid[robot_geom] - 1, con.pos[idx].copy(), normal,
                         force)
 
+    def contact_bodies(self) -> frozenset[int]:
+        """Bodies touching the floor (active contacts), without decoding forces."""
+        d = self.data
+        n = d.ncon
+        if n == 0:
+            return frozenset()
+        geom = d.contact.geom[:n]
+        active = d.contact.efc_address[:n] >= 0
+        g1, g2 = geom[active, 0], geom[active, 1]
+        robot = np.concatenate([g1[g2 == self._floor], g2[g1 == self._floor]])
+        return frozenset((self.model.geom_bodyid[robot] - 1).tolist())
+
     def _local_forces(self, idx: np.ndarray, adr: np.ndarray, dim: np.ndarray,
                       mu: np.ndarray) -> np.ndarray:
         """Contact-frame forces (k, 3): normal, tangential 1, tangential 2."""

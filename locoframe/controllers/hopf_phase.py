@@ -1,0 +1,53 @@
+"""Phase-space Hopf network (thesis 4.2, 4.6, 4.7), state ``(r, φ, c)``."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from locoframe.controllers.hopf_network import HopfNetwork
+from locoframe.controllers.hopf_params import FloatArray, wrap_angle
+
+
+class PhaseHopfNetwork(HopfNetwork):
+    """Phase-space network (4.2, 4.6, 4.7): state rows (r, φ, c), output r sin φ + c."""
+
+    form = "phase"
+
+    def _from_polar(self, r: FloatArray, phase: FloatArray, c: FloatArray) -> FloatArray:
+        return np.stack([r, phase, c]).astype(np.float64)
+
+    def _derivative(self, s: FloatArray, out: FloatArray) -> None:
+        p, g = self.params, self._a
+        np.multiply(s[1], 1j, out=self._e)
+        np.exp(self._e, out=self._e)
+        self._phase_rate(out[1])
+        np.multiply(s[0], s[0], out=g)
+        np.subtract(self._mu2, g, out=g)
+        g *= p.gamma_r
+        np.multiply(g, s[0], out=out[0])
+        np.subtract(self._C, s[2], out=out[2])
+        out[2] *= p.gamma_c
+
+    @property
+    def state(self) -> FloatArray:
+        """A copy of the (3, N) state (r, φ, c); φ is not wrapped."""
+        return self._s.copy()
+
+    def set_state(self, state: ArrayLike) -> None:
+        """Overwrite the (3, N) state (r, φ, c)."""
+        self._s[...] = self._check_public_state(state)
+
+    def amplitudes(self) -> FloatArray:
+        return self._s[0].copy()
+
+    def phases(self) -> FloatArray:
+        return wrap_angle(self._s[1])
+
+    def offsets(self) -> FloatArray:
+        return self._s[2].copy()
+
+    def outputs(self) -> FloatArray:
+        r, phi, c = self._s
+        return r * np.sin(phi) + c
+

@@ -1,0 +1,109 @@
+"""Building DART worlds: the robot's joint and contact setup, the ground, the world's solvers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from locoframe.backend import GRAVITY
+from locoframe.errors import ModelLoadError
+from locoframe_dart.engine import dartpy
+from locoframe_dart.rotations import _isometry
+from locoframe_dart.settings import DartSettings
+
+_DETECTORS = {"dart": dartpy.simulation.CollisionDetectorType.DART,
+              "fcl": dartpy.simulation.CollisionDetectorType.FCL,
+              "bullet": dartpy.simulation.CollisionDetectorType.BULLET,
+              "ode": dartpy.simulation.CollisionDetectorType.ODE}
+_LCP_TYPES = {"dantzig": "DantzigBoxedLcpSolver", "pgs": "PgsBoxedLcpSolver"}
+_GROUND_NAME = "locoframe_ground"
+GROUND_SIZE = (20.0, 20.0, 1.0)  # m, the ground box; its top face is z = 0
+
+
+def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings) -> None:
+    """Joints: position limits only, no damping, spring, friction; contact coefficients."""
+    s = settings
+    inf = math.inf
+    for joint in skel.getJoints():
+        n = joint.getNumDofs()
+        if n == 0 or joint.getType() == "FreeJoint":
+            continue
+        joint.setActuatorType(dartpy.dynamics.ActuatorType.FORCE)
+        joint.setLimitEnforcement(True)
+        for i in range(n):
+            joint.setVelocityLowerLimit(i, -inf)
+            joint.setVelocityUpperLimit(i, inf)
+            joint.setForceLowerLimit(i, -inf)
+            joint.setForceUpperLimit(i, inf)
+            joint.setDampingCoefficient(i, 0.0)
+            joint.setSpringStiffness(i, 0.0)
+            joint.setCoulombFriction(i, 0.0)
+    for bn in skel.getBodyNodes():
+        for sn in bn.getShapeNodes():
+            if sn.hasDynamicsAspect():
+                sn.getDynamicsAspect().setFrictionCoeff(s.friction)
+                sn.getDynamicsAspect().setRestitutionCoeff(s.restitution)
+    if s.self_collision:
+        skel.enableSelfCollisionCheck()
+        skel.disableAdjacentBodyCheck()
+    else:
+        skel.disableSelfCollisionCheck()
+
+
+def make_ground(settings: DartSettings) -> dartpy.dynamics.Skeleton:
+    """A static skeleton: one box welded to the world, top face at z = 0."""
+    s = settings
+    ground = dartpy.dynamics.Skeleton(_GROUND_NAME)
+    joint, body = ground.createWeldJointAndBodyNodePair()
+    body.setName(_GROUND_NAME)
+    if s.ground_shape == "box":
+        joint.setTransformFromParentBodyNode(
+            _isometry(np.eye(3), np.array([0.0, 0.0, -GROUND_SIZE[2] / 2])))
+        geometry = dartpy.dynamics.BoxShape(np.array(GROUND_SIZE))
+    else:
+        geometry = dartpy.dynamics.PlaneShape(np.array([0.0, 0.0, 1.0]), 0.0)
+    shape = body.createShapeNode(geometry, _GROUND_NAME)
+    shape.createVisualAspect()
+    shape.createCollisionAspect()
+    dyn = shape.createDynamicsAspect()
+    dyn.setFrictionCoeff(s.friction)
+    dyn.setRestitutionCoeff(s.restitution)
+    ground.setMobile(False)
+    return ground
+
+
+def make_world(settings: DartSettings) -> dartpy.simulation.World:
+    """An empty world: gravity, time step, collision detector, deactivation and LCP solvers."""
+    s = settings
+    world = dartpy.simulation.World()
+    world.setGravity(np.array([0.0, 0.0, -GRAVITY]))
+    world.setTimeStep(s.timestep)
+    world.setCollisionDetector(_DETECTORS[s.collision_detector])
+    detector = world.getCollisionDetector()
+    if s.collision_detector == "fcl":
+        shape = dartpy.collision.FCLCollisionDetector.PrimitiveShape
+        detector.setPrimitiveShapeType(shape.PRIMITIVE if s.fcl_primitive_shapes
+                                       else shape.MESH)
+    deact = world.getDeactivationOptions()
+    deact.mEnabled = s.deactivation
+    world.setDeactivationOptions(deact)
+    solver = world.getConstraintSolver()
+    # dartpy cannot construct LCP solvers: the default solver pair is Dantzig with a PGS
+    # fallback; PGS alone is that fallback promoted to primary.
+    pgs = solver.getSecondaryBoxedLcpSolver()
+    if pgs is None or pgs.getType() != "PgsBoxedLcpSolver":
+        raise ModelLoadError(f"dartpy {dartpy.__version__}: no PGS solver in the default "
+                             "constraint solver")
+    pgs.setOption(dartpy.constraint.PgsBoxedLcpSolverOption(s.pgs_iterations,
+                                                            s.pgs_tolerance))
+    if s.lcp_solver == "pgs":
+        solver.setSecondaryBoxedLcpSolver(None)
+        solver.setBoxedLcpSolver(pgs)
+    elif not s.lcp_fallback:
+        solver.setSecondaryBoxedLcpSolver(None)
+    if solver.getBoxedLcpSolver().getType() != _LCP_TYPES[s.lcp_solver]:
+        raise ModelLoadError(f"dartpy {dartpy.__version__}: cannot select the "
+                             f"{s.lcp_solver} LCP solver")
+    solver.setSplitImpulseEnabled(s.split_impulse)
+    return world
