@@ -88,3 +88,14 @@ def test_model_the_engine_cannot_load_names_file_and_reason(tmp_path, hoap2, bac
     else:  # an engine that tolerates a missing mesh must still load the rest correctly
         engine.close()
         pytest.skip(f"{backend} loads a URDF with a missing mesh (ignores it)")
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_load_feedback_keeps_the_starter_walking_on_every_engine(backend) -> None:
+    """The MuJoCo-evolved starter gait falls on PyBullet after 4.1 s open loop; with the
+    ankle-offset learning from the foot sensors (γl = γf = 0.01) it walks 20 s on every engine.
+    Measured forward: MuJoCo 0.918 m, PyBullet 0.497 m, DART 0.533 m."""
+    s = Session(backend, "hoap2")
+    w = s.walk(controller="cpg", gait=None, duration_s=20.0, seed=0,
+               controller_params={"feedback_gains": (0.01, 0.01)})
+    assert not w["fell"] and w["forward_m"] > 0.3

@@ -43,15 +43,15 @@ import numpy as np
 from pydantic import Field
 
 from locoframe.analysis.load_sensors import load_errors
+from locoframe.backend import GRAVITY as G
 from locoframe.controller import Controller, ControllerParams, Observation
 from locoframe.controllers.cpg_network import CpgNetwork
 from locoframe.controllers.hopf import CartesianHopfNetwork, HopfNetwork, PhaseHopfNetwork
-from locoframe.controllers.sine import REQUIRED_ROLES
+from locoframe.controllers.sine import role_arrays
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
 
-G = 9.81
 FORMS: dict[str, type[HopfNetwork]] = {"cartesian": CartesianHopfNetwork,
                                        "phase": PhaseHopfNetwork}
 #: Roles whose offset target learns from (ε_l, ε_f), and the sign of the law (role convention).
@@ -99,17 +99,8 @@ class CpgController(Controller):
               q0: np.ndarray) -> None:
         """Load the network, encode the gait and place the oscillators; ``q0`` (n,) role conv."""
         p = self.params
-        missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
-        if missing:
-            raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
-                              f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
-        gait, n = p.gait, len(robot.roles)
-        amp, phase = np.zeros(n), np.zeros(n)
-        offset = np.array(q0, dtype=float)  # undriven roles hold the start posture
-        for role, (a, phi, c) in gait.role_sines().items():
-            i = robot.role_index[role]
-            amp[i], phase[i], offset[i] = a, phi, c
-        offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+        gait = p.gait
+        amp, phase, offset = role_arrays(robot, gait, q0)  # exactly the sine controller's
         for role, trim in p.offset_trim.items():
             if role not in robot.role_index:
                 raise ConfigError(f"{role!r} is not a joint role of {robot.name!r}",

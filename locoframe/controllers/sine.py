@@ -16,6 +16,24 @@ REQUIRED_ROLES = ("torso_pitch", *(f"{s}_{j}" for s in "lr" for j in
                                    ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")))
 
 
+def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Amplitude, phase, offset (n,) over the robot's roles: the gait's sines, the torso pitch,
+    and the start posture ``q0`` for every role the gait does not drive."""
+    missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
+    if missing:
+        raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
+                          f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
+    n = len(robot.roles)
+    amp, phase = np.zeros(n), np.zeros(n)
+    offset = np.array(q0, dtype=float)
+    for role, (a, phi, c) in gait.role_sines().items():
+        i = robot.role_index[role]
+        amp[i], phase[i], offset[i] = a, phi, c
+    offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+    return amp, phase, offset
+
+
 class SineParams(ControllerParams):
     """Parameters of the sine controller."""
 
@@ -32,18 +50,8 @@ class SineController(Controller):
     def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
               q0: np.ndarray) -> None:
         """Arrays of amplitude, phase, offset (n,) over the robot's roles."""
-        missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
-        if missing:
-            raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
-                              f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
         gait = self.params.gait
-        n = len(robot.roles)
-        self._amp, self._phase = np.zeros(n), np.zeros(n)
-        self._offset = np.array(q0, dtype=float)  # undriven roles hold the start posture
-        for role, (a, phi, c) in gait.role_sines().items():
-            i = robot.role_index[role]
-            self._amp[i], self._phase[i], self._offset[i] = a, phi, c
-        self._offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+        self._amp, self._phase, self._offset = role_arrays(robot, gait, q0)
         self._q0 = np.array(q0, dtype=float)
         self._omega = gait.omega
         self._startup = gait.startup_s
