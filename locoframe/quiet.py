@@ -20,18 +20,22 @@ def flush_c_stdio() -> None:
 
 @contextlib.contextmanager
 def quiet_stdout() -> Iterator[None]:
-    """Point file descriptor 1 at /dev/null, flushing C stdio before restoring it."""
+    """Point file descriptors 1 and 2 at /dev/null meanwhile, flushing C stdio before restoring
+    them (Bullet prints its banner to either, depending on the build)."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
         yield
     finally:
         _LIBC.fflush(None)
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
 
 
 _REGISTERED = [False]

@@ -10,6 +10,7 @@ from typing import Any
 
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.backend import Backend
+from locoframe.config import validate
 from locoframe.controller import Controller
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError, UnknownNameError
@@ -66,10 +67,12 @@ class Session:
         self.robot = load_robot(reg.robot_path(robot))
         cls = reg.get("backends", backend)
         try:
-            self.backend: Backend = cls(settings or {})
-        except ValueError as exc:
-            raise ConfigError(f"bad settings for backend {backend!r}: {exc}",
+            checked = validate(cls.Settings, settings or {})
+        except ConfigError as exc:
+            raise ConfigError(f"backend {backend!r}: {exc} (see the engine's settings with "
+                              f"'locoframe stand --backend {backend} --json')",
                               field="backend_settings") from None
+        self.backend: Backend = cls(checked)
         self.backend.load(self.robot)
 
     def stand(self, *, duration_s: float) -> dict:
