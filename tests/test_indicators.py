@@ -133,3 +133,29 @@ def test_walk_out_writes_table_record_and_plots(tmp_path) -> None:
     assert record["config"]["seed"] == 1 and record["versions"]["engine"]
     assert {"std", "n"} <= set(record["spread"][0])
     assert (out / "plots" / "cop.png").is_file()
+
+
+def test_phase_from_foot_contacts_when_the_controller_has_none(hoap2) -> None:
+    """A controller without a gait phase: the sampler takes it from foot touch-downs, and the
+    convention holds (the left foot carries the load at 0.25, the right at 0.75)."""
+    from locoframe.controllers.sine import SineController
+
+    class NoPhase(SineController):
+        name = "no_phase"
+
+        def phase(self) -> float:
+            return float("nan")
+
+    backend = get_registry().get("backends", "mujoco")()
+    backend.load(hoap2)
+    _, gait = resolve_gait(hoap2, None)
+    sampler = PoincareSampler(hoap2, backend, make_indicators(["foot_loads"]), start_s=3.0)
+    run_walk(backend, hoap2, NoPhase({"gait": gait}), gait="starter", duration_s=12.0, seed=0,
+             observers=[sampler])
+    df = sampler.table()
+    assert set(df["section"]) == set(SECTIONS)
+    loads = df.pivot_table(index=["time", "section"], columns="component", values="value")
+    left = loads[[c for c in loads if c.startswith("l_")]].sum(axis=1)
+    right = loads[[c for c in loads if c.startswith("r_")]].sum(axis=1)
+    share = (left / (left + right)).groupby(level="section").mean()
+    assert share[0.25] > 0.6 and share[0.75] < 0.4, share

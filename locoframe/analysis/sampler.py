@@ -25,40 +25,51 @@ import pandas as pd
 
 from locoframe.analysis.gait_frame import GaitFrame
 from locoframe.analysis.poincare import SECTIONS, SectionDetector
-from locoframe.backend import GRAVITY, Backend
+from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.indicator import Indicator
 from locoframe.robot import Robot
 
 
 class ContactPhase:
-    """Gait phase from foot contacts: s = 0 at left touch-down, 0.5 at right touch-down,
-    interpolated in time between touch-downs using the last measured half-periods."""
+    """Gait phase from the foot loads, for controllers without a phase of their own.
 
-    def __init__(self, backend: Backend, robot: Robot, load_fraction: float = 0.05):
+    λ = F_left / (F_left + F_right) rises through 1/2 when the weight moves onto the left foot
+    (s = 0, so that mid left stance is near 0.25) and falls through 1/2 when it moves onto the
+    right (s = 0.5); between these events s advances at the rate of the last half-period.
+    Contact forces chatter from step to step (a scuffing swing foot), so λ is low-passed
+    (``FILTER_S``) and must leave the band [0.4, 0.6] between events.
+    """
+
+    BAND = 0.1
+    FILTER_S = 0.05
+
+    def __init__(self, backend: Backend, robot: Robot):
         self._feet = [backend.body_index(robot.foot(s).link) for s in ("left", "right")]
-        self._f_min = load_fraction * robot.mass * GRAVITY
-        self._loaded = [True, True]
-        self._last_td: list[float | None] = [None, None]
+        self._side: int | None = None  # 0: weight on the left, 1: on the right
+        self._last_event: float | None = None
         self._half = math.nan
+        self._share = 0.5
+        self._alpha = backend.dt / (self.FILTER_S + backend.dt)
 
     def update(self, t: float, backend: Backend) -> float:
-        """Phase at ``t`` from the contacts of the last step (NaN until two touch-downs)."""
+        """Phase at ``t`` from the contacts of the last step (NaN until two events)."""
         c = backend.contacts()
-        for k, body in enumerate(self._feet):
-            loaded = c.force[c.body == body, 2].sum() > self._f_min
-            if loaded and not self._loaded[k]:
-                other = self._last_td[1 - k]
-                if other is not None:
-                    self._half = t - other
-                self._last_td[k] = t
-            self._loaded[k] = loaded
-        last = [x for x in self._last_td if x is not None]
-        if not last or not math.isfinite(self._half):
+        left, right = (c.force[c.body == b, 2].sum() for b in self._feet)
+        if left + right > 0:
+            self._share += self._alpha * (left / (left + right) - self._share)
+            share = self._share
+            side = 0 if share > 0.5 + self.BAND else 1 if share < 0.5 - self.BAND else None
+            if side is not None and side != self._side:
+                if self._side is not None and self._last_event is not None:
+                    self._half = t - self._last_event
+                if self._side is not None:
+                    self._last_event = t
+                self._side = side
+        if self._last_event is None or not math.isfinite(self._half):
             return math.nan
-        k = int(np.argmax([-1e9 if x is None else x for x in self._last_td]))
-        frac = min((t - self._last_td[k]) / self._half, 0.999)
-        return (0.5 * k + 0.5 * frac) % 1.0
+        frac = min((t - self._last_event) / self._half, 0.999)
+        return (0.5 * self._side + 0.5 * frac) % 1.0
 
 
 CONTACT_WINDOW_STEPS = 5
