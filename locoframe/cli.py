@@ -36,6 +36,7 @@ class CommandConfig(BaseModel):
     backend: str = "mujoco"
     robot: str = "hoap2"
     backend_settings: dict[str, Any] = Field(default_factory=dict)
+    controller_params: dict[str, Any] = Field(default_factory=dict)
     json_output: bool = Field(False, alias="json")
     duration: float | None = Field(None, gt=0, le=3600)
     seed: int = Field(0, ge=0)
@@ -123,7 +124,7 @@ def _kick(text: str) -> tuple[str, float, float]:
 
 
 def _controller_params(cfg: CommandConfig) -> dict[str, Any]:
-    params: dict[str, Any] = {}
+    params: dict[str, Any] = dict(cfg.controller_params)
     if cfg.form is not None:
         params["form"] = cfg.form
     if cfg.network is not None:

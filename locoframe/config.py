@@ -42,7 +42,22 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
         field = ".".join(str(p) for p in err["loc"]) or None
         value = err.get("input")
         shown = "" if err["type"] == "missing" else f" (got {value!r})"
-        raise ConfigError(f"{err['msg']}{shown}", file=file and str(file), field=field) from None
+        allowed = ""
+        if err["type"] == "extra_forbidden":
+            allowed = f"; allowed: {', '.join(_allowed_keys(model, err['loc'][:-1]))}"
+        raise ConfigError(f"{err['msg']}{shown}{allowed}", file=file and str(file),
+                          field=field) from None
+
+
+def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
+    """Field names of the (nested) model at ``loc``, as far as it can be followed."""
+    for part in loc:
+        field = model.model_fields.get(str(part)) if isinstance(part, str) else None
+        sub = getattr(field, "annotation", None) if field else None
+        if not (isinstance(sub, type) and issubclass(sub, BaseModel)):
+            return sorted(model.model_fields)
+        model = sub
+    return sorted(model.model_fields)
 
 
 def load_model(model: type[M], path: str | Path) -> M:

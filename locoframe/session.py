@@ -47,9 +47,10 @@ def make_controller(name: str, robot: Robot, gait: SineGait | None,
     if "gait" in cls.Params.model_fields and gait is not None:
         params["gait"] = gait
     try:
-        return cls(params)
-    except ValueError as exc:
-        raise ConfigError(f"bad parameters for controller {name!r}: {exc}") from None
+        checked = validate(cls.Params, params)
+    except ConfigError as exc:
+        raise ConfigError(f"controller {name!r}: {exc}", field="controller_params") from None
+    return cls(checked)
 
 
 def make_indicators(names: list[str] | None) -> list[Indicator]:
