@@ -33,6 +33,10 @@ def main() -> None:
         walk = run_walk(s.backend, s.robot, make_controller("sine", s.robot, gait), gait=a.gait,
                         duration_s=a.duration, seed=0, observers=[sampler])
         df = sampler.table()
+        if df.empty:
+            print(f"{name:9s} fell at {walk['fall_time_s']} s: no samples")
+            s.close()
+            continue
 
         def wide(ind: str, df=df):
             return df[df.indicator == ind].pivot_table(index="time", columns="component",
