@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import math
 import os
 import sys
 from collections.abc import Iterator
@@ -22,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import LocoframeError
+from locoframe.experiments.record import json_safe
 from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
 from locoframe.quiet import flush_c_stdio
@@ -146,16 +146,6 @@ def _config(args: argparse.Namespace) -> CommandConfig:
     return validate(CommandConfig, merged, file=args.config if set(data) else None)
 
 
-def _json_safe(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_json_safe(v) for v in obj]
-    return obj
-
-
 @contextlib.contextmanager
 def _stdout_reserved_for_json() -> Iterator[TextIO]:
     """Send everything else written to stdout (engines' C code included) to stderr; yield a
@@ -236,7 +226,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         if not cfg.json_output:
             print_summary(args.command, result)
     if json_out is not None:
-        json_out.write(json.dumps(_json_safe(result)) + "\n")
+        json_out.write(json.dumps(json_safe(result)) + "\n")
     if args.command == "check" and not result["passed"]:
         return 1
     if args.command == "walk" and result.get("failed"):

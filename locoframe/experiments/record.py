@@ -13,13 +13,14 @@ from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler, describe_indicators
 
 
-def _clean(obj: Any) -> Any:
+def json_safe(obj: Any) -> Any:
+    """``obj`` with non-finite floats as None (JSON has no NaN), recursively."""
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
+        return {k: json_safe(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
+        return [json_safe(v) for v in obj]
     return obj
 
 
@@ -42,5 +43,5 @@ def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],
         "spread": spread.to_dict(orient="records"),
         "plots": [str(p.relative_to(out)) for p in plots],
     }
-    (out / "run.json").write_text(json.dumps(_clean(record), indent=2))
+    (out / "run.json").write_text(json.dumps(json_safe(record), indent=2))
     return record
