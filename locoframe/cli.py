@@ -53,6 +53,10 @@ class CommandConfig(BaseModel):
     form: str | None = None
     kick: tuple[str, float, float] | None = None
     backends: list[str] | None = None
+    frequency: float = Field(1.0, gt=0, le=5)
+    particles: int = Field(40, ge=2)
+    iterations: int = Field(100, ge=1)
+    workers: int | None = Field(None, ge=1)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -92,6 +96,15 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("--form", help="phase or cartesian")
     plot.add_argument("--integrator", help="euler or rk4")
     sub.add_parser("check", parents=[sim], help="physics identities on scripted motions")
+    search = sub.add_parser("search", parents=[sim],
+                            help="evolve a sine gait with the thesis' PSO (resumes in --out)")
+    search.add_argument("--out", required=True, help="folder for evaluations, state, best.toml")
+    search.add_argument("--frequency", type=float, help="gait frequency, Hz (default 1.0)")
+    search.add_argument("--particles", type=int, help="swarm size (default 40)")
+    search.add_argument("--iterations", type=int, help="PSO iterations (default 100)")
+    search.add_argument("--duration", type=float, help="evaluation horizon, s (default 10)")
+    search.add_argument("--seed", type=int, help="random seed (default 0)")
+    search.add_argument("--workers", type=int, help="processes (default: one per core)")
     cmp = sub.add_parser("compare", parents=[common],
                          help="stand, check and walk on several backends, side by side")
     cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
@@ -197,6 +210,18 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             print_plugins(result)
     elif args.command == "cpg-plot":
         result = _cpg_plot(cfg)
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "search":
+        from locoframe.experiments.gait_search import run_search
+
+        pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
+                         frequency=cfg.frequency, particles=cfg.particles,
+                         iterations=cfg.iterations, horizon_s=cfg.duration or 10.0,
+                         seed=cfg.seed, workers=cfg.workers or os.cpu_count() or 1,
+                         settings=cfg.backend_settings, quiet=cfg.json_output)
+        result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
+                  "best_gait": str(Path(cfg.out) / "best.toml")}
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "compare":

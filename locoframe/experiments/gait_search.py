@@ -23,6 +23,7 @@ import numpy as np
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
+from locoframe.errors import ConfigError
 from locoframe.experiments.episode import run_episode
 from locoframe.optimize.pso import PSO, PSOSettings
 from locoframe.registry import get_registry
@@ -73,21 +74,28 @@ def seeded_particles(rng: np.random.Generator, k: int, lo: np.ndarray,
 def run_search(out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
                frequency: float = 1.0, particles: int = 40, iterations: int = 100,
                horizon_s: float = 10.0, seed: int = 0, workers: int = 2,
-               amplitude_scale: float = 0.5, settings: dict[str, Any] | None = None) -> None:
-    """Run (or resume) a search, writing results under ``out`` as it goes."""
+               amplitude_scale: float = 0.5, settings: dict[str, Any] | None = None,
+               quiet: bool = False) -> PSO:
+    """Run (or resume) a search, writing results under ``out`` as it goes; returns the swarm.
+
+    Resuming needs the same configuration (``iterations`` may grow); evaluations of an
+    iteration that was interrupted before its state was saved are dropped and redone.
+    """
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(seed)
     lo, hi, periodic = search_bounds(amplitude_scale)
     pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles), periodic=periodic,
               initial=seeded_particles(rng, particles // 3, lo, hi))
-    state_file = out / "state.json"
+    config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
+              "particles": particles, "horizon_s": horizon_s, "seed": seed,
+              "amplitude_scale": amplitude_scale, "settings": settings or {},
+              "keys": list(SEARCH_KEYS)}
+    state_file, config_file = out / "state.json", out / "config.json"
     if state_file.exists():
+        _check_same_config(config_file, config)
         pso.restore(json.loads(state_file.read_text()))
-    (out / "config.json").write_text(json.dumps(
-        {"backend": backend, "robot": robot, "frequency_hz": frequency, "particles": particles,
-         "iterations": iterations, "horizon_s": horizon_s, "seed": seed,
-         "amplitude_scale": amplitude_scale, "settings": settings or {},
-         "keys": list(SEARCH_KEYS)}, indent=2))
+        _drop_unsaved(out / "evaluations.jsonl", pso.iteration)
+    config_file.write_text(json.dumps({**config, "iterations": iterations}, indent=2))
     with ProcessPoolExecutor(workers, initializer=_init_worker,
                              initargs=(backend, robot, settings or {})) as pool, \
             (out / "evaluations.jsonl").open("a") as log:
@@ -103,7 +111,27 @@ def run_search(out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
             best = SineGait.from_vector(pso.g_best.tolist(), frequency_hz=frequency,
                                         name=f"search-{frequency:g}hz")
             write_gait(out / "best.toml", best, f"PSO best, fitness {pso.g_fit:.4f}")
-            print(f"iter {pso.iteration}: best {pso.g_fit:.3f}", flush=True)
+            if not quiet:
+                print(f"iter {pso.iteration}: best {pso.g_fit:.3f}", flush=True)
+    return pso
+
+
+def _check_same_config(path: Path, config: dict[str, Any]) -> None:
+    """A resumed search must be the same search."""
+    old = json.loads(path.read_text())
+    for key, value in config.items():
+        if old.get(key) != value:
+            raise ConfigError(f"cannot resume: {key} was {old.get(key)!r}, now {value!r}; use "
+                              "another --out or the same settings", file=str(path), field=key)
+
+
+def _drop_unsaved(log: Path, iteration: int) -> None:
+    """Keep only evaluations of iterations whose swarm state was saved."""
+    if not log.exists():
+        return
+    rows = [line for line in log.read_text().splitlines()
+            if line and json.loads(line)["iteration"] < iteration]
+    log.write_text("".join(f"{r}\n" for r in rows))
 
 
 def write_gait(path: Path, gait: SineGait, description: str) -> None:
