@@ -20,7 +20,7 @@ from typing import Any, TextIO
 from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.config import load_toml, validate
-from locoframe.errors import LocoframeError
+from locoframe.errors import ConfigError, LocoframeError
 from locoframe.experiments.record import json_safe
 from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
@@ -57,6 +57,9 @@ class CommandConfig(BaseModel):
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
     workers: int | None = Field(None, ge=1)
+    forces: list[float] | None = None
+    runs: int = Field(10, ge=1)
+    cycles: int = Field(10, ge=1)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -105,6 +108,18 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--duration", type=float, help="evaluation horizon, s (default 10)")
     search.add_argument("--seed", type=int, help="random seed (default 0)")
     search.add_argument("--workers", type=int, help="processes (default: one per core)")
+    stab = sub.add_parser("stability", parents=[sim],
+                          help="pushed walks per force level: success levels and spread")
+    stab.add_argument("--out", required=True, help="folder for runs, samples, spread, success")
+    stab.add_argument("--forces", type=_floats, required=True, help="force levels, N: 0,0.5,1")
+    stab.add_argument("--runs", type=int, help="runs per force level (default 10)")
+    stab.add_argument("--controller", help="controller name (default sine)")
+    stab.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
+    stab.add_argument("--cycles", type=int, help="gait cycles sampled per run (default 10)")
+    stab.add_argument("--sample-after", type=float, help="start-up before pushes, s (default 5)")
+    stab.add_argument("--indicators", type=_names, help="comma-separated (default: all)")
+    stab.add_argument("--seed", type=int, help="random seed (default 0)")
+    stab.add_argument("--workers", type=int, help="processes (default: one per core)")
     cmp = sub.add_parser("compare", parents=[common],
                          help="stand, check and walk on several backends, side by side")
     cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
@@ -118,6 +133,13 @@ def _parser() -> argparse.ArgumentParser:
 
 def _names(text: str) -> list[str]:
     return [t.strip() for t in text.split(",") if t.strip()]
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers 'a,b,...', got {text!r}") from None
 
 
 def _pair(text: str) -> tuple[float, float]:
@@ -222,6 +244,19 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                          settings=cfg.backend_settings, quiet=cfg.json_output)
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait": str(Path(cfg.out) / "best.toml")}
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "stability":
+        from locoframe.experiments.stability import run_stability
+
+        if any(f < 0 for f in cfg.forces or []):
+            raise ConfigError(f"force levels must be >= 0 N, got {cfg.forces}", field="forces")
+        result = run_stability(
+            Path(cfg.out), forces=cfg.forces or [], runs=cfg.runs, backend=cfg.backend,
+            robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
+            controller_params=_controller_params(cfg), settings=cfg.backend_settings,
+            indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
+            seed=cfg.seed, workers=cfg.workers or os.cpu_count() or 1)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "compare":

@@ -45,6 +45,14 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
         console.print(t)
         console.print("passed" if result["passed"] else "FAILED")
         return
+    if command == "stability":
+        t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
+        for col in ("force (N)", "runs", "success (no fall)"):
+            t.add_column(col)
+        for row in result["success"]:
+            t.add_row(f"{row['force_n']:g}", str(row["runs"]), f"{row['success']:.2f}")
+        console.print(t)
+        return
     t = Table(title=command)
     t.add_column("key")
     t.add_column("value")
