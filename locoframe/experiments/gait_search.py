@@ -23,8 +23,8 @@ import numpy as np
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
-from locoframe.errors import ConfigError
 from locoframe.experiments.episode import run_episode
+from locoframe.experiments.resume import check_same_config
 from locoframe.optimize.pso import PSO, PSOSettings
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
@@ -92,7 +92,7 @@ def run_search(out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
               "keys": list(SEARCH_KEYS)}
     state_file, config_file = out / "state.json", out / "config.json"
     if state_file.exists():
-        _check_same_config(config_file, config)
+        check_same_config(config_file, config)
         pso.restore(json.loads(state_file.read_text()))
         _drop_unsaved(out / "evaluations.jsonl", pso.iteration)
     config_file.write_text(json.dumps({**config, "iterations": iterations}, indent=2))
@@ -114,15 +114,6 @@ def run_search(out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
             if not quiet:
                 print(f"iter {pso.iteration}: best {pso.g_fit:.3f}", flush=True)
     return pso
-
-
-def _check_same_config(path: Path, config: dict[str, Any]) -> None:
-    """A resumed search must be the same search."""
-    old = json.loads(path.read_text())
-    for key, value in config.items():
-        if old.get(key) != value:
-            raise ConfigError(f"cannot resume: {key} was {old.get(key)!r}, now {value!r}; use "
-                              "another --out or the same settings", file=str(path), field=key)
 
 
 def _drop_unsaved(log: Path, iteration: int) -> None:

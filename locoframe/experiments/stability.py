@@ -24,8 +24,8 @@ import pandas as pd
 
 from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.errors import ConfigError
 from locoframe.experiments.record import json_safe
+from locoframe.experiments.resume import check_same_config
 from locoframe.perturbations.push import RandomPush
 
 _WORKER: dict[str, Any] = {}
@@ -83,7 +83,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             "controller_params": controller_params or {}, "settings": settings or {},
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
             "forces": list(forces), "runs": runs}
-    _check_or_write_spec(out / "config.json", spec)
+    check_same_config(out / "config.json", spec, ignore=("runs",))  # more runs: fine
+    (out / "config.json").write_text(json.dumps(spec, indent=2))
     spec["duration_s"] = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
     done = _finished(out)
     jobs = [(k, r, f) for k, f in enumerate(forces) for r in range(runs)
@@ -105,18 +106,6 @@ def _gait_frequency(spec: dict[str, Any]) -> float:
 
     robot = load_robot(get_registry().robot_path(spec["robot"]))
     return resolve_gait(robot, spec["gait"])[1].frequency_hz
-
-
-def _check_or_write_spec(path: Path, spec: dict[str, Any]) -> None:
-    """A resumed sweep must be the same sweep (more runs per force are allowed)."""
-    if path.exists():
-        old = json.loads(path.read_text())
-        for key, value in spec.items():
-            if key != "runs" and old.get(key) != value:
-                raise ConfigError(f"cannot resume: {key} was {old.get(key)!r}, now {value!r}; "
-                                  "use another --out or the same settings", file=str(path),
-                                  field=key)
-    path.write_text(json.dumps(spec, indent=2))
 
 
 def _finished(out: Path) -> set[str]:
