@@ -2,9 +2,9 @@
 
     python benchmarks/walk_identities.py [--gait gentle] [--duration 14]
 
-Samples after 5 s; exclusions as ERRATA §2: F_z < 0.2 M g, and samples within ±5 ms of a change
-in the set of feet touching the ground. Prints median and max |CoP − ZMP| with and without the
-contact-change exclusion.
+Samples after 5 s; exclusions as docs/physics.md §2.2: F_z < 0.2 M g, and samples within ±5 ms
+of a change in the set of feet touching the ground. Prints median and max |CoP − ZMP| with and
+without the contact-change exclusion.
 """
 
 from __future__ import annotations

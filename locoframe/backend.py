@@ -3,7 +3,8 @@
 Timing contract. ``snapshot()`` called after ``step()`` describes the step just taken, k:
 positions, orientations, velocities and applied torques at the *start* of step k, the contact
 forces acting during step k, and accelerations ``a_k = (v_{k+1} - v_k) / dt`` (COM linear and
-angular), so that the Newton–Euler identities of ERRATA §2 hold sample by sample.
+angular), so that the Newton–Euler identities of docs/physics.md §2 hold sample by sample
+(per engine: docs/timing.md).
 
 Engines that only report the post-step state (PyBullet, DART) need the state before the step
 too: call ``prepare_snapshot()`` before a ``step()`` whose snapshot you will want. It costs a
@@ -177,6 +178,20 @@ class Backend(ABC):
         """Bodies touching the ground in the step just taken (engines may do this cheaply)."""
         return frozenset(int(b) for b in self.contacts().body)
 
+    def engine_joint_torques(self) -> np.ndarray:
+        """Optional: joint torques (nj,) the engine applied during the step just taken, N m.
+
+        Joint convention, role order, as the engine's *own* state reports them (not this
+        package's servo law): the conformance suite compares them with the law evaluated at the
+        snapshot's q, qd, so they must come from somewhere the law cannot reach, e.g. the
+        engine's generalised actuator force or its inverse dynamics of the measured motion.
+        Contact forces are not included; a joint-limit constraint acting during the step may
+        be (engines differ), so a check keeps the joints off their limits. Call it after a step
+        prepared with ``prepare_snapshot()`` (engines that can do without may). Backends that
+        cannot read this raise ``NotImplementedError`` (the default).
+        """
+        raise NotImplementedError(f"{self.name}: engine_joint_torques() is not implemented")
+
     @property
     @abstractmethod
     def body_names(self) -> tuple[str, ...]:
@@ -198,3 +213,24 @@ class Backend(ABC):
     def body_index(self, name: str) -> int:
         """Index of the link called ``name`` in the snapshot's body arrays."""
         return self.body_names.index(name)
+
+    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray] | None:
+        """Optional: ``n`` steps whose inputs are known in advance, run by the engine alone.
+
+        Exactly (bit for bit) the step loop ``set_targets(targets[i])``; ``apply_force(b,
+        forces[i, b])`` for each body with a nonzero force; ``step()``. ``targets`` (n, nj):
+        servo targets, joint convention; ``forces`` (n, nb, 3): N at each body's COM, world
+        frame (nb = ``len(body_names)``). Returns the root positions (n, 3) and orientations
+        (n, 4) wxyz after each step and leaves the engine in the state after the last one
+        (``base_pose``, ``joint_state``, ``time`` as after the loop; ``snapshot()`` needs a
+        ``prepare_snapshot()`` before a later ``step()``). No force may be queued on entry.
+
+        On divergence raises :class:`SimulationDivergedError` as ``step()`` would (engine left
+        after the diverged step), with attributes ``step`` (its index in this call) and
+        ``base_pos``, ``base_quat`` (the poses after the steps before it).
+
+        None (the default): not supported, nothing done. A zero-step call (``n = 0``) returns
+        empty arrays if supported, and changes nothing.
+        """
+        return None

@@ -44,9 +44,9 @@ def locoframe_register_indicators() -> list[type]:
 @hookimpl
 def locoframe_register_perturbations() -> list[type]:
     """Random torso pushes (thesis §5.3)."""
-    from locoframe.perturbations.push import RandomPush
+    from locoframe.perturbations.push import ConstantPush, RandomPush
 
-    return [RandomPush]
+    return [RandomPush, ConstantPush]
 
 
 @hookimpl

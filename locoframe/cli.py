@@ -21,7 +21,10 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import ConfigError, LocoframeError
+from locoframe.experiments.check import run_check
 from locoframe.experiments.record import json_safe
+from locoframe.experiments.stand import stand
+from locoframe.experiments.walk import walk
 from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
 from locoframe.quiet import flush_c_stdio
@@ -270,17 +273,18 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         session = Session(cfg.backend, cfg.robot, cfg.backend_settings)
         try:
             if args.command == "stand":
-                result = session.stand(duration_s=cfg.duration or 3.0)
+                result = stand(session, duration_s=cfg.duration or 3.0)
             elif args.command == "walk":
                 pushes = [RandomPush({"force_n": cfg.push})] if cfg.push > 0 else []
-                result = session.walk(
-                    controller=cfg.controller, gait=cfg.gait, duration_s=cfg.duration or 20.0,
-                    seed=cfg.seed, controller_params=_controller_params(cfg),
+                result = walk(
+                    session, controller=cfg.controller, gait=cfg.gait,
+                    duration_s=cfg.duration or 20.0, seed=cfg.seed,
+                    controller_params=_controller_params(cfg),
                     out=Path(cfg.out) if cfg.out else None, indicators=cfg.indicators,
                     sample_after_s=cfg.sample_after, max_cycles=cfg.max_cycles,
                     perturbations=pushes)
             else:
-                result = session.check()
+                result = run_check(session.backend, session.robot)
         finally:
             session.close()
         if not cfg.json_output:
@@ -289,7 +293,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         json_out.write(json.dumps(json_safe(result)) + "\n")
     if args.command == "check" and not result["passed"]:
         return 1
-    if args.command == "walk" and result.get("failed"):
+    if args.command in ("walk", "stand") and result.get("failed"):
         return 1
     return 0
 

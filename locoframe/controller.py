@@ -73,6 +73,9 @@ class Controller(ABC):
 
     name: ClassVar[str]
     Params: ClassVar[type[ControllerParams]] = ControllerParams
+    #: True iff ``step`` never reads the Observation (its targets follow from t and its own
+    #: state): such runs can be computed ahead (``locoframe.experiments.open_loop``).
+    open_loop: ClassVar[bool] = False
 
     def __init__(self, params: ControllerParams | dict[str, Any] | None = None):
         if isinstance(params, ControllerParams):

@@ -1,11 +1,12 @@
-"""Whole-body quantities from a snapshot: CoM, CoP, ZMP, CMP, FRI, and the ERRATA §2 identities.
+"""Whole-body quantities from a snapshot: CoM, CoP, ZMP, CMP, FRI; identities of docs/physics.md §2.
 
 All on flat ground z = 0, world frame. ``g`` is the magnitude of gravity. Equations:
 
 * CoP from contacts (5.2, contact-wrench form valid for contact points off z = 0):
   p_x = −M_Oy / F_z, p_y = M_Ox / F_z with M_O = Σ q_j × f_j (h = 0).
-* ZMP from the dynamics (ERRATA I2, with push terms), via the total rate of angular momentum
-  about the origin L̇_O = Σ (r_i × m_i a_i + Ḣ_i), Ḣ_i = I_i (ω_{k+1} − ω_k)/dt + ω_i × I_i ω_i.
+* ZMP from the dynamics (docs/physics.md I2, with push terms), via the total rate of angular
+  momentum about the origin L̇_O = Σ (r_i × m_i a_i + Ḣ_i),
+  Ḣ_i = I_i (ω_{k+1} − ω_k)/dt + ω_i × I_i ω_i.
 * CMP (5.5): G_xy − (F_xy / F_z) G_z with F the ground reaction force.
 * FRI (5.4 corrected): the stance foot treated as motionless.
 """
@@ -83,7 +84,7 @@ def dynamic_wrench(snap: Snapshot, *, with_push: bool = True) -> tuple[np.ndarra
 
 
 def zmp(snap: Snapshot, *, with_push: bool = True) -> np.ndarray:
-    """ZMP (2,) from the multibody dynamics (ERRATA I2), push terms included by default."""
+    """ZMP (2,) from the multibody dynamics (docs/physics.md I2), push terms included by default."""
     f, m = dynamic_wrench(snap, with_push=with_push)
     return np.array([-m[1], m[0]]) / f[2]
 
@@ -106,7 +107,7 @@ def cmp_from_moment(snap: Snapshot) -> np.ndarray:
 
 
 def fri(snap: Snapshot, foot: int) -> np.ndarray:
-    """FRI (2,) with body ``foot`` the stance foot (ERRATA 5.4, push terms included)."""
+    """FRI (2,) with body ``foot`` the stance foot (docs/physics.md eq. 5.4, with push terms)."""
     b = snap.bodies
     others = np.arange(len(b.mass)) != foot
     m, r, a = b.mass[others], b.com[others], b.lin_acc[others]
@@ -137,7 +138,7 @@ class Residuals:
 
 
 def residuals(snap: Snapshot) -> Residuals:
-    """The ERRATA §2 identities I1, I2, I4, I5 evaluated on one snapshot."""
+    """The identities I1, I2, I4, I5 of docs/physics.md §2 evaluated on one snapshot."""
     weight = snap.bodies.mass.sum() * GRAVITY
     f_dyn, _ = dynamic_wrench(snap)
     f = grf(snap)

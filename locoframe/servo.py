@@ -13,21 +13,36 @@ from locoframe.robot import Robot
 
 def servo_torque(q_target: np.ndarray, q: np.ndarray, qd: np.ndarray, kp: np.ndarray,
                  kd: np.ndarray, tau_max: np.ndarray) -> np.ndarray:
-    """Servo torques (n,) for targets, angles and velocities (n,), joint convention."""
-    return np.clip(kp * (q_target - q) - kd * qd, -tau_max, tau_max)
+    """Servo torques (n,) for targets, angles and velocities (n,), joint convention.
+
+    ``np.minimum(np.maximum(...))`` is ``np.clip`` without its Python wrapper (same values).
+    """
+    return np.minimum(np.maximum(kp * (q_target - q) - kd * qd, -tau_max), tau_max)
 
 
 class TargetFilter:
-    """Role targets -> joint targets: sign, joint limits, rate limit (velocity_limit · dt)."""
+    """Role targets -> joint targets: sign, joint limits, rate limit (velocity_limit · dt).
+
+    Per step it is seven in-place ufunc calls on preallocated arrays (the same values as the
+    two ``np.clip`` of the formula, without their wrapper or any allocation).
+    """
 
     def __init__(self, robot: Robot, dt: float, q_start: np.ndarray):
-        self._sign = robot.sign
-        self._lo, self._hi = robot.joint_lower, robot.joint_upper
+        self._sign = robot.sign.astype(float)
+        self._lo, self._hi = robot.joint_lower.astype(float), robot.joint_upper.astype(float)
         self._step = robot.velocity_limit * dt
+        self._neg_step = -self._step
         self._q = np.array(q_start, dtype=float)  # joint convention
+        self._d = np.empty_like(self._q)
 
     def __call__(self, role_targets: np.ndarray) -> np.ndarray:
-        """Joint targets (n,) for role targets (n,)."""
-        want = np.clip(self._sign * role_targets, self._lo, self._hi)
-        self._q += np.clip(want - self._q, -self._step, self._step)
-        return self._q
+        """Joint targets (n,) for role targets (n,); the array is the filter's own state."""
+        d, q = self._d, self._q
+        np.multiply(self._sign, role_targets, out=d)
+        np.maximum(d, self._lo, out=d)
+        np.minimum(d, self._hi, out=d)  # want = clip(sign * role, lo, hi)
+        np.subtract(d, q, out=d)
+        np.maximum(d, self._neg_step, out=d)
+        np.minimum(d, self._step, out=d)  # clip(want - q, ±step)
+        np.add(q, d, out=q)
+        return q

@@ -1,6 +1,7 @@
 """Names to objects: a backend, a robot, a controller and its gait, from the registry.
 
-The command line and the Python API both go through :class:`Session`.
+A :class:`Session` is a factory (one backend with one robot loaded); the experiments in
+:mod:`locoframe.experiments` take one and run on it. This module imports no experiment.
 """
 
 from __future__ import annotations
@@ -8,16 +9,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from locoframe.analysis.sampler import PoincareSampler
 from locoframe.backend import Backend
 from locoframe.config import validate
 from locoframe.controller import Controller
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError, UnknownNameError
-from locoframe.experiments.check import run_check
-from locoframe.experiments.record import write_run
-from locoframe.experiments.stand import run_stand
-from locoframe.experiments.walk import run_walk
 from locoframe.indicator import Indicator
 from locoframe.registry import KINDS, get_registry
 from locoframe.robot import Robot, load_robot
@@ -76,46 +72,15 @@ class Session:
         self.backend: Backend = cls(checked)
         self.backend.load(self.robot)
 
-    def stand(self, *, duration_s: float) -> dict:
-        """The ``stand`` summary."""
-        return run_stand(self.backend, self.robot, duration_s=duration_s) | {
-            "engine": self.backend.describe()}
-
-    def walk(self, *, controller: str, gait: str | None, duration_s: float, seed: int,
-             controller_params: dict[str, Any] | None = None, out: Path | None = None,
-             indicators: list[str] | None = None, sample_after_s: float = 5.0,
-             max_cycles: int | None = None, perturbations: list | None = None) -> dict:
-        """The ``walk`` summary; with ``out``, indicators sampled and written there too."""
-        gait_name, sine = resolve_gait(self.robot, gait)
-        ctrl = make_controller(controller, self.robot, sine, controller_params)
-        observers, sampler = [], None
-        if out is not None:
-            sampler = PoincareSampler(self.robot, self.backend, make_indicators(indicators),
-                                      start_s=sample_after_s, max_cycles=max_cycles)
-            observers.append(sampler)
-        summary = run_walk(self.backend, self.robot, ctrl, gait=gait_name,
-                           duration_s=duration_s, seed=seed, observers=observers,
-                           perturbations=perturbations or []) | {
-                               "engine": self.backend.describe()}
-        if sampler is not None:
-            config = {"backend": self.backend.describe(), "robot": self.robot.name,
-                      "robot_spec": str(self.robot.spec_path), "controller": ctrl.describe(),
-                      "gait": gait_name, "duration_s": duration_s, "seed": seed,
-                      "sample_after_s": sample_after_s, "max_cycles": max_cycles,
-                      "perturbations": [{"name": p.name, **p.params.model_dump()}
-                                        for p in perturbations or []]}
-            record = write_run(out, summary, config, sampler)
-            summary["samples"] = record["samples"]
-            summary["out"] = str(out)
-        return summary
-
-    def check(self) -> dict:
-        """The ``check`` report."""
-        return run_check(self.backend, self.robot)
-
     def close(self) -> None:
         """Release the engine."""
         self.backend.close()
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def plugin_table() -> dict[str, list[dict[str, Any]]]:

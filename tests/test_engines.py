@@ -13,6 +13,7 @@ import pytest
 
 from locoframe.errors import ModelLoadError
 from locoframe.experiments.episode import IDENTITY_QUAT
+from locoframe.experiments.walk import walk
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import Session
@@ -63,8 +64,8 @@ def test_compare_json_lists_every_installed_backend() -> None:
 
 def test_diverging_engine_is_a_failed_run_not_a_number() -> None:
     s = Session("mujoco", "hoap2", {"timestep": 0.02, "solref_timeconst": 0.04})
-    w = s.walk(controller="sine", gait=None, duration_s=2.0, seed=0)
-    assert w["failed"] and "non-finite" in w["error"]
+    w = walk(s, controller="sine", gait=None, duration_s=2.0, seed=0)
+    assert w["failed"] and "the run is void" in w["error"]
     assert w["forward_m"] is None and w["distance_m"] is None
 
 
@@ -96,6 +97,6 @@ def test_load_feedback_keeps_the_starter_walking_on_every_engine(backend) -> Non
     ankle-offset learning from the foot sensors (γl = γf = 0.01) it walks 20 s on every engine.
     Measured forward: MuJoCo 0.918 m, PyBullet 0.497 m, DART 0.533 m."""
     s = Session(backend, "hoap2")
-    w = s.walk(controller="cpg", gait=None, duration_s=20.0, seed=0,
+    w = walk(s, controller="cpg", gait=None, duration_s=20.0, seed=0,
                controller_params={"feedback_gains": (0.01, 0.01)})
     assert not w["fell"] and w["forward_m"] > 0.3

@@ -1,5 +1,6 @@
-"""Indicators on every installed backend during a walk: CoP = ZMP, CoP inside the support
-polygon, sensor CoP inside the sensor rectangle, samples at the six sections, gait frame."""
+"""Indicators on every installed backend during a walk: CoP = ZMP, CoP inside the hull of the
+raw contact points, contacts on the soles, sensor CoP inside the loaded sensors, samples at the
+six sections, gait frame."""
 
 from __future__ import annotations
 
@@ -11,41 +12,62 @@ import pytest
 
 from locoframe.analysis.poincare import SECTIONS
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.analysis.support_polygon import convex_hull, signed_distance
-from locoframe.experiments.walk import run_walk
-from locoframe.indicators.points import foot_sensor_loads, sensor_world
+from locoframe.experiments.walk import run_walk, walk
 from locoframe.registry import get_registry
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
 from .conftest import installed_backends
 
-#: ERRATA §2: CoP = ZMP per sample within 1 mm with consistent differencing; excluded (the
-#: documented exclusions): samples with F_z < 0.2 M g and samples within ±5 ms of a change in
-#: the set of feet in contact.
+#: docs/physics.md §2.2–2.3: CoP = ZMP per sample within 1 mm with consistent differencing;
+#: excluded (the documented exclusions): samples with F_z < 0.2 M g and samples within ±5 ms
+#: of a change in the set of feet in contact.
 COP_ZMP_TOL_M = 1e-3
 
 
-class CheckingSampler(PoincareSampler):
-    """Also records, per sample, the signed distance of the sensor CoP to the hull of the
-    sensors that carry load (positive inside)."""
+def inside_hull(p: np.ndarray, pts: np.ndarray, tol: float) -> bool:
+    """Whether the point ``p`` (2,) lies within ``tol`` of the convex hull of ``pts`` (k, 2),
+    written out independently of :mod:`locoframe.analysis.support_polygon`: a line through two
+    of the points with every point on one side of it bounds the hull, and ``p`` may not be more
+    than ``tol`` beyond any such line; collinear points (a segment) and a single point are
+    compared by distance."""
+    p = np.asarray(p, float)
+    pts = np.unique(np.asarray(pts, float), axis=0)
+    d = pts[:, None, :] - pts[None, :, :]
+    i, j = np.unravel_index(np.argmax((d**2).sum(-1)), d.shape[:2])
+    a, e = pts[i], pts[j] - pts[i]
+    if not e.any():  # one point
+        return bool(np.linalg.norm(p - a) <= tol)
+    if np.all(np.abs(_cross(e, pts - a)) <= 1e-12 * np.linalg.norm(e)):  # a segment a -> a + e
+        t = np.clip((p - a) @ e / (e @ e), 0.0, 1.0)
+        return bool(np.linalg.norm(p - (a + t * e)) <= tol)
+    for k, a in enumerate(pts):
+        for b in pts[k + 1:]:
+            e = b - a
+            length = np.linalg.norm(e)
+            side = _cross(e, pts - a) / length
+            for sign in (1.0, -1.0):
+                bounding = np.all(sign * side >= -1e-12)  # every point on this side
+                if bounding and sign * _cross(e, p - a) / length < -tol:
+                    return False
+    return True
 
-    sensor_checks: list[float]
+
+def _cross(e: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """z of e × v for 2-vectors v (..., 2): positive when v is to the left of e."""
+    return e[0] * v[..., 1] - e[1] * v[..., 0]
+
+
+class RecordingSampler(PoincareSampler):
+    """Also keeps, per sample time, the raw contacts of the snapshot and each foot's link frame
+    as ``link_pose`` reports it: the references the indicator values are checked against."""
+
+    raw: dict[float, tuple]
 
     def on_step(self, t, backend, controller) -> None:
         if self._pending:
-            snap = backend.snapshot()
-            points, loads = [], []
-            for side in ("left", "right"):
-                body, foot = self._feet[side]
-                w = foot_sensor_loads(snap, body, foot)
-                p = sensor_world(snap, body, foot)[2][:, :2]
-                points.append(p[w > 0])
-                loads.append(w[w > 0])
-            pts, w = np.concatenate(points), np.concatenate(loads)
-            if w.sum() > 0:
-                hull = convex_hull(pts)
-                p = (pts * w[:, None]).sum(0) / w.sum()
-                self.sensor_checks.append(signed_distance(p, hull) if len(hull) > 2 else 0.0)
+            c = backend.snapshot().contacts
+            feet = {side: backend.link_pose(body) for side, (body, _) in self._feet.items()}
+            self.raw[t] = (c.position.copy(), c.force.copy(), c.body.copy(), feet)
         super().on_step(t, backend, controller)
 
 
@@ -54,8 +76,8 @@ def walk_samples(request, hoap2) -> tuple[str, pd.DataFrame, PoincareSampler]:
     backend = get_registry().get("backends", request.param)()
     backend.load(hoap2)
     _, gait = resolve_gait(hoap2, "gentle")  # walks on every engine (the starter does not)
-    sampler = CheckingSampler(hoap2, backend, make_indicators(None), start_s=2.0)
-    sampler.sensor_checks = []
+    sampler = RecordingSampler(hoap2, backend, make_indicators(None), start_s=2.0)
+    sampler.raw = {}
     run_walk(backend, hoap2, make_controller("sine", hoap2, gait), gait="gentle",
              duration_s=8.0, seed=0, observers=[sampler])
     return request.param, sampler.table(), sampler
@@ -85,17 +107,67 @@ def test_cop_equals_zmp_during_walk(walk_samples, hoap2) -> None:
     assert err.max() <= COP_ZMP_TOL_M, f"max |CoP − ZMP| = {err.max():.3g} m"
 
 
-def test_cop_never_leaves_the_support_polygon(walk_samples) -> None:
-    _, df, _ = walk_samples
-    margin = _wide(df, "support_margin")["cop"].dropna()
-    assert len(margin) > 30 and margin.min() >= -1e-9
+def test_cop_lies_in_the_hull_of_the_raw_contact_points(walk_samples) -> None:
+    """The ``cop`` indicator (contact-wrench CoP on z = 0) lies in the convex hull of the
+    contact points the engine reported (I8), by a half-plane test of its own.
+
+    Bound, derived: with normal loads f_zj >= 0 the load-weighted mean of the points is in
+    their hull; the wrench CoP p = Σ f_zj q_j / F_z − Σ z_j f_xy,j / F_z differs from it by
+    at most Σ |z_j| |f_xy,j| / F_z (contact points off z = 0 carrying friction)."""
+    _, df, sampler = walk_samples
+    cop = _wide(df, "cop")
+    checked = 0
+    for t, (pos, force, _, _) in sampler.raw.items():
+        fz = force[:, 2]
+        if fz.sum() <= 0:
+            continue
+        assert fz.min() >= -1e-9 * fz.sum(), f"t = {t}: a pulling contact, f_z = {fz.min():.3g}"
+        tol = (np.abs(pos[:, 2]) * np.hypot(force[:, 0], force[:, 1])).sum() / fz.sum() + 1e-12
+        p = cop.loc[t, ["x", "y"]].to_numpy(float)
+        assert inside_hull(p, pos[:, :2], tol), f"t = {t}: CoP {p} outside the contact hull"
+        checked += 1
+    assert checked > 30
 
 
-def test_sensor_cop_inside_the_sensor_rectangles(walk_samples) -> None:
-    """The sensor CoP is a convex combination of the loaded sensors: inside their hull."""
+def test_contacts_lie_on_the_soles(walk_samples, hoap2) -> None:
+    """Every contact point is on its foot's sole rectangle (robot spec: centre, size; foot
+    frame from ``link_pose``), within the engine's penetration (at most 2 mm here) normal to
+    it and 0.1 mm in its plane (corner and edge contacts sit on the rectangle's boundary)."""
     _, _, sampler = walk_samples
-    assert len(sampler.sensor_checks) > 30
-    assert min(sampler.sensor_checks) >= -1e-9
+    names = sampler._feet
+    for t, (pos, _, body, feet) in sampler.raw.items():
+        for side, (link_body, foot) in names.items():
+            sel = body == link_body
+            link_pos, link_rot = feet[side]
+            local = (pos[sel] - (link_pos + link_rot @ np.asarray(foot.sole_center))) @ link_rot
+            half = np.asarray(foot.sole_size) / 2
+            assert np.all(np.abs(local[:, :2]) <= half + 1e-4), (t, side, local)
+            assert np.all(np.abs(local[:, 2]) <= 2e-3), (t, side, local)
+        assert set(body.tolist()) <= {b for b, _ in names.values()}
+
+
+def test_sensor_cop_inside_the_loaded_sensors(walk_samples, hoap2) -> None:
+    """The ``cop_sensors`` indicator lies in the hull of the sensors that carry load (I6),
+    the sensors placed here from the robot spec and the feet's ``link_pose``, and their loads
+    taken from the ``foot_loads`` indicator; half-plane test of its own."""
+    _, df, sampler = walk_samples
+    scop, loads = _wide(df, "cop_sensors"), _wide(df, "foot_loads")
+    checked = 0
+    for t, (_, _, _, feet) in sampler.raw.items():
+        points = []
+        for side, prefix in (("left", "l"), ("right", "r")):
+            _, foot = sampler._feet[side]
+            link_pos, link_rot = feet[side]
+            for name, (sx, sy) in zip(("fl", "fr", "bl", "br"), foot.sensors, strict=True):
+                if loads.loc[t, f"{prefix}_{name}"] > 0:
+                    local = np.asarray(foot.sole_center) + np.array([sx, sy, 0.0])
+                    points.append((link_pos + link_rot @ local)[:2])
+        if not points:
+            continue
+        p = scop.loc[t, ["x", "y"]].to_numpy(float)
+        assert inside_hull(p, np.array(points), 1e-9), f"t = {t}: sensor CoP {p} outside"
+        checked += 1
+    assert checked > 30
 
 
 def test_fri_only_in_single_support(walk_samples, hoap2) -> None:
@@ -123,7 +195,7 @@ def test_gait_frame_positions(walk_samples) -> None:
 def test_walk_out_writes_table_record_and_plots(tmp_path) -> None:
     s = Session("mujoco", "hoap2")
     out = tmp_path / "run"
-    summary = s.walk(controller="sine", gait=None, duration_s=7.0, seed=1, out=out,
+    summary = walk(s, controller="sine", gait=None, duration_s=7.0, seed=1, out=out,
                      indicators=["cop", "zmp", "foot_loads"], sample_after_s=2.0)
     df = pd.read_parquet(out / "samples.parquet")
     assert {"run", "time", "cycle", "section", "indicator", "component", "value"} <= set(df)

@@ -1,4 +1,4 @@
-"""CoP, ZMP, CMP and FRI against closed forms on hand-built snapshots (ERRATA §1, §2)."""
+"""CoP, ZMP, CMP and FRI against closed forms on hand-built snapshots (docs/physics.md §1, §2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Post-hoc gait-phase reference frame (thesis Fig. 5.3, ERRATA §3).
+"""Post-hoc gait-phase reference frame (thesis Fig. 5.3, docs/physics.md §3.4).
 
 At each mid-stance (phase s = 0.25 for the left foot, 0.75 for the right) the stance foot's sole
 centre, projected to z = 0, is recorded: L_n at t^L_n and R_n at t^R_n. For a sample time t, L_t
@@ -25,7 +25,7 @@ from locoframe.errors import ConfigError
 
 FloatArray = NDArray[np.float64]
 
-#: Gait phase of left and right mid-stance (ERRATA §3: [0, 0.5) is the left-stance step).
+#: Gait phase of left and right mid-stance (docs/physics.md §3.3: [0, 0.5) is the left step).
 LEFT_MIDSTANCE = 0.25
 RIGHT_MIDSTANCE = 0.75
 

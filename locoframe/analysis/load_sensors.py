@@ -3,13 +3,13 @@
 Units are SI (m, N), float64. Positions may be in a foot's sole frame or in the world frame, as
 long as contacts and sensors use the same one.
 
-Sensor order (ERRATA 5.8): index 0 = front-left (s1), 1 = front-right (s2), 2 = back-left (s3),
-3 = back-right (s4).
+Sensor order (docs/physics.md eq. 5.8): index 0 = front-left (s1), 1 = front-right (s2),
+2 = back-left (s3), 3 = back-right (s4).
 
 * :func:`sensor_loads`: inverse-distance split of contact normal forces onto the sensors, with the
   corrected normalisation w_ij = δ_ij⁻¹ / Σ_k δ_kj⁻¹, which conserves the total (identity I6).
 * :func:`sensor_cop`: the load-weighted mean of the sensor positions. It lies inside the sensors'
-  hull but is pulled towards their middle; it is not the true CoP (ERRATA 5.6).
+  hull but is pulled towards their middle; it is not the true CoP (docs/physics.md eq. 5.6).
 * :func:`load_errors`: the lateral and frontal errors ε_l, ε_f of eq. 5.8.
 """
 
@@ -25,7 +25,7 @@ FloatArray = NDArray[np.float64]
 #: A contact closer than this to a sensor (m) counts as exactly at it and loads only that sensor.
 AT_SENSOR_TOL_M = 1e-12
 
-#: Index of each sensor in a (4,) load vector (ERRATA 5.8).
+#: Index of each sensor in a (4,) load vector (docs/physics.md eq. 5.8).
 FRONT_LEFT, FRONT_RIGHT, BACK_LEFT, BACK_RIGHT = 0, 1, 2, 3
 
 
@@ -67,7 +67,7 @@ def sensor_weights(contact_xy: ArrayLike, sensor_xy: ArrayLike) -> FloatArray:
 def sensor_loads(
     contact_xy: ArrayLike, normal_forces: ArrayLike, sensor_xy: ArrayLike
 ) -> FloatArray:
-    """Sensor loads F_si = Σ_j w_ij F_cj,n of the corrected eq. 5.6 (ERRATA 5.6).
+    """Sensor loads F_si = Σ_j w_ij F_cj,n of the corrected eq. 5.6 (docs/physics.md eq. 5.6).
 
     Args:
         contact_xy: (k, 2) contact positions, in the foot's sole frame or the world frame, m.
@@ -115,8 +115,9 @@ def load_errors(
 
     From the thesis (§5.5): ε_l = ((s1 + s3) − (s2 + s4))/W and ε_f = ((s1 + s2) − (s3 + s4))/W,
     with W the robot's weight in N; "more load on the left side of the foot" gives ε_l > 0, and
-    likewise load at the front gives ε_f > 0. With the ERRATA 5.8 layout (s1 front-left,
-    s2 front-right, s3 back-left, s4 back-right) these are left-minus-right and front-minus-back.
+    likewise load at the front gives ε_f > 0. With the layout of docs/physics.md eq. 5.8 (s1
+    front-left, s2 front-right, s3 back-left, s4 back-right) these are left-minus-right and
+    front-minus-back.
 
     The thesis writes one set s1..s4 and does not say how two feet combine. Here s_i is the sum of
     sensor i of both feet, so W normalises the whole load (|ε| ≤ 1 for non-negative loads that

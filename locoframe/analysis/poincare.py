@@ -1,4 +1,4 @@
-"""Poincaré sections of the gait cycle and the per-section spread of indicators (ERRATA §3).
+"""Poincaré sections of the gait cycle and per-section indicator spread (docs/physics.md §3.5).
 
 The gait phase s ∈ [0, 1) is unwrapped to Φ = cycles + s, where a wrap is a drop of s by more
 than 0.5 between consecutive samples; cycle numbers count from 0 at the first sample. Section s* of

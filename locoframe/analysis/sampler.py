@@ -6,8 +6,9 @@ prepare a snapshot, and after the step it measures every indicator on that one s
 full state is read only at the sample instants (about 12 per second at 1 Hz).
 
 Each sample also records ``contact_change``: whether the set of feet in contact changed within
-±5 steps (ERRATA §2 excludes such samples from the CoP = ZMP check: finite-differenced
-accelerations are unreliable across impacts). The contacts are read only in that window.
+±5 steps (docs/physics.md §2.2 excludes such samples from the CoP = ZMP check:
+finite-differenced accelerations are unreliable across impacts). The contacts are read only in
+that window.
 
 The gait phase comes from the controller (``Controller.phase()``) where it has one, from foot
 contacts otherwise (:class:`ContactPhase`). Mid-stance sole positions (sections 0.25 left and

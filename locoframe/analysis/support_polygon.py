@@ -1,4 +1,4 @@
-"""Support polygon and the signed-distance stability margin (ERRATA §3, identity I8).
+"""Support polygon and the signed-distance stability margin (docs/physics.md §3.1–3.2, I8).
 
 Everything is in the world frame, SI units (m, N), z up, float64. The ground is the plane z = 0.
 
@@ -72,7 +72,7 @@ def convex_hull(points: ArrayLike) -> FloatArray:
 def support_polygon(
     contact_positions: ArrayLike, normal_forces: ArrayLike, f_min: float
 ) -> FloatArray:
-    """Support polygon S(t): hull of the loaded contacts projected to the ground (ERRATA §3).
+    """Support polygon S(t): ground hull of the loaded contacts (docs/physics.md §3.1).
 
     Args:
         contact_positions: (k, 3) contact points in the world frame, m.
@@ -113,7 +113,7 @@ def _edge_functions(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatAr
 
 
 def signed_distances(points: ArrayLike, hull: ArrayLike) -> FloatArray:
-    """Signed distance of many points to a CCW convex hull, positive inside (ERRATA §3).
+    """Signed distance of many points to a CCW convex hull, positive inside (docs/physics.md §3.2).
 
     Args:
         points: (n, 2) query points, m.

@@ -2,8 +2,9 @@
 
 One oscillator per node of the robot's network file (``robots/<robot>/cpg_network.toml``), each
 encoding its role's sine ``A sin(ω t + φ) + C`` of :meth:`SineGait.role_sines`
-(:mod:`locoframe.controllers.hopf`, ERRATA 4.12 corrected). Every other role (torso pitch, arms,
-neck, and any gait role without an oscillator) behaves exactly as in :class:`SineController`.
+(:mod:`locoframe.controllers.hopf`, eq. 4.12 corrected: docs/physics.md §1.2). Every other role
+(torso pitch, arms, neck, and any gait role without an oscillator) behaves exactly as in
+:class:`SineController`.
 
 Start (``start``):
 
@@ -18,7 +19,7 @@ Start (``start``):
   ramp over ``startup_s``. ``gamma_r``/``gamma_c`` override the network's gains per group
   (HOAP-2: ``lateral``, ``hip_pitch``, ``ankle_pitch``, ``knee``) or per node, in either mode.
 
-Load feedback (§5.5, eq. 5.8 and corrected 5.9, ERRATA): from ``obs.foot_loads`` only,
+Load feedback (§5.5, eq. 5.8 and corrected 5.9, docs/physics.md §1.3): from ``obs.foot_loads`` only,
 ε_l, ε_f = :func:`load_errors` (both feet, W = robot weight), optionally low-passed with time
 constant ``feedback_filter_s``, and the learned ankle offsets ``C_l`` (added to the offset target
 C of both ankle-roll oscillators) and ``C_f`` (both ankle-pitch oscillators) follow

@@ -1,4 +1,4 @@
-"""Networks of coupled Hopf oscillators (thesis ch. 4, with the corrections of ERRATA §1).
+"""Networks of coupled Hopf oscillators (thesis ch. 4, corrected as in docs/physics.md §1.2).
 
 One oscillator per joint; every array is indexed by oscillator, shape ``(N,)``, float64, radians.
 Two forms share one parameter set, :class:`HopfParams`:
@@ -15,8 +15,9 @@ Two forms share one parameter set, :class:`HopfParams`:
       ẏ_i = γ_r,i (μ_i² − r_i²) y_i + x'_i φ̇_i        output_i = x_i
       R_ij = [(y_j x'_i − x'_j y_i) cos ψ_ij − (x'_j x'_i + y_j y_i) sin ψ_ij] / (r_i r_j)
 
-  with ``R_ij = 0`` when ``r_i r_j < eps`` (ERRATA 4.11). The oscillator angle is
-  ``θ_i = atan2(y_i, x'_i) = φ_i − π/2`` (ERRATA 4.12), so that ``x = μ sin(ωt + φ) + C``.
+  with ``R_ij = 0`` when ``r_i r_j < eps`` (docs/physics.md eq. 4.11). The oscillator angle is
+  ``θ_i = atan2(y_i, x'_i) = φ_i − π/2`` (docs/physics.md eq. 4.12), so that
+  ``x = μ sin(ωt + φ) + C``.
 
 **Coupling convention.** An edge ``(src, dst, psi, beta)`` acts on ``dst`` and pulls it to
 ``θ_dst − θ_src = psi``: it adds ``beta · sin(θ_src − θ_dst + psi)`` to ``φ̇_dst``. In the

@@ -1,4 +1,4 @@
-"""Cartesian Hopf network, amplitude-preserving coupling (thesis 4.10, 4.11; ERRATA 4.11, 4.12)."""
+"""Cartesian Hopf network, amplitude-preserving coupling (4.10, 4.11; docs/physics.md §1.2)."""
 
 from __future__ import annotations
 
@@ -15,9 +15,10 @@ class CartesianHopfNetwork(HopfNetwork):
     """Cartesian network with amplitude-preserving coupling (4.10, 4.11); output x.
 
     Public state rows (x, y, c) with ``x = c + r cos θ``, ``y = r sin θ``, ``θ = φ − π/2``
-    (ERRATA 4.12). Internally it integrates ``z = (x − c) + i y`` and c as a complex (2, N) array:
-    ``ż = (γ_r (μ² − r²) + i φ̇) z`` is 4.10 minus ċ, and since Euler and RK4 are linear in the
-    derivative this is the same discrete map as integrating x itself (up to rounding).
+    (docs/physics.md eq. 4.12). Internally it integrates ``z = (x − c) + i y`` and c as a
+    complex (2, N) array: ``ż = (γ_r (μ² − r²) + i φ̇) z`` is 4.10 minus ċ, and since Euler and
+    RK4 are linear in the derivative this is the same discrete map as integrating x itself (up
+    to rounding).
     """
 
     form = "cartesian"
@@ -52,7 +53,7 @@ class CartesianHopfNetwork(HopfNetwork):
         z = s[0]
         np.abs(z, out=r)
         np.multiply(r, r, out=r2)
-        # φ̇ = ω + Im(conj(e) B e), guarded as in ERRATA 4.11
+        # φ̇ = ω + Im(conj(e) B e), guarded as in docs/physics.md eq. 4.11
         if np.minimum.reduce(r2) >= self.coupling_eps:  # then every r_i r_j ≥ eps
             np.divide(z, r, out=e)
             np.dot(self._B, e, out=w)

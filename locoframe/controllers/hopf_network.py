@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from typing_extensions import Self
 
 INTEGRATORS = ("euler", "rk4")
-DEFAULT_COUPLING_EPS = 1e-12  # rad², ERRATA 4.11 guard on r_i r_j
+DEFAULT_COUPLING_EPS = 1e-12  # rad², docs/physics.md eq. 4.11 guard on r_i r_j
 
 
 class HopfNetwork(ABC):
@@ -48,8 +48,8 @@ class HopfNetwork(ABC):
         """Start at amplitude ``r`` (default μ), sine phase ``phase`` and offset ``c`` (default C).
 
         ``phase``, ``r``, ``c``: scalar or (N,) in rad. ``integrator``: ``"euler"`` (fixed-step
-        explicit Euler, the thesis' choice) or ``"rk4"``. ``coupling_eps``: the ERRATA 4.11 guard
-        (rad²), used by the Cartesian form only.
+        explicit Euler, the thesis' choice) or ``"rk4"``. ``coupling_eps``: the guard of
+        docs/physics.md eq. 4.11 (rad²), used by the Cartesian form only.
         """
         if integrator not in INTEGRATORS:
             raise UnknownNameError("integrator", integrator, INTEGRATORS)

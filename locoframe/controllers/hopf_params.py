@@ -53,7 +53,7 @@ class HopfParams:
     """Parameters of an N-oscillator network with E directed coupling edges.
 
     Attributes:
-        mu: (N,) amplitudes μ in rad (must be ≥ 0; radians, not degrees, see ERRATA 4.2).
+        mu: (N,) amplitudes μ in rad, ≥ 0 (radians, not degrees: docs/physics.md eq. 4.2).
         omega: (N,) angular frequencies ω in rad/s; a scalar is broadcast.
         C: (N,) target offsets in rad (the initial target; a network may move it at run time).
         gamma_r: (N,) amplitude convergence gains γ_r (rate 2 γ_r μ² near the cycle).

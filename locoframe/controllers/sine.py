@@ -45,6 +45,7 @@ class SineController(Controller):
 
     name = "sine"
     Params = SineParams
+    open_loop = True
     params: SineParams
 
     def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,

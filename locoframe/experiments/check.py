@@ -1,6 +1,8 @@
-"""``check``: the physics identities of ERRATA §2 on scripted motions of a robot.
+"""``check``: the physics identities (docs/physics.md §2) on scripted motions of a robot.
 
-Scenarios (each starts from the standing posture, settled):
+Each scenario is one :func:`~locoframe.experiments.episode.run_episode`: a scripted controller
+(:mod:`locoframe.controllers.scripted`), a perturbation, and an observer that computes the
+residuals of every step. Scenarios (each starts from the standing posture, settled):
 
 * ``static``: standing still, servos holding;
 * ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, 0.5 Hz;
@@ -8,8 +10,8 @@ Scenarios (each starts from the standing posture, settled):
 
 Per sample (every step of the measured window, excluding F_z < 0.2 M g) the residuals of
 I1 (force balance), I2 (CoP = ZMP with push terms), I4 (static CoP = ground CoM) and I5 (CMP
-identity) are compared with ERRATA's recommended tolerances; under the push, ZMP without the push
-terms must miss the CoP (the push must be visible).
+identity) are compared with the tolerances of docs/physics.md §2.3; under the push, ZMP without
+the push terms must miss the CoP (the push must be visible).
 """
 
 from __future__ import annotations
@@ -20,10 +22,14 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from locoframe.backend import GRAVITY, Backend
-from locoframe.experiments.episode import hold, place_standing
+from locoframe.controller import Controller
+from locoframe.controllers.scripted import HoldPosture, Sway
+from locoframe.errors import SimulationDivergedError
+from locoframe.experiments.episode import run_episode
+from locoframe.perturbation import Perturbation
+from locoframe.perturbations.push import ConstantPush
 from locoframe.physics import Residuals, residuals
 from locoframe.robot import Robot
-from locoframe.servo import TargetFilter
 
 SETTLE_S = 2.0
 #: Standing, the robot rocks fore and aft on its ankle servos (about 2 Hz, damping ratio about
@@ -47,8 +53,9 @@ class Tolerance:
     must_exceed: bool = False  # the residual must be *above* the bound (a visible effect)
 
 
-#: ERRATA §2 recommended tolerances. Never loosened per engine: an engine that cannot meet one
-#: declares an expected failure with its measured value in its conformance test.
+#: The tolerances of docs/physics.md §2.3, where each bound is explained. Never loosened per
+#: engine: an engine that cannot meet one declares an expected failure with its measured value
+#: in its conformance test.
 TOLERANCES: tuple[Tolerance, ...] = (
     Tolerance("I1_static", "static", "force_balance", "max", 1e-6),
     Tolerance("I2_static", "static", "cop_zmp", "max", 1e-5),
@@ -65,41 +72,43 @@ TOLERANCES: tuple[Tolerance, ...] = (
 )
 
 
-def sway_targets(robot: Robot, t: float) -> np.ndarray:
-    """Role targets (n,) of the scripted sway at time t."""
-    q = robot.standing_roles.copy()
-    idx = robot.role_index
-    roll = math.radians(5.0) * math.sin(2 * math.pi * SWAY_HZ * t)
-    bend = math.radians(10.0) * (1 - math.cos(2 * math.pi * SWAY_HZ * t)) / 2
-    for side in "lr":
-        q[idx[f"{side}_hip_roll"]] += roll
-        q[idx[f"{side}_ankle_roll"]] -= roll
-        q[idx[f"{side}_hip_pitch"]] -= bend
-        q[idx[f"{side}_knee"]] += 2 * bend
-        q[idx[f"{side}_ankle_pitch"]] -= bend
-    return q
+class ResidualObserver:
+    """Observer: the identity residuals of every step with F_z >= 0.2 M g."""
+
+    def __init__(self, robot: Robot):
+        self.min_fz = 0.2 * robot.mass * GRAVITY
+        self.samples: list[Residuals] = []
+
+    def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
+        """Every step is measured."""
+        backend.prepare_snapshot()
+
+    def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
+        """Residuals of the step just taken (if the robot stands on the ground)."""
+        snap = backend.snapshot()
+        if snap.contacts.force[:, 2].sum() >= self.min_fz:
+            self.samples.append(residuals(snap))
+
+
+def scenario_parts(robot: Robot, scenario: str) -> tuple[float, Controller, list[Perturbation]]:
+    """Settle time, controller and perturbations of one scenario."""
+    if scenario == "static":
+        return STATIC_SETTLE_S, HoldPosture(), []
+    sway = Sway({"frequency_hz": SWAY_HZ})
+    if scenario == "sway":
+        return SETTLE_S, sway, []
+    return SETTLE_S, sway, [ConstantPush({"force_n": (PUSH_N, 0.6 * PUSH_N, 0.0)})]
 
 
 def run_scenario(backend: Backend, robot: Robot, scenario: str) -> list[Residuals]:
-    """Residuals (one per measured step) of one scenario."""
-    place_standing(backend, robot)
-    hold(backend, robot.standing_joints, STATIC_SETTLE_S if scenario == "static" else SETTLE_S)
-    torso = backend.body_index(robot.spec.torso_link)
-    targets = TargetFilter(robot, backend.dt, backend.joint_state()[0])
-    out = []
-    weight = robot.mass * GRAVITY
-    for k in range(round(WINDOW_S / backend.dt)):
-        t = k * backend.dt
-        if scenario != "static":
-            backend.set_targets(targets(sway_targets(robot, t)))
-        if scenario == "push":
-            backend.apply_force(torso, np.array([PUSH_N, 0.6 * PUSH_N, 0.0]))
-        backend.prepare_snapshot()
-        backend.step()
-        snap = backend.snapshot()
-        if snap.contacts.force[:, 2].sum() >= 0.2 * weight:
-            out.append(residuals(snap))
-    return out
+    """Residuals (one per measured step) of one scenario; raises if the engine diverged."""
+    settle, controller, perturbations = scenario_parts(robot, scenario)
+    observer = ResidualObserver(robot)
+    res = run_episode(backend, robot, controller, duration_s=WINDOW_S, seed=0, settle_s=settle,
+                      perturbations=perturbations, observers=[observer])
+    if res.diverged:
+        raise SimulationDivergedError(f"check, scenario {scenario!r}: {res.diverged}")
+    return observer.samples
 
 
 def _stat(values: np.ndarray, statistic: str) -> float:
@@ -119,8 +128,13 @@ def evaluate(tol: Tolerance, samples: list[Residuals]) -> dict:
 
 
 def run_check(backend: Backend, robot: Robot) -> dict:
-    """All scenarios and checks: ``{"checks": {name: {...}}, "passed": bool}``."""
-    samples = {s: run_scenario(backend, robot, s) for s in ("static", "sway", "push")}
+    """All scenarios and checks: ``{"checks": {name: {...}}, "passed": bool}``; an engine that
+    diverged gives ``"failed": true`` with the reason instead."""
+    try:
+        samples = {s: run_scenario(backend, robot, s) for s in ("static", "sway", "push")}
+    except SimulationDivergedError as exc:
+        return {"backend": backend.name, "robot": robot.name, "engine": backend.describe(),
+                "failed": True, "error": str(exc), "passed": False}
     checks = {t.name: evaluate(t, samples[t.scenario]) for t in TOLERANCES}
     return {"backend": backend.name, "robot": robot.name,
             "engine": backend.describe(),

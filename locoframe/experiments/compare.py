@@ -9,15 +9,17 @@ from __future__ import annotations
 from typing import Any
 
 from locoframe.errors import LocoframeError
+from locoframe.experiments.check import run_check
+from locoframe.experiments.stand import stand
+from locoframe.experiments.walk import walk
 from locoframe.registry import get_registry
+from locoframe.session import Session, resolve_gait
 
 
 def run_compare(backends: list[str] | None, robot: str, *, gait: str | None,
                 controller: str = "sine", duration_s: float = 20.0, seed: int = 0,
                 stand_s: float = 3.0) -> dict[str, Any]:
     """``{"robot", "gait", "backends": [{"backend", "stand", "check", "walk"}]}``."""
-    from locoframe.session import Session, resolve_gait
-
     names = backends or sorted(get_registry().classes("backends"))
     rows = []
     gait_name = gait
@@ -30,10 +32,10 @@ def run_compare(backends: list[str] | None, robot: str, *, gait: str | None,
             continue
         try:
             gait_name = resolve_gait(session.robot, gait)[0]
-            for key, job in (("stand", lambda s=session: s.stand(duration_s=stand_s)),
-                             ("check", session.check),
-                             ("walk", lambda s=session: s.walk(
-                                 controller=controller, gait=gait, duration_s=duration_s,
+            for key, job in (("stand", lambda s=session: stand(s, duration_s=stand_s)),
+                             ("check", lambda s=session: run_check(s.backend, s.robot)),
+                             ("walk", lambda s=session: walk(
+                                 s, controller=controller, gait=gait, duration_s=duration_s,
                                  seed=seed))):
                 try:
                     row[key] = job()

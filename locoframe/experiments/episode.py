@@ -20,7 +20,7 @@ from locoframe.controller import Controller, Observation
 from locoframe.errors import SimulationDivergedError
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
-from locoframe.rotations import tilt, yaw
+from locoframe.rotations import yaw
 from locoframe.sensors import RobotSensors
 from locoframe.servo import TargetFilter
 
@@ -81,8 +81,25 @@ def hold(backend: Backend, q_target: np.ndarray, seconds: float) -> None:
 
 def has_fallen(robot: Robot, pos: np.ndarray, quat: np.ndarray) -> bool:
     """The robot's fall criterion on the root link pose."""
-    fall = robot.spec.fall
-    return bool(pos[2] < fall.min_torso_height_m or tilt(quat) > fall.max_tilt_rad)
+    return FallCheck(robot)(pos, quat)
+
+
+class FallCheck:
+    """The fall criterion with its thresholds precomputed (a few scalar operations a step).
+
+    tilt > max_tilt  <=>  cos(tilt) = 1 - 2 (x² + y²) < cos(max_tilt), for a unit quaternion
+    (w, x, y, z) and 0 <= max_tilt <= pi (``tilt`` in :mod:`locoframe.rotations`).
+    """
+
+    def __init__(self, robot: Robot):
+        fall = robot.spec.fall
+        self.min_height = float(fall.min_torso_height_m)
+        self.min_cos_tilt = math.cos(fall.max_tilt_rad)
+
+    def __call__(self, pos: np.ndarray, quat: np.ndarray) -> bool:
+        """Has the robot fallen, for root position (3,) and orientation (4,) wxyz?"""
+        x, y = float(quat[1]), float(quat[2])
+        return bool(pos[2] < self.min_height or 1.0 - 2.0 * (x * x + y * y) < self.min_cos_tilt)
 
 
 def run_episode(backend: Backend, robot: Robot, controller: Controller, *, duration_s: float,
@@ -106,25 +123,30 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
         p.reset(r, backend, robot)
     start, quat0 = backend.base_pose()
     obs = Observation(RobotSensors(backend, robot))
-    targets = TargetFilter(robot, backend.dt, backend.joint_state()[0])
-    n = round(duration_s / backend.dt)
+    dt = backend.dt
+    targets = TargetFilter(robot, dt, backend.joint_state()[0])
+    fallen = FallCheck(robot)
+    # bound methods looked up once: the loop is a handful of plain calls (docs/timing.md §3)
+    ctrl_step, set_targets, step, base_pose = (controller.step, backend.set_targets,
+                                               backend.step, backend.base_pose)
+    n = round(duration_s / dt)
     fell_at, diverged, k = None, None, 0
     wall = time.perf_counter()
     try:
         for k in range(n):
-            t = k * backend.dt
+            t = k * dt
             obs.advance(t)
-            backend.set_targets(targets(controller.step(t, obs)))
+            set_targets(targets(ctrl_step(t, obs)))
             for p in perturbations:
                 p.apply(t, backend)
             for o in observers:
                 o.before_step(t, backend, controller)
-            backend.step()
+            step()
             for o in observers:
                 o.on_step(t, backend, controller)
-            pos, quat = backend.base_pose()
-            if has_fallen(robot, pos, quat):
-                fell_at = t + backend.dt
+            pos, quat = base_pose()
+            if fallen(pos, quat):
+                fell_at = t + dt
                 break
     except SimulationDivergedError as exc:
         diverged = str(exc)

@@ -1,9 +1,9 @@
 """Gait search (thesis §2.3): PSO over the sine gait's parameters at a fixed frequency.
 
 Fitness: forward distance (m, ≥ 0) × the fraction of the horizon survived, the weighting that
-made the search find walkers on this model (GAIT_NOTES); the thesis' plain distance-until-fall
-rewards lunges. Part of the swarm is seeded with small amplitudes and the amplitude bounds can be
-scaled down (``amplitude_scale``).
+made the search find walkers on this model (docs/servo_and_gaits.md §5); the thesis' plain
+distance-until-fall rewards lunges. Part of the swarm is seeded with small amplitudes and the
+amplitude bounds can be scaled down (``amplitude_scale``).
 
 Every evaluation is appended to ``evaluations.jsonl`` and the swarm state written to
 ``state.json`` after each iteration, so an interrupted search resumes where it stopped.

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
+from locoframe.analysis.sampler import PoincareSampler
 from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.experiments.episode import Observer, run_episode
+from locoframe.experiments.record import write_run
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
+from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
 
 def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: str,
@@ -29,3 +34,32 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
         out.update(error=res.diverged, failed=True, distance_m=None, forward_m=None,
                    lateral_m=None)
     return out
+
+
+def walk(session: Session, *, controller: str, gait: str | None, duration_s: float, seed: int,
+         controller_params: dict[str, Any] | None = None, out: Path | None = None,
+         indicators: list[str] | None = None, sample_after_s: float = 5.0,
+         max_cycles: int | None = None, perturbations: list | None = None) -> dict:
+    """The ``walk`` summary; with ``out``, indicators sampled and written there too."""
+    robot, backend = session.robot, session.backend
+    gait_name, sine = resolve_gait(robot, gait)
+    ctrl = make_controller(controller, robot, sine, controller_params)
+    observers, sampler = [], None
+    if out is not None:
+        sampler = PoincareSampler(robot, backend, make_indicators(indicators),
+                                  start_s=sample_after_s, max_cycles=max_cycles)
+        observers.append(sampler)
+    summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=duration_s, seed=seed,
+                       observers=observers, perturbations=perturbations or []) | {
+                           "engine": backend.describe()}
+    if sampler is not None:
+        config = {"backend": backend.describe(), "robot": robot.name,
+                  "robot_spec": str(robot.spec_path), "controller": ctrl.describe(),
+                  "gait": gait_name, "duration_s": duration_s, "seed": seed,
+                  "sample_after_s": sample_after_s, "max_cycles": max_cycles,
+                  "perturbations": [{"name": p.name, **p.params.model_dump()}
+                                    for p in perturbations or []]}
+        record = write_run(out, summary, config, sampler)
+        summary["samples"] = record["samples"]
+        summary["out"] = str(out)
+    return summary

@@ -1,10 +1,10 @@
 """Stability margins: signed distance (positive inside) of CoP, ZMP, FRI and CMP to the support
-polygon, the convex hull of the contact points that carry load (ERRATA §3).
+polygon, the convex hull of the contact points that carry load (docs/physics.md §3.1).
 
 The support polygon takes every contact with a positive normal force, and the CoP here is the
-load-weighted mean of those points (eq. 5.2), so its margin is never negative (ERRATA I8). It
-differs from the contact-wrench CoP of the ``cop`` indicator only by h·F_t/F_z for contact
-points a few µm below the ground (soft contacts).
+load-weighted mean of those points (eq. 5.2), so its margin is never negative (docs/physics.md
+I8). It differs from the contact-wrench CoP of the ``cop`` indicator only by h·F_t/F_z for
+contact points a few µm below the ground (soft contacts).
 """
 
 from __future__ import annotations

@@ -16,7 +16,8 @@ from locoframe.indicators.memo import memo
 from locoframe.physics import cmp_point, com, cop, fri, zmp
 from locoframe.robot import Robot
 
-#: A contact carries load when its normal force exceeds this fraction of the weight (ERRATA §3).
+#: A contact carries load when its normal force exceeds this fraction of the weight
+#: (docs/physics.md §3.1).
 LOAD_FRACTION = 1e-3
 
 
@@ -57,7 +58,7 @@ class CoPContacts(Indicator):
 
 
 class ZMP(Indicator):
-    """ZMP from the multibody dynamics, push terms included (ERRATA I2)."""
+    """ZMP from the multibody dynamics, push terms included (docs/physics.md I2)."""
 
     name = "zmp"
     components = ("x", "y")

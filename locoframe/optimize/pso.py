@@ -4,11 +4,11 @@ v_{t+1} = w_t v_t + c1 r1 ⊙ (p_best − x_t) + c2 r2 ⊙ (g_best − x_t),  x_
 with w_t = w0 · decay^t (thesis: 1.2 · 0.998^t), c1 = c2 = 2, r1, r2 ~ U(0, 1) fresh per
 dimension and update, and damped reflective walls (x clamped to the bound, v ← −0.6 v).
 
-Two options that the thesis' literal settings need to converge on this problem (measured in
-GAIT_NOTES: with w > 1 and c1 + c2 = 4 the swarm diverges to the bounds): a velocity clamp as
-a fraction of each range (``v_max_fraction``; None disables it) and periodic dimensions (angles)
-that wrap instead of bouncing. Ask/tell interface so that evaluation can run in parallel, and a
-JSON-serialisable state so that a search resumes where it stopped.
+Two options that the thesis' literal settings need to converge on this problem (measured, see
+docs/servo_and_gaits.md §5: with w > 1 and c1 + c2 = 4 the swarm diverges to the bounds): a
+velocity clamp as a fraction of each range (``v_max_fraction``; None disables it) and periodic
+dimensions (angles) that wrap instead of bouncing. Ask/tell interface so that evaluation can run
+in parallel, and a JSON-serialisable state so that a search resumes where it stopped.
 """
 
 from __future__ import annotations

@@ -64,3 +64,30 @@ class RandomPush(Perturbation):
     def log(self) -> list[dict[str, Any]]:
         """Every push: start time, length, force vector."""
         return list(self._events)
+
+
+class ConstantPushParams(PerturbationParams):
+    """A constant force on the torso COM."""
+
+    force_n: tuple[float, float, float] = Field(description="force (3,), world frame, N")
+
+
+class ConstantPush(Perturbation):
+    """The same force on the torso COM at every step (the ``check`` experiment's push)."""
+
+    name = "constant-push"
+    Params = ConstantPushParams
+    params: ConstantPushParams
+
+    def reset(self, rng: np.random.Generator, backend: Backend, robot: Robot) -> None:
+        """Pushes act on the torso link."""
+        self._body = backend.body_index(robot.spec.torso_link)
+        self._force = np.array(self.params.force_n, dtype=float)
+
+    def apply(self, t: float, backend: Backend) -> None:
+        """Push."""
+        backend.apply_force(self._body, self._force)
+
+    def log(self) -> list[dict[str, Any]]:
+        """One entry: the force, from the start."""
+        return [{"t_s": 0.0, "duration_s": math.inf, "force_n": list(self.params.force_n)}]

@@ -25,20 +25,44 @@ import pytest
 
 from locoframe.backend import GRAVITY, Backend, Snapshot
 from locoframe.controllers.sine import SineController
-from locoframe.controllers.sine_gait import SineGait
+from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.experiments.check import TOLERANCES, run_check
 from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing, run_episode
 from locoframe.perturbations.push import RandomPush
-from locoframe.physics import com
+from locoframe.physics import com, cop, fri, zmp
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
-from locoframe.servo import servo_torque
+from locoframe.rotations import quat_to_matrix
 from locoframe.urdf import UrdfModel
 
 MASS_RTOL = 1e-9  # per-body masses equal the URDF's
 POSE_ATOL = 1e-9  # m, body COMs at a known pose equal the URDF's forward kinematics
 INERTIA_ATOL = 1e-12  # kg m^2
-SERVO_ATOL = 1e-9  # N m
+SERVO_ATOL = 1e-9  # N m, the engine's own applied joint torques against the servo law
+#: Servo check: steps checked, and the target offsets (rad, toward the far side of each joint's
+#: range, alternating): the larger saturates the stiff joints (HOAP-2: kp > 90 N m/rad at 9 N m),
+#: the smaller leaves them below the limit; the check asserts that both happen.
+SERVO_STEPS = 8
+SERVO_OFFSETS = (0.1, 0.02)
+#: It starts from the standing posture with every joint at least this far (rad) inside its
+#: limits, and the joints must stay off their limits during it, so that no joint-limit
+#: constraint adds to the torque the engine reports.
+SERVO_START_MARGIN = 0.05
+ROT_ATOL = 1e-9  # link frame rotation matrices, element-wise
+#: The walk of the link-frame, contact-set and FRI checks: seconds after the settle, and the
+#: random pushes during it (N), so that the push terms of FRI and ZMP are exercised too.
+WALK_S = 3.0
+WALK_PUSH_N = 2.0
+#: I3 (docs/physics.md §2) is algebraic: eq. 5.4 and the ZMP differ exactly by the stance
+#: foot's own inertial terms, so the residual is rounding only (FRI ~ 0.1 m, 1e-16 relative).
+I3_ATOL = 1e-9  # m
+#: ... and with a stance foot that is nearly still (|v_f| < 1 cm/s, |ω_f| < 0.1 rad/s, single
+#: support) those terms are small: FRI = CoP within the I2 tolerance of a dynamic sample.
+I3_STILL_ATOL = 1e-3  # m
+STILL_FOOT_V = 0.01  # m/s
+STILL_FOOT_W = 0.1  # rad/s
+#: Samples of the FRI checks need the normal load of a loaded stance (docs/physics.md §2.3).
+MIN_LOAD_FRACTION = 0.2
 MOMENTUM_RTOL = 1e-6  # free fall: COM velocity −g t per step
 #: Push impulse: the body COM velocities that bracket the step are evaluated with the Jacobians
 #: of q_k and q_{k+1}, which adds an O(dt |qd|^2) term once the push sets the body turning.
@@ -82,6 +106,16 @@ def demo_gait() -> SineGait:
                     ankle_pitch={"amplitude": 0.05, "phase": -0.5, "offset": -0.05})
 
 
+def servo_check_posture(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
+    """Start posture and servo targets (nj,), (nj,) of the servo check: the standing joints
+    :data:`SERVO_START_MARGIN` inside their limits, and from there the two
+    :data:`SERVO_OFFSETS`, alternately, toward the far side of each joint's range."""
+    lo, hi = robot.joint_lower, robot.joint_upper
+    q = np.clip(robot.standing_joints, lo + SERVO_START_MARGIN, hi - SERVO_START_MARGIN)
+    offset = np.where(np.arange(len(q)) % 2 == 0, *SERVO_OFFSETS)
+    return q, q + np.where(hi - q >= q - lo, offset, -offset)
+
+
 def trajectory_digest(backend_name: str, robot_spec: str) -> dict:
     """SHA-256 of the joint and root trajectory of a seeded 1.5 s walk with pushes."""
     robot = load_robot(robot_spec)
@@ -102,6 +136,122 @@ def trajectory_digest(backend_name: str, robot_spec: str) -> dict:
     res = run_episode(backend, robot, SineController({"gait": demo_gait()}), duration_s=1.5,
                       seed=7, perturbations=[push], observers=[Recorder()])
     return {"digest": h.hexdigest(), "steps": res.steps, "pushes": len(res.perturbation_log)}
+
+
+def walk_gait(robot: Robot) -> SineGait:
+    """The robot's default gait (the small :func:`demo_gait` if it names none)."""
+    if robot.spec.default_gait is None:
+        return demo_gait()
+    return load_gait(robot.gaits_dir / f"{robot.spec.default_gait}.toml")
+
+
+def urdf_frames(robot: Robot, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray
+                ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """World link frames (position (3,), rotation (3, 3)) by the URDF's forward kinematics at
+    joint angles ``q`` (nj,) and root pose (3,), (4,) wxyz."""
+    r = quat_to_matrix(np.asarray(base_quat, float) / np.linalg.norm(base_quat))
+    poses = robot.urdf.link_poses(dict(zip(robot.joint_names, q, strict=True)))
+    return {name: (base_pos + r @ pos, r @ rot) for name, (pos, rot) in poses.items()}
+
+
+def i3_prediction(snap: Snapshot, foot: int, fri_xy: np.ndarray) -> np.ndarray:
+    """FRI − ZMP (2,) by identity I3 (docs/physics.md §2), from the stance foot's own terms:
+    x: [Ḣ_fy − m_f((x_f − FRI_x) a_fz − z_f a_fx)] / F_z,
+    y: −[Ḣ_fx + m_f((y_f − FRI_y) a_fz − z_f a_fy)] / F_z,
+    Ḣ_f = I_f ω̇_f + ω_f × I_f ω_f, F_z = Σ m_i (a_iz + g) − F_ez the dynamics' normal force."""
+    b = snap.bodies
+    m, (x, y, z), a = b.mass[foot], b.com[foot], b.lin_acc[foot]
+    inertia, w = b.inertia[foot], b.ang_vel[foot]
+    hdot = inertia @ b.ang_acc[foot] + np.cross(w, inertia @ w)
+    fz = float((b.mass * (b.lin_acc[:, 2] + GRAVITY)).sum() - snap.external.force[:, 2].sum())
+    return np.array([hdot[1] - m * ((x - fri_xy[0]) * a[2] - z * a[0]),
+                     -(hdot[0] + m * ((y - fri_xy[1]) * a[2] - z * a[1]))]) / fz
+
+
+class WalkProbe:
+    """Episode observer of the walk checks.
+
+    Every step: each body's ``link_pose`` against the URDF forward kinematics of the joint
+    angles and root pose at the step's start (the instant ``contacts()`` refers to), and
+    ``contact_bodies()`` against the bodies of ``contacts()``. Every other step is prepared
+    (``prepare_snapshot`` in ``before_step``): then the kinematics are those of the snapshot's
+    pre-step state, which must equal what the cheap reads said before the step, its link frames
+    are checked too, and identity I3 is evaluated for each foot.
+    """
+
+    def __init__(self, robot: Robot, backend: Backend):
+        self.robot = robot
+        self.feet = [backend.body_index(f.link) for f in robot.spec.feet]
+        self.weight = robot.mass * GRAVITY
+        self.dt = backend.dt
+        self.k = 0
+        self.prepared_steps = 0
+        self.contact_sets: set[frozenset[int]] = set()
+        self.contact_mismatch: list[tuple[int, list[int], list[int]]] = []
+        self.link_pose_err = [0.0, 0.0]  # max position (m), rotation (element) error
+        self.snapshot_frame_err = [0.0, 0.0]
+        self.pre_state_err = 0.0  # snapshot's q, base pose against the reads before the step
+        self.i3: list[float] = []  # |(FRI − ZMP) − I3 prediction|, m
+        self.i3_still: list[float] = []  # |FRI − CoP| with the stance foot nearly still, m
+        self._prepared = False
+
+    def before_step(self, t: float, backend: Backend, controller) -> None:
+        """Record the state the coming step starts from; prepare every other step."""
+        q, _ = backend.joint_state()
+        pos, quat = backend.base_pose()
+        self._pre = (np.array(q, float), np.array(pos, float), np.array(quat, float))
+        self._prepared = self.k % 2 == 0
+        if self._prepared:
+            backend.prepare_snapshot()
+
+    def on_step(self, t: float, backend: Backend, controller) -> None:
+        """Compare the step just taken with its references."""
+        k = self.k
+        self.k += 1
+        full = frozenset(int(b) for b in backend.contacts().body)
+        cheap = frozenset(backend.contact_bodies())
+        self.contact_sets.add(full)
+        if cheap != full:
+            self.contact_mismatch.append((k, sorted(cheap), sorted(full)))
+        q, pos, quat = self._pre
+        snap = backend.snapshot() if self._prepared else None
+        if snap is not None:
+            self.prepared_steps += 1
+            self.pre_state_err = max(self.pre_state_err, float(np.abs(snap.q - q).max()),
+                                     float(np.abs(snap.base_pos - pos).max()),
+                                     float(np.abs(snap.base_quat - quat).max()))
+            q, pos, quat = snap.q, snap.base_pos, snap.base_quat
+        want = urdf_frames(self.robot, q, pos, quat)
+        for i, name in enumerate(backend.body_names):
+            p, r = backend.link_pose(i)
+            _max_into(self.link_pose_err, p - want[name][0], r - want[name][1])
+            if snap is not None and snap.link_pos is not None:
+                _max_into(self.snapshot_frame_err, snap.link_pos[i] - want[name][0],
+                          snap.link_rot[i] - want[name][1])
+        if snap is not None:
+            self._fri_checks(snap)
+
+    def _fri_checks(self, snap: Snapshot) -> None:
+        b = snap.bodies
+        fz = (b.mass * (b.lin_acc[:, 2] + GRAVITY)).sum() - snap.external.force[:, 2].sum()
+        if fz < MIN_LOAD_FRACTION * self.weight:
+            return
+        z = zmp(snap)
+        for foot in self.feet:
+            f = fri(snap, foot)
+            self.i3.append(float(np.linalg.norm((f - z) - i3_prediction(snap, foot, f))))
+        c = snap.contacts
+        touching = {int(body) for body in c.body}
+        if len(touching) == 1 and touching <= set(self.feet) and c.force[:, 2].sum() > 0:
+            foot = touching.pop()
+            if (np.linalg.norm(b.lin_vel[foot]) < STILL_FOOT_V
+                    and np.linalg.norm(b.ang_vel[foot]) < STILL_FOOT_W):
+                self.i3_still.append(float(np.linalg.norm(fri(snap, foot) - cop(snap))))
+
+
+def _max_into(acc: list[float], dpos: np.ndarray, drot: np.ndarray) -> None:
+    acc[0] = max(acc[0], float(np.abs(dpos).max()))
+    acc[1] = max(acc[1], float(np.abs(drot).max()))
 
 
 class BackendConformance:
@@ -131,6 +281,17 @@ class BackendConformance:
     @classmethod
     def check_report(cls, backend: Backend, robot: Robot) -> dict:
         return run_check(backend, robot)
+
+    @pytest.fixture(scope="class")
+    @classmethod
+    def walk_probe(cls, backend: Backend, robot: Robot) -> WalkProbe:
+        """A short walk (the robot's gait, sine controller, random pushes) under the probe."""
+        probe = WalkProbe(robot, backend)
+        push = RandomPush({"force_n": WALK_PUSH_N, "start_s": 0.5, "pause_s": (0.0, 0.3)})
+        probe.result = run_episode(backend, robot, SineController({"gait": walk_gait(robot)}),
+                                   duration_s=WALK_S, seed=3, perturbations=[push],
+                                   observers=[probe])
+        return probe
 
     # -- loading -------------------------------------------------------------------------
     def test_masses_equal_urdf(self, request, backend: Backend, robot: Robot) -> None:
@@ -256,20 +417,80 @@ class BackendConformance:
         assert np.linalg.norm(dp - want) <= IMPULSE_RTOL * scale, (dp, want)
 
     def test_servo_law_with_clipping(self, request, backend: Backend, robot: Robot) -> None:
+        """The joint torques the *engine* reports applying (``engine_joint_torques``, read from
+        its own state) equal the servo law clip(kp (q* - q) - kd qd, ±tau_max) at the
+        snapshot's q, qd, step after step, with saturated and unsaturated joints; and the
+        snapshot's ``tau`` reports the same torques."""
         self._maybe_xfail(request, "servo_law")
+        start, target = servo_check_posture(robot)
         place_standing(backend, robot)
-        hold(backend, robot.standing_joints, 0.1)
-        offsets = np.where(np.arange(len(robot.roles)) % 2 == 0, 0.5, -0.02)
-        target = robot.standing_joints + offsets
+        hold(backend, start, 0.2)
         backend.set_targets(target)
-        for _ in range(5):
+        saturated = np.zeros(len(robot.roles), dtype=bool)
+        unsaturated = np.zeros(len(robot.roles), dtype=bool)
+        lo, hi = robot.joint_lower, robot.joint_upper
+        for k in range(SERVO_STEPS):
             backend.prepare_snapshot()
             backend.step()
             snap = backend.snapshot()
-            want = servo_torque(target, snap.q, snap.qd, robot.kp, robot.kd, robot.torque_limit)
-            np.testing.assert_allclose(snap.tau, want, atol=SERVO_ATOL)
-        assert np.any(np.abs(snap.tau) == robot.torque_limit), "some torques must be clipped"
-        assert np.any(np.abs(snap.tau) < robot.torque_limit), "and some not"
+            try:
+                applied = backend.engine_joint_torques()
+            except NotImplementedError as exc:
+                pytest.fail(f"{exc}: the servo check needs the engine's own torque read "
+                            "(or declare 'servo_law' in expected_failures)")
+            assert np.all((snap.q > lo) & (snap.q < hi)), f"step {k}: a joint reached its limit"
+            raw = robot.kp * (target - snap.q) - robot.kd * snap.qd  # the law, written out
+            law = np.clip(raw, -robot.torque_limit, robot.torque_limit)
+            np.testing.assert_allclose(applied, law, rtol=0, atol=SERVO_ATOL,
+                                       err_msg=f"step {k}: engine torque against the law")
+            np.testing.assert_allclose(snap.tau, applied, rtol=0, atol=SERVO_ATOL,
+                                       err_msg=f"step {k}: snapshot tau against the engine's")
+            saturated |= np.abs(raw) > robot.torque_limit
+            unsaturated |= np.abs(raw) < robot.torque_limit
+        assert saturated.any(), "some torques must be clipped"
+        assert unsaturated.any(), "and some not"
+
+    # -- during a walk ------------------------------------------------------------------
+    def test_link_pose_is_the_urdf_kinematics_of_the_step_start(self, request,
+                                                                 walk_probe: WalkProbe) -> None:
+        """``link_pose(body)`` after each step = the URDF forward kinematics of the joint
+        angles and root pose at that step's start (prepared steps: the snapshot's, which equal
+        the reads before the step); the snapshot's link frames too."""
+        self._maybe_xfail(request, "link_pose")
+        probe = walk_probe
+        assert probe.k >= 0.9 * WALK_S / probe.dt, f"the walk ended after {probe.k} steps"
+        assert probe.pre_state_err <= POSE_ATOL, probe.pre_state_err
+        pos, rot = probe.link_pose_err
+        assert pos <= POSE_ATOL and rot <= ROT_ATOL, f"link_pose: {pos:.3g} m, {rot:.3g}"
+        pos, rot = probe.snapshot_frame_err
+        assert pos <= POSE_ATOL and rot <= ROT_ATOL, f"snapshot frames: {pos:.3g} m, {rot:.3g}"
+
+    def test_contact_bodies_are_the_contacts_bodies(self, request, walk_probe: WalkProbe) -> None:
+        """``contact_bodies()`` = the bodies of ``contacts()`` at every step of the walk, which
+        goes through flight-free single and double support (at least three contact sets)."""
+        self._maybe_xfail(request, "contact_bodies")
+        probe = walk_probe
+        assert len(probe.contact_sets) >= 3, probe.contact_sets
+        assert not probe.contact_mismatch, probe.contact_mismatch[:5]
+
+    def test_i3_fri_minus_zmp_is_the_stance_foots_own_terms(self, request,
+                                                             walk_probe: WalkProbe) -> None:
+        """I3 on every loaded sample of the walk, each foot as the stance foot: FRI (eq. 5.4,
+        push terms included) − ZMP equals the closed form in the foot's mass, acceleration
+        and Ḣ (:func:`i3_prediction`)."""
+        self._maybe_xfail(request, "I3_identity")
+        residual = np.array(walk_probe.i3)
+        assert residual.size >= 100, residual.size
+        assert residual.max() <= I3_ATOL, f"max {residual.max():.3g} m"
+
+    def test_i3_fri_is_the_cop_on_a_still_stance_foot(self, request,
+                                                      walk_probe: WalkProbe) -> None:
+        """Single support on a nearly still foot: its inertial terms vanish, FRI = CoP (the
+        contact forces' CoP) within the dynamic I2 tolerance."""
+        self._maybe_xfail(request, "I3_still_foot")
+        gap = np.array(walk_probe.i3_still)
+        assert gap.size >= 20, f"only {gap.size} still single-support samples"
+        assert gap.max() <= I3_STILL_ATOL, f"max |FRI − CoP| {gap.max():.3g} m"
 
     # -- determinism ---------------------------------------------------------------------
     def test_deterministic_in_process(self, robot: Robot) -> None:
@@ -283,7 +504,7 @@ class BackendConformance:
                               str(robot.spec_path)], capture_output=True, text=True, check=True)
         assert json.loads(out.stdout.strip().splitlines()[-1]) == here
 
-    # -- physics identities (ERRATA §2) --------------------------------------------------
+    # -- physics identities (docs/physics.md §2) -----------------------------------------
     @pytest.mark.parametrize("check", CHECK_NAMES)
     def test_identity(self, request, check_report: dict, check: str) -> None:
         self._maybe_xfail(request, check)

@@ -1,4 +1,4 @@
-"""Write ``hoap2.urdf`` from the HOAP-2 fact sheet (``shared/robots/hoap2_facts.yaml``).
+"""Write ``hoap2.urdf`` from the HOAP-2 fact sheet (a YAML file kept outside the repository).
 
 Run from the repository root::
 

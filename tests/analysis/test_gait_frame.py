@@ -1,4 +1,4 @@
-"""Gait-phase reference frame (ERRATA §3) on synthetic walks with closed-form footprints."""
+"""Gait reference frame (docs/physics.md §3.4) on synthetic walks with closed-form footprints."""
 
 from __future__ import annotations
 

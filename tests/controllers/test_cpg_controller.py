@@ -142,7 +142,7 @@ def test_posture_start_begins_at_the_posture_and_converges_to_the_gait(hoap2, ga
 
 
 def test_posture_start_with_default_gains_grows_slowly(hoap2, gait) -> None:
-    """γ_r = 15: initial growth rate γ_r μ² = 0.09/s for the hip roll (ERRATA 4.2)."""
+    """γ_r = 15: initial growth rate γ_r μ² = 0.09/s for the hip roll (docs/physics.md eq. 4.2)."""
     c = controller(hoap2, gait, start="posture", form="phase")
     targets(c, 2.0)
     r = c.state()["l_hip_roll.r"]
@@ -302,8 +302,8 @@ def test_load_feedback_moves_the_load_to_the_sole_centre(mujoco, hoap2, lean_off
 
 
 def test_load_feedback_with_the_opposite_sign_makes_it_worse(mujoco, hoap2, lean_off) -> None:
-    """The sign check of ERRATA 5.9: reversed, the load runs to the front edge and the robot
-    falls. Measured mean |ε_f| over 2–2.5 s: 0.47 against 0.24 without feedback."""
+    """The sign check of docs/physics.md eq. 5.9: reversed, the load runs to the front edge
+    and the robot falls. Measured mean |ε_f| over 2–2.5 s: 0.47 against 0.24 without feedback."""
     rec, _ = lean(mujoco, hoap2, (-0.1, -0.1))
     assert rec.mean_abs(2.0, 2.5)[1] > 1.5 * lean_off.mean_abs(2.0, 2.5)[1]
 

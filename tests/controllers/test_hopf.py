@@ -1,4 +1,4 @@
-"""Hopf oscillator networks against closed forms (ERRATA §1 ch. 4 and I7)."""
+"""Hopf oscillator networks against closed forms (docs/physics.md §1.2 and I7)."""
 
 from __future__ import annotations
 

@@ -20,20 +20,20 @@ bit-identical.
 from __future__ import annotations
 
 import contextlib
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from locoframe.backend import Backend, Bodies, Contacts, ExternalForces, Snapshot
-from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
+from locoframe.backend import Contacts
+from locoframe.backend_core import BackendCore, PreStep, rotation_inertia
+from locoframe.errors import ModelLoadError
 from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
-from locoframe_pybullet.bodies import _PreStep, read_bodies, write_forces
+from locoframe_pybullet.bodies import read_bodies, write_forces
 from locoframe_pybullet.contacts import decode_contacts
 from locoframe_pybullet.engine import p
-from locoframe_pybullet.kinematics import chain_pose, fk_chains, link_from_com, root_from_com
+from locoframe_pybullet.kinematics import link_from_com, root_from_com
 from locoframe_pybullet.quaternions import (
     _qmul,
     _qrot,
@@ -48,7 +48,7 @@ from locoframe_pybullet.world import build_world, link_name
 __all__ = ["PybulletBackend", "PybulletSettings"]
 
 
-class PybulletBackend(Backend):
+class PybulletBackend(BackendCore):
     """PyBullet (``pybullet``, DIRECT mode, one physics client per backend)."""
 
     name = "pybullet"
@@ -119,89 +119,122 @@ class PybulletBackend(Backend):
         x, y, z, w = self._base_orn
         self._base_orn_inv = (-x, -y, -z, w)
         self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
-        self._dt = self.settings.timestep
-        self._chains = fk_chains(self.robot, self._names)
 
-    # -- per step ------------------------------------------------------------------------
-    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
-        """Rebuild the world; joint angles (nj,), root link pose; at rest, t = 0; targets = q."""
-        c, rid = self._client, self._rid
+    # -- engine primitives ---------------------------------------------------------------
+    def _engine_reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
+        """Rebuild the world (determinism: docs/engines.md §3), then place the robot at rest."""
+        c = self._client
         if not self._fresh:
             with quiet_stdout():  # a rebuilt world prints PyBullet's banner
                 self._build()
-            rid = self._rid
-        q = np.asarray(q, dtype=float)
+        rid = self._rid
         for j, angle in zip(self._jidx, q, strict=True):
             p.resetJointState(rid, j, float(angle), 0.0, physicsClientId=c)
-        root_orn = _xyzw(np.asarray(base_quat, float))
+        root_orn = _xyzw(base_quat)
         offset = _qrot(root_orn, self._base_com)
         com_pos = [float(base_pos[i]) + offset[i] for i in range(3)]
         p.resetBasePositionAndOrientation(rid, com_pos, _qmul(root_orn, self._base_orn),
                                           physicsClientId=c)
         p.resetBaseVelocity(rid, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=c)
         self._target = q.copy()
-        self._k = 0
         self._js: tuple[np.ndarray, np.ndarray] | None = None
-        self._pending: list[tuple[int, np.ndarray, np.ndarray | None]] = []
-        self._applied = ExternalForces.empty()
-        self._pre: _PreStep | None = None
-        self._last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._base_raw = None
-        self._cache: Snapshot | None = None
+        self._raw: tuple | None = None  # base COM pose now (read at most once per step)
+        self._last: tuple[np.ndarray, np.ndarray, np.ndarray, tuple] | None = None
 
     def set_targets(self, q_target: np.ndarray) -> None:
         """Servo targets (nj,), joint convention."""
-        self._target = np.array(q_target, dtype=float)
+        self._target[:] = q_target
 
-    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
-        """Queue ``force`` (3,) at world ``point`` (default: the COM) for the next step."""
-        self._pending.append((body, np.array(force, dtype=float),
-                              None if point is None else np.array(point, dtype=float)))
-
-    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
-        """Current joint angles and velocities (nj,), joint convention."""
-        if self._js is None:
-            states = p.getJointStates(self._rid, self._jidx, physicsClientId=self._client)
-            self._js = (np.array([s[0] for s in states]), np.array([s[1] for s in states]))
-        return self._js[0].copy(), self._js[1].copy()
-
-    def step(self) -> None:
-        """Servo torques from the current state, queued forces, one ``stepSimulation``."""
+    def _engine_step(self) -> None:
+        """Servo torques from the state at the step's start, one ``stepSimulation``."""
         c, rid = self._client, self._rid
-        q, qd = self.joint_state()
-        if not (np.isfinite(q).all() and np.isfinite(qd).all()):
-            raise SimulationDivergedError(
-                f"PyBullet state became non-finite at t = {self.time:.4f} s")
+        q, qd = self._joint_state()
         tau = servo_torque(self._target, q, qd, self._kp, self._kd, self._tau_max)
         p.setJointMotorControlArray(rid, self._jidx, p.TORQUE_CONTROL, forces=tau.tolist(),
                                     physicsClientId=c)
-        prepared = self._pre is not None and self._pre.k == self._k
-        if not prepared:
-            self._pre = None
-            self._base_raw = p.getBasePositionAndOrientation(rid, physicsClientId=c)
-        self._applied = self._write_forces() if self._pending else ExternalForces.empty()
+        raw = self._base_raw()
         p.stepSimulation(physicsClientId=c)
-        self._last = (q, qd, tau)
-        self._k += 1
+        self._last = (q, qd, tau, raw)
         self._fresh = False
         self._js = None
-        self._cache = None
+        self._raw = None
 
-    def _write_forces(self) -> ExternalForces:
-        """Apply the queued forces (world frame) at their points, the COM by default."""
-        applied = write_forces(self._client, self._rid, self._links, self._pending)
-        self._pending.clear()
-        return applied
+    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
+        q, qd = self._joint_state()
+        return q, qd, self._base_raw()[0][2]
+
+    def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]
+                       ) -> np.ndarray:
+        """Apply the forces (world frame) at their points, the COM by default."""
+        return write_forces(self._client, self._rid, self._links, pending)
+
+    def _joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._js is None:
+            states = p.getJointStates(self._rid, self._jidx, physicsClientId=self._client)
+            self._js = (np.array([s[0] for s in states]), np.array([s[1] for s in states]))
+        return self._js
+
+    def _base_raw(self) -> tuple:
+        if self._raw is None:
+            self._raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
+        return self._raw
+
+    def _read_pre_step(self) -> PreStep:
+        """The body state before the step (COM frames, converted to link frames)."""
+        c, rid = self._client, self._rid
+        raw = self._base_raw()
+        bv, w = p.getBaseVelocity(rid, physicsClientId=c)
+        com, orn, lin, ang = self._read_bodies((*raw[0], *raw[1], *bv, *w))
+        pos, quat = self._root_from_com(raw)
+        r = (pos[0] - raw[0][0], pos[1] - raw[0][1], pos[2] - raw[0][2])
+        base_lin = np.array([bv[0] + w[1] * r[2] - w[2] * r[1], bv[1] + w[2] * r[0] - w[0] * r[2],
+                             bv[2] + w[0] * r[1] - w[1] * r[0]])
+        frames = [link_from_com(com[i], tuple(orn[i]), self._inertial_inv[i],
+                                self._inertial_com[i]) for i in range(len(self._names))]
+        q, qd = self._joint_state()
+        return PreStep(k=self._k, q=q.copy(), qd=qd.copy(), base_pos=np.array(pos),
+                       base_quat=_wxyz(quat), base_lin_vel=base_lin, base_ang_vel=np.array(w),
+                       com=com, lin_vel=lin, ang_vel=ang,
+                       inertia=rotation_inertia(_quats_to_matrices(orn), self._inertia_diag),
+                       link_pos=np.array([f[0] for f in frames]),
+                       link_rot=np.array([f[1] for f in frames]))
+
+    def _read_body_velocities(self) -> tuple[np.ndarray, np.ndarray]:
+        _, _, lin, ang = self._read_bodies()
+        return lin, ang
+
+    def _read_torques(self) -> np.ndarray:
+        if self._last is None:
+            return np.zeros(len(self._jidx))
+        return self._last[2].copy()
+
+    def _read_masses(self) -> np.ndarray:
+        return self._mass.copy()
+
+    def _link_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Joint angles and root pose at the start of the step just taken (kept by the step),
+        or now if none was taken: the instant PyBullet's contact points refer to."""
+        if self._last is None:
+            q, raw = self._joint_state()[0], self._base_raw()
+        else:
+            q, raw = self._last[0], self._last[3]
+        pos, orn = self._root_from_com(raw)
+        return q, np.array(pos), _quat_matrix(orn)
+
+    # -- cheap reads ---------------------------------------------------------------------
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Current joint angles and velocities (nj,), joint convention."""
+        q, qd = self._joint_state()
+        return q.copy(), qd.copy()
 
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root link position (3,) and orientation (4,) wxyz."""
-        raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
-        pos, orn = self._root_from_com(raw)
+        pos, orn = self._root_from_com(self._base_raw())
         return np.array(pos), _wxyz(orn)
 
     def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root origin velocity and angular velocity, world (from the base COM's)."""
-        raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
+        raw = self._base_raw()
         bv, w = p.getBaseVelocity(self._rid, physicsClientId=self._client)
         pos, _ = self._root_from_com(raw)
         r = np.array(pos) - np.array(raw[0])
@@ -218,34 +251,9 @@ class PybulletBackend(Backend):
         """URDF link names (links with an inertial): the root first, then PyBullet's order."""
         return self._names
 
-    @property
-    def time(self) -> float:
-        """Simulated time since reset, s."""
-        return self._k * self._dt
-
-    # -- reading -------------------------------------------------------------------------
-    def prepare_snapshot(self) -> None:
-        """Read the body state before the next step (what ``snapshot()`` needs of it)."""
-        c, rid = self._client, self._rid
-        raw = p.getBasePositionAndOrientation(rid, physicsClientId=c)
-        bv, w = p.getBaseVelocity(rid, physicsClientId=c)
-        com, orn, lin, ang = self._read_bodies((*raw[0], *raw[1], *bv, *w))
-        pos, quat = self._root_from_com(raw)
-        r = (pos[0] - raw[0][0], pos[1] - raw[0][1], pos[2] - raw[0][2])
-        base_lin = np.array([bv[0] + w[1] * r[2] - w[2] * r[1], bv[1] + w[2] * r[0] - w[0] * r[2],
-                             bv[2] + w[0] * r[1] - w[1] * r[0]])
-        self._pre = _PreStep(k=self._k, com=com, orn=orn, lin_vel=lin, ang_vel=ang,
-                             base_pos=np.array(pos), base_quat=_wxyz(quat), base_lin_vel=base_lin,
-                             base_ang_vel=np.array(w))
-        self._base_raw = raw
-
     def _read_bodies(self, base: tuple[float, ...] | None = None
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """COM (n, 3), inertial-frame quaternions (n, 4) xyzw, COM velocities (n, 3), (n, 3).
-
-        ``base``: the base row (COM position, quaternion, velocities) if already read (see
-        :func:`~locoframe_pybullet.bodies.read_bodies`).
-        """
+        """COM (n, 3), inertial-frame quaternions (n, 4) xyzw, COM velocities (n, 3), (n, 3)."""
         return read_bodies(self._client, self._rid, self._child_links, self._has_base, base)
 
     def contacts(self) -> Contacts:
@@ -253,56 +261,6 @@ class PybulletBackend(Backend):
         pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
                                  physicsClientId=self._client)
         return decode_contacts(pts, self._body_of_link)
-
-    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
-        """Link frame position (3,) and rotation (3, 3) at the start of the step just taken.
-
-        That is the instant PyBullet's contact points refer to. After a prepared step it comes
-        from the state read then; otherwise from the URDF kinematics at that step's joint
-        angles and base pose (both kept by ``step``, so the plain path reads nothing more).
-        """
-        pre = self._pre
-        if pre is not None and pre.k == self._k - 1:
-            return link_from_com(pre.com[body], tuple(pre.orn[body]), self._inertial_inv[body],
-                                 self._inertial_com[body])
-        if self._last is None:  # not stepped since reset: the current pose
-            q = self.joint_state()[0]
-            raw = p.getBasePositionAndOrientation(self._rid, physicsClientId=self._client)
-        else:
-            q, raw = self._last[0], self._base_raw
-        pos, orn = self._root_from_com(raw)
-        rot = _quat_matrix(orn)
-        return chain_pose(np.array(pos), rot, self._chains[body], q)
-
-    def snapshot(self) -> Snapshot:
-        """The step just taken (see the module docstring); needs ``prepare_snapshot()`` first."""
-        if self._cache is not None:
-            return self._cache
-        pre = self._pre
-        if self._k == 0 or pre is None or pre.k != self._k - 1:
-            raise LocoframeError(
-                "PyBullet reports only the post-step state: call prepare_snapshot() before the "
-                "step() whose snapshot() you want" + ("" if self._k else " (no step taken yet)"))
-        _, _, lin1, ang1 = self._read_bodies()
-        dt = self._dt
-        rot = _quats_to_matrices(pre.orn)
-        inertia = rot @ (self._inertia_diag[:, :, None] * np.swapaxes(rot, 1, 2))
-        q, qd, tau = self._last
-        snap = Snapshot(
-            time=(self._k - 1) * dt, dt=dt, q=q.copy(), qd=qd.copy(), tau=tau.copy(),
-            base_pos=pre.base_pos.copy(), base_quat=pre.base_quat.copy(),
-            base_lin_vel=pre.base_lin_vel.copy(), base_ang_vel=pre.base_ang_vel.copy(),
-            body_names=self._names,
-            bodies=Bodies(mass=self._mass.copy(), com=pre.com.copy(), lin_vel=pre.lin_vel.copy(),
-                          ang_vel=pre.ang_vel.copy(), inertia=inertia,
-                          lin_acc=(lin1 - pre.lin_vel) / dt, ang_acc=(ang1 - pre.ang_vel) / dt),
-            contacts=self.contacts(), external=self._applied,
-        )
-        frames = [self.link_pose(i) for i in range(len(self._names))]
-        snap = replace(snap, link_pos=np.array([f[0] for f in frames]),
-                       link_rot=np.array([f[1] for f in frames]))
-        self._cache = snap
-        return snap
 
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
@@ -322,3 +280,71 @@ class PybulletBackend(Backend):
     def __del__(self) -> None:
         with contextlib.suppress(Exception):  # interpreter shutdown: pybullet may be gone
             self.close()
+
+    def engine_joint_torques(self) -> np.ndarray:
+        """Joint torques PyBullet applied during the step just taken, by Bullet's own inverse
+        dynamics of the measured motion; needs a prepared step, like ``snapshot()``.
+
+        ``getJointState``'s appliedJointMotorTorque reports only the POSITION/VELOCITY motors
+        (0 under TORQUE_CONTROL). So ``calculateInverseDynamics`` (btInverseDynamics, separate
+        from the Featherstone solver that steps) is evaluated at the step's start state with the
+        accelerations (u_{k+1} - u_k) / dt the semi-implicit step produced: every generalised
+        force that acted. The contact forces' share at each joint, axis · Σ (p - o) × f over the
+        contacts on the links below it, is then taken off. Bullet's floating-base entry gets the
+        base orientation wrong (its quaternion-to-Euler conversion), so the base is passed at the
+        identity with its velocity and acceleration in its (COM) frame and gravity put back as a
+        base acceleration (uniform gravity is a uniform acceleration field). A joint-limit
+        impulse or the max_joint_velocity clamp during the step would show up here too.
+        """
+        from locoframe.backend import GRAVITY
+        from locoframe.rotations import cross, quat_to_matrix
+
+        snap = self.snapshot()
+        robot = self._robot()
+        c, rid = self._client, self._rid
+        movable = [j for j in range(p.getNumJoints(rid, physicsClientId=c))
+                   if p.getJointInfo(rid, j, physicsClientId=c)[2] != p.JOINT_FIXED]
+        role_of = {j: i for i, j in enumerate(self._jidx)}
+        if set(movable) != set(role_of):
+            raise NotImplementedError("pybullet: engine_joint_torques() needs every movable "
+                                      "joint of the model to have a role")
+        dof_roles = [role_of[j] for j in movable]  # Bullet's dof order -> role index
+        info = p.getDynamicsInfo(rid, -1, physicsClientId=c)
+        x, y, z, w = info[4]
+        root_rot = quat_to_matrix(snap.base_quat)
+        rot = root_rot @ quat_to_matrix(np.array([w, x, y, z]))  # base COM frame, step start
+        w0 = snap.base_ang_vel
+        v0 = snap.base_lin_vel + cross(w0, root_rot @ np.asarray(info[3], dtype=float))
+        v1, w1 = (np.asarray(a, dtype=float) for a in
+                  p.getBaseVelocity(rid, physicsClientId=c))
+        qd1 = np.array([s[1] for s in p.getJointStates(rid, movable, physicsClientId=c)])
+        dt = snap.dt
+        g = np.array([0.0, 0.0, -GRAVITY])
+        q0, qd0 = snap.q[dof_roles], snap.qd[dof_roles]
+        base_u = np.r_[rot.T @ w0, rot.T @ v0]
+        base_a = np.r_[rot.T @ (w1 - w0) / dt, rot.T @ (v1 - v0) / dt + g - rot.T @ g]
+        gen = p.calculateInverseDynamics(
+            rid, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, *q0], [*base_u, *qd0],
+            [*base_a, *((qd1 - qd0) / dt)], physicsClientId=c)
+        tau = np.empty(len(dof_roles))
+        tau[dof_roles] = gen[6:]
+        con = snap.contacts
+        if len(con.body):
+            urdf = robot.urdf
+            parent = {j.child: j.parent for j in urdf.joints}
+            names = self.body_names
+            chains = []
+            for b in con.body:  # the links from each contact's link up to the root
+                link, chain = names[b], {names[b]}
+                while link in parent:
+                    link = parent[link]
+                    chain.add(link)
+                chains.append(chain)
+            for i, name in enumerate(robot.joint_names):
+                joint = urdf.joint(name)
+                below = np.array([joint.child in chain for chain in chains])
+                if below.any():
+                    child = names.index(joint.child)
+                    o, axis = snap.link_pos[child], snap.link_rot[child] @ joint.axis
+                    tau[i] -= axis @ cross(con.position[below] - o, con.force[below]).sum(0)
+        return tau

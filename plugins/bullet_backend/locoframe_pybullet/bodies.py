@@ -2,23 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
-from locoframe.backend import ExternalForces
 from locoframe_pybullet.engine import p
-
-
-class _PreStep:
-    """The body state read by ``prepare_snapshot`` before step ``k``."""
-
-    __slots__ = ("ang_vel", "base_ang_vel", "base_lin_vel", "base_pos", "base_quat", "com", "k",
-                 "lin_vel", "orn")
-
-    def __init__(self, **kw: Any):
-        for key, value in kw.items():
-            setattr(self, key, value)
 
 
 def read_bodies(client: int, rid: int, child_links: list[int], has_base: bool,
@@ -46,13 +32,13 @@ def read_bodies(client: int, rid: int, child_links: list[int], has_base: bool,
 
 
 def write_forces(client: int, rid: int, links: list[int],
-                 pending: list[tuple[int, np.ndarray, np.ndarray | None]]) -> ExternalForces:
+                 pending: list[tuple[int, np.ndarray, np.ndarray | None]]) -> np.ndarray:
     """Apply the ``pending`` forces (world frame) at their points, the COM by default.
 
-    ``links``: the PyBullet link index of each body. ``pending`` is left as it is.
+    ``links``: the PyBullet link index of each body. Returns the points used (e, 3).
     """
     c = client
-    bodies, points, forces = [], [], []
+    points = []
     for body, force, point in pending:
         link = links[body]
         if point is None:
@@ -63,7 +49,5 @@ def write_forces(client: int, rid: int, links: list[int],
                                                 physicsClientId=c)[0])
         p.applyExternalForce(rid, link, force.tolist(), point.tolist(), p.WORLD_FRAME,
                              physicsClientId=c)
-        bodies.append(body)
         points.append(point)
-        forces.append(force)
-    return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+    return np.array(points)

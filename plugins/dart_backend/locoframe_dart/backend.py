@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoframe.backend import Backend, Bodies, Contacts, ExternalForces, Snapshot
-from locoframe.errors import LocoframeError, ModelLoadError, SimulationDivergedError
+from locoframe.backend import Contacts
+from locoframe.backend_core import BackendCore, PreStep
+from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
+from locoframe.rotations import quat_to_matrix
 from locoframe.servo import servo_torque
 from locoframe_dart.contact_constraint import _CONTACT
 from locoframe_dart.contacts import decode_contacts
@@ -39,7 +41,7 @@ _WORLD = dartpy.dynamics.Frame.World()
 DEFAULT_LINK_MASS = 1e-9  # kg
 
 
-class DartBackend(Backend):
+class DartBackend(BackendCore):
     """DART (``dartpy``)."""
 
     name = "dart"
@@ -84,6 +86,7 @@ class DartBackend(Backend):
         self._moment = np.array([bn.getInertia().getMoment() for bn in skel.getBodyNodes()])
         self._forces = np.zeros(self._ndof)
         self._targets = np.zeros(len(self._dofs))
+        self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
         self.reset(robot.standing_joints, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0, 0, 0]))
 
     def _build_world(self) -> None:
@@ -107,61 +110,49 @@ class DartBackend(Backend):
         self._ground_shape = ground.getBodyNode(0).getShapeNode(0).getShape()
         self._ground_shape_id = id(self._ground_shape)
 
-    # -- per step ------------------------------------------------------------------------
-    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
-        """Joint angles (nj,), root link pose; at rest, t = 0; servo targets = q."""
+    # -- engine primitives ---------------------------------------------------------------
+    def _engine_reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
+        """A fresh world (determinism: docs/engines.md §4), the robot placed at rest."""
         self._build_world()
         pos = np.zeros(self._ndof)
         pos[0:3] = _rotvec_from_quat(base_quat)
-        pos[3:6] = np.asarray(base_pos, float)
+        pos[3:6] = base_pos
         pos[self._dofs] = q
         self.skel.setPositions(pos)
         self.skel.setVelocities(np.zeros(self._ndof))
-        self._targets = np.array(q, dtype=float)
+        self._targets = q.copy()
         self._q = self.skel.getPositions()
         self._v = self.skel.getVelocities()
         self._q_pre: np.ndarray | None = None  # generalised positions at the last step's start
         self._tau = np.zeros(len(self._dofs))
-        self._pending: list[tuple[int, np.ndarray, np.ndarray | None]] = []
-        self._applied = ExternalForces.empty()
-        self._pre: dict | None = None  # pre-step state read for the next step
-        self._last_pre: dict | None = None  # ... and for the step just taken
-        self._pre_for_last = False
-        self._cache: Snapshot | None = None
 
     def set_targets(self, q_target: np.ndarray) -> None:
         """Servo targets (nj,), joint convention."""
-        self._targets = np.array(q_target, dtype=float)
+        self._targets[:] = q_target
 
-    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
-        """Queue ``force`` (3,) at world ``point`` on body ``body`` for the next step."""
-        self._pending.append((body, np.array(force, dtype=float),
-                              None if point is None else np.array(point, dtype=float)))
-
-    def step(self) -> None:
-        """One world step with the servo torques of the current state; queued forces act once."""
+    def _engine_step(self) -> None:
+        """One world step with the servo torques of the state at its start."""
         q, v = self._q, self._v
-        tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self.robot.kp,
-                           self.robot.kd, self.robot.torque_limit)
+        tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self._kp, self._kd,
+                           self._tau_max)
         self._forces[self._dofs] = tau
         self.skel.setForces(self._forces)
-        self._applied = self._write_forces() if self._pending else ExternalForces.empty()
         if _CONTACT.active != self._contact_params:  # another backend in this process
             _CONTACT.apply(self._contact_params)
-        self._pre_for_last = self._pre is not None
-        self._last_pre, self._pre = self._pre, None
         self.world.step()
         self._q_pre, self._tau = q, tau
         self._q = self.skel.getPositions()
         self._v = self.skel.getVelocities()
-        self._cache = None
-        if not (np.isfinite(self._q).all() and np.isfinite(self._v).all()):
-            raise SimulationDivergedError(f"DART state became non-finite at t = {self.time:.4f} s")
 
-    def _write_forces(self) -> ExternalForces:
+    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
+        q = self._q
+        return q, self._v, q[5]
+
+    def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]
+                       ) -> np.ndarray:
         """External forces on the bodies (DART clears them in ``world.step``)."""
-        bodies, points, forces = [], [], []
-        for body, force, point in self._pending:
+        points = []
+        for body, force, point in pending:
             bn = self._bodies[body]
             if point is None:
                 p = bn.getCOM()
@@ -171,12 +162,54 @@ class DartBackend(Backend):
                 tf = bn.getWorldTransform()
                 offset = tf.rotation().T @ (p - tf.translation())
             bn.addExtForce(force, offset, False, True)
-            bodies.append(body)
             points.append(np.array(p, dtype=float))
-            forces.append(force)
-        self._pending.clear()
-        return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+        return np.array(points)
 
+    def _read_pre_step(self) -> PreStep:
+        """The pre-step body state a snapshot needs (about 0.1 ms)."""
+        n = len(self._bodies)
+        com = np.empty((n, 3))
+        pos = np.empty((n, 3))
+        rot = np.empty((n, 3, 3))
+        lin = np.empty((n, 3))
+        ang = np.empty((n, 3))
+        world = _WORLD
+        for i, bn in enumerate(self._bodies):
+            com[i] = bn.getCOM()
+            tf = bn.getTransform(world, world)
+            pos[i] = tf.translation()
+            rot[i] = tf.rotation()
+            vel = bn.getCOMSpatialVelocity(world, world)  # [angular, COM linear], world
+            ang[i] = vel[:3]
+            lin[i] = vel[3:]
+        q, v = self._q, self._v
+        return PreStep(
+            k=self._k, q=q[self._dofs], qd=v[self._dofs], base_pos=q[3:6].copy(),
+            base_quat=_quat_from_rotvec(q[0:3]),
+            base_lin_vel=np.array(self._bodies[0].getLinearVelocity(), dtype=float),
+            base_ang_vel=ang[0].copy(), com=com, lin_vel=lin, ang_vel=ang,
+            inertia=rot @ self._moment @ np.swapaxes(rot, 1, 2), link_pos=pos, link_rot=rot)
+
+    def _read_body_velocities(self) -> tuple[np.ndarray, np.ndarray]:
+        n = len(self._bodies)
+        vel1 = np.empty((n, 6))
+        world = _WORLD
+        for i, bn in enumerate(self._bodies):
+            vel1[i] = bn.getCOMSpatialVelocity(world, world)
+        return vel1[:, 3:], vel1[:, :3]
+
+    def _read_torques(self) -> np.ndarray:
+        return self._tau.copy()
+
+    def _read_masses(self) -> np.ndarray:
+        return self._mass.copy()
+
+    def _link_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Joint angles and root pose at the start of the step just taken (now, if none)."""
+        q = self._q if self._q_pre is None else self._q_pre
+        return q[self._dofs], q[3:6], quat_to_matrix(_quat_from_rotvec(q[0:3]))
+
+    # -- cheap reads ---------------------------------------------------------------------
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Current (post-step) joint angles and velocities."""
         return self._q[self._dofs], self._v[self._dofs]
@@ -196,81 +229,10 @@ class DartBackend(Backend):
         """Link names, in snapshot order."""
         return self._names
 
-    @property
-    def time(self) -> float:
-        """Simulated time, s."""
-        return float(self.world.getTime())
-
-    # -- reading -------------------------------------------------------------------------
-    def prepare_snapshot(self) -> None:
-        """Read the pre-step body state the next step's snapshot needs (about 0.1 ms)."""
-        n = len(self._bodies)
-        com = np.empty((n, 3))
-        pos = np.empty((n, 3))
-        rot = np.empty((n, 3, 3))
-        lin = np.empty((n, 3))
-        ang = np.empty((n, 3))
-        world = _WORLD
-        for i, bn in enumerate(self._bodies):
-            com[i] = bn.getCOM()
-            tf = bn.getTransform(world, world)
-            pos[i] = tf.translation()
-            rot[i] = tf.rotation()
-            vel = bn.getCOMSpatialVelocity(world, world)  # [angular, COM linear], world
-            ang[i] = vel[:3]
-            lin[i] = vel[3:]
-        root = self._bodies[0]
-        self._pre = {
-            "time": self.time, "q": self._q.copy(), "v": self._v.copy(), "com": com,
-            "inertia": rot @ self._moment @ np.swapaxes(rot, 1, 2), "lin": lin, "ang": ang,
-            "base_lin_vel": np.array(root.getLinearVelocity(), dtype=float),
-            "base_ang_vel": ang[0].copy(), "link_pos": pos, "link_rot": rot,
-        }
-
     def contacts(self) -> Contacts:
         """Robot–ground contacts of the step just taken, forces on the robot (world frame)."""
         return decode_contacts(self.world.getLastCollisionResult(), self._shape_body,
                                self._ground_shape_id)
-
-    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
-        """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``."""
-        q = self._q if self._q_pre is None else self._q_pre
-        self._aux.setPositions(q)
-        tf = self._aux.getBodyNode(body).getWorldTransform()
-        return np.array(tf.translation(), dtype=float), np.array(tf.rotation(), dtype=float)
-
-    def snapshot(self) -> Snapshot:
-        """The step just taken (see the module docstring)."""
-        if self._cache is not None:
-            return self._cache
-        if self._q_pre is None:
-            raise LocoframeError("DART snapshot(): no step has been taken since reset")
-        if not self._pre_for_last:
-            raise LocoframeError("DART snapshot(): call prepare_snapshot() before the step() "
-                                 "whose snapshot you want (DART reports post-step state only)")
-        pre = self._last_pre
-        n = len(self._bodies)
-        vel1 = np.empty((n, 6))
-        world = _WORLD
-        for i, bn in enumerate(self._bodies):
-            vel1[i] = bn.getCOMSpatialVelocity(world, world)
-        ang1, lin1 = vel1[:, :3], vel1[:, 3:]
-        dt = self.dt
-        q, v = pre["q"], pre["v"]
-        snap = Snapshot(
-            time=pre["time"], dt=dt,
-            q=q[self._dofs], qd=v[self._dofs], tau=self._tau.copy(),
-            base_pos=q[3:6].copy(), base_quat=_quat_from_rotvec(q[0:3]),
-            base_lin_vel=pre["base_lin_vel"], base_ang_vel=pre["base_ang_vel"],
-            body_names=self._names,
-            bodies=Bodies(mass=self._mass.copy(), com=pre["com"], lin_vel=pre["lin"],
-                          ang_vel=pre["ang"], inertia=pre["inertia"],
-                          lin_acc=(lin1 - pre["lin"]) / dt, ang_acc=(ang1 - pre["ang"]) / dt),
-            contacts=self.contacts(), external=self._applied,
-            link_pos=pre["link_pos"], link_rot=pre["link_rot"],
-        )
-        self._cache = snap
-        return snap
 
     def describe(self) -> dict:
         """Engine, version, settings, and the servo and limit implementation."""
@@ -293,3 +255,21 @@ class DartBackend(Backend):
         self.world = None
         self.skel = None
         self._bodies = []
+
+    def engine_joint_torques(self) -> np.ndarray:
+        """Joint torques DART applied during the step just taken, from its forward dynamics.
+
+        ``getForces()`` is cleared by ``world.step``; what stays is the spatial force each joint
+        transmitted to its child body in the articulated-body pass at the step's start
+        (``getBodyForce``, child frame), whose projection on the joint's motion subspace
+        (``getRelativeJacobian``) is the joint force that pass applied: the servo torque, plus
+        damping, spring or friction forces were any on. Joint-limit and contact impulses come in
+        the separate impulse pass and are not included.
+        """
+        names = self._robot().joint_names
+        out = np.empty(len(names))
+        for i, name in enumerate(names):
+            joint = self.skel.getJoint(name)
+            axis = np.asarray(joint.getRelativeJacobian(), dtype=float)[:, 0]
+            out[i] = axis @ np.asarray(joint.getChildBodyNode().getBodyForce(), dtype=float)
+        return out

@@ -17,16 +17,9 @@ import mujoco
 import numpy as np
 from pydantic import Field
 
-from locoframe.backend import (
-    GRAVITY,
-    Backend,
-    BackendSettings,
-    Bodies,
-    Contacts,
-    ExternalForces,
-    Snapshot,
-)
-from locoframe.errors import ModelLoadError, SimulationDivergedError
+from locoframe.backend import GRAVITY, BackendSettings, Contacts
+from locoframe.backend_core import BackendCore, PreStep, rotation_inertia
+from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import cross
 
@@ -36,9 +29,6 @@ _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
 _CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
 _SOLVERS = {"Newton": mujoco.mjtSolver.mjSOL_NEWTON, "CG": mujoco.mjtSolver.mjSOL_CG,
             "PGS": mujoco.mjtSolver.mjSOL_PGS}
-
-
-_BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 class MujocoSettings(BackendSettings):
@@ -57,7 +47,7 @@ class MujocoSettings(BackendSettings):
     self_collision: bool = Field(False, description="robot links collide with each other")
 
 
-class MujocoBackend(Backend):
+class MujocoBackend(BackendCore):
     """MuJoCo (``mujoco`` Python bindings)."""
 
     name = "mujoco"
@@ -112,22 +102,24 @@ class MujocoBackend(Backend):
         self._index()
 
     def _index(self) -> None:
-        m = self.model
+        m, d = self.model, self.data
         self._names = tuple(m.body(i).name for i in range(1, m.nbody))
         self._qadr = np.array([m.joint(j).qposadr[0] for j in self.robot.joint_names])
         self._dadr = np.array([m.joint(j).dofadr[0] for j in self.robot.joint_names])
         self._floor = m.geom("floor").id
         self._root_of = m.body_rootid[1:]
-        self._q_pre = np.zeros(m.nq)
-        self._v_pre = np.zeros(m.nv)
+        self._mass = m.body_mass[1:].copy()
         self._f6 = np.zeros(6)
-        self._pending: list[tuple[int, np.ndarray, np.ndarray | None]] = []
-        self._applied = ExternalForces.empty()
-        self._cache: Snapshot | None = None
+        self._xfrc_dirty = False
+        # views held once: attribute reads on MjData cost more than the arithmetic
+        self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._badctrl = d.warning[int(mujoco.mjtWarning.mjWARN_BADCTRL)]
+        self._resets = [d.warning[int(w)] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
+                                                     mujoco.mjtWarning.mjWARN_BADQPOS,
+                                                     mujoco.mjtWarning.mjWARN_BADQVEL)]
 
-    # -- per step ------------------------------------------------------------------------
-    def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
-        """Joint angles (nj,), root pose; at rest, t = 0; servo targets = q."""
+    # -- engine primitives ---------------------------------------------------------------
+    def _engine_reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         d.qpos[0:3] = base_pos
@@ -135,75 +127,103 @@ class MujocoBackend(Backend):
         d.qpos[self._qadr] = q
         d.ctrl[:] = q
         mujoco.mj_forward(m, d)
-        self._pending.clear()
-        self._applied = ExternalForces.empty()
-        self._cache = None
+        self._xfrc_dirty = False
 
     def set_targets(self, q_target: np.ndarray) -> None:
-        """Servo targets (nj,), joint convention."""
-        self.data.ctrl[:] = q_target
+        """Servo targets (nj,), joint convention (the native position actuators' ctrl)."""
+        self._ctrl[:] = q_target
 
-    def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
-        """Queue ``force`` (3,) at world ``point`` on body ``body`` for the next step."""
-        self._pending.append((body, np.asarray(force, float), point))
+    def _engine_step(self) -> None:
+        mujoco.mj_step(self.model, self.data)
+        if self._xfrc_dirty:
+            self.data.xfrc_applied[:] = 0.0
+            self._xfrc_dirty = False
 
-    def step(self) -> None:
-        """One mj_step; queued forces act during it and are cleared after."""
-        m, d = self.model, self.data
-        np.copyto(self._q_pre, d.qpos)
-        np.copyto(self._v_pre, d.qvel)
-        self._applied = self._write_forces() if self._pending else ExternalForces.empty()
-        mujoco.mj_step(m, d)
-        if len(self._applied.body):
-            d.xfrc_applied[:] = 0.0
-        self._cache = None
-        if d.warning[_BADQACC].number or not np.isfinite(d.qacc).all():
-            # MuJoCo resets the state itself after a NaN/Inf acceleration: stop the run
-            raise SimulationDivergedError(
-                f"MuJoCo state became non-finite (NaN/Inf acceleration) at t = {d.time:.4f} s; "
-                "the run is void (try a smaller timestep or softer contacts)")
+    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
+        qpos = self._qpos
+        return qpos, self._qvel, qpos[2]
 
-    def _write_forces(self) -> ExternalForces:
-        """Write queued forces into xfrc_applied (force at the COM plus the moment about it)."""
+    def _engine_fault(self) -> str | None:
+        """MuJoCo zeroes a bad control and resets the whole state after a bad position,
+        velocity or acceleration, setting the time back to 0 (docs/engines.md §2)."""
+        d = self.data
+        reset = d.time < (self._k - 0.5) * self.dt or (
+            self._k == 1 and any(w.number for w in self._resets))
+        if reset:
+            return ("MuJoCo reset the state after a NaN/Inf or huge position, velocity or "
+                    "acceleration")
+        if self._badctrl.number:
+            return "MuJoCo zeroed a NaN/Inf or huge control"
+        return None
+
+    def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]
+                       ) -> np.ndarray:
+        """Write the forces into xfrc_applied (force at the COM plus the moment about it)."""
         d = self.data
         com_now = self._kinematics_at(d.qpos, d.qvel).xipos  # COMs at the start of the step
-        bodies, points, forces = [], [], []
-        for body, force, point in self._pending:
+        points = []
+        for body, force, point in pending:
             com = com_now[body + 1]
-            p = com.copy() if point is None else np.asarray(point, float)
+            p = com.copy() if point is None else point
             d.xfrc_applied[body + 1, :3] += force
             d.xfrc_applied[body + 1, 3:] += cross(p - com, force)
-            bodies.append(body)
             points.append(p)
-            forces.append(force)
-        self._pending.clear()
-        return ExternalForces(np.array(bodies, int), np.array(points), np.array(forces))
+        self._xfrc_dirty = True
+        return np.array(points)
 
+    def _read_pre_step(self) -> PreStep:
+        """Only the generalised state: the rest of data still describes the step's start
+        after ``mj_step`` and is read in ``_complete_pre_step``."""
+        qpos, qvel = self._qpos, self._qvel
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, qpos[3:7])
+        return PreStep(k=self._k, q=qpos[self._qadr], qd=qvel[self._dadr],
+                       base_pos=qpos[0:3].copy(), base_quat=qpos[3:7].copy(),
+                       base_lin_vel=qvel[0:3].copy(),
+                       base_ang_vel=rot.reshape(3, 3) @ qvel[3:6])  # free joint: local axes
+
+    def _complete_pre_step(self, pre: PreStep) -> None:
+        if pre.com is not None:
+            return
+        m, d = self.model, self.data
+        pre.com = d.xipos[1:].copy()
+        pre.inertia = rotation_inertia(d.ximat[1:].reshape(-1, 3, 3), m.body_inertia[1:])
+        pre.lin_vel, pre.ang_vel = self._body_velocities(d)
+        pre.link_pos = d.xpos[1:].copy()
+        pre.link_rot = d.xmat[1:].reshape(-1, 3, 3).copy()
+
+    def _read_body_velocities(self) -> tuple[np.ndarray, np.ndarray]:
+        d = self.data
+        return self._body_velocities(self._kinematics_at(d.qpos, d.qvel))
+
+    def _read_torques(self) -> np.ndarray:
+        return self.data.actuator_force.copy()
+
+    def _read_masses(self) -> np.ndarray:
+        return self._mass.copy()
+
+    # -- cheap reads ---------------------------------------------------------------------
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Current (post-step) joint angles and velocities."""
-        return self.data.qpos[self._qadr], self.data.qvel[self._dadr]
+        return self._qpos[self._qadr], self._qvel[self._dadr]
 
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root position (3,) and orientation (4,) wxyz."""
-        return self.data.qpos[0:3].copy(), self.data.qpos[3:7].copy()
+        qpos = self._qpos
+        return qpos[0:3].copy(), qpos[3:7].copy()
 
     def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root origin velocity and angular velocity, world (free joint: local ω)."""
         rot = np.empty(9)
-        mujoco.mju_quat2Mat(rot, self.data.qpos[3:7])
-        return self.data.qvel[0:3].copy(), rot.reshape(3, 3) @ self.data.qvel[3:6]
+        mujoco.mju_quat2Mat(rot, self._qpos[3:7])
+        return self._qvel[0:3].copy(), rot.reshape(3, 3) @ self._qvel[3:6]
 
     @property
     def body_names(self) -> tuple[str, ...]:
         """Link names, in snapshot order."""
         return self._names
 
-    @property
-    def time(self) -> float:
-        """Simulated time, s."""
-        return float(self.data.time)
-
-    # -- reading -------------------------------------------------------------------------
+    # -- contacts ------------------------------------------------------------------------
     def contacts(self) -> Contacts:
         """Robot–floor contacts of the step just taken, forces on the robot (world frame).
 
@@ -258,6 +278,7 @@ class MujocoBackend(Backend):
             out[row] = self._f6[:3]
         return out
 
+    # -- kinematics ----------------------------------------------------------------------
     def _kinematics_at(self, qpos: np.ndarray, qvel: np.ndarray) -> mujoco.MjData:
         """The auxiliary data with positions and velocities computed at (qpos, qvel)."""
         m, a = self.model, self._aux
@@ -269,7 +290,8 @@ class MujocoBackend(Backend):
         return a
 
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
-        """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``."""
+        """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``
+        (MuJoCo's own: its kinematics in data are those of the step's start)."""
         return self.data.xpos[body + 1].copy(), self.data.xmat[body + 1].reshape(3, 3).copy()
 
     def _body_velocities(self, d: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
@@ -278,40 +300,30 @@ class MujocoBackend(Backend):
         lin = d.cvel[1:, 3:] + cross(ang, d.xipos[1:] - d.subtree_com[self._root_of])
         return lin, ang
 
-    def snapshot(self) -> Snapshot:
-        """The step just taken (see the module docstring)."""
-        if self._cache is not None:
-            return self._cache
-        m, d = self.model, self.data
-        contacts = self.contacts()
-        com = d.xipos[1:].copy()
-        rot = d.ximat[1:].reshape(-1, 3, 3)
-        inertia = rot @ (m.body_inertia[1:, :, None] * np.swapaxes(rot, 1, 2))
-        lin0, ang0 = self._body_velocities(d)
-        tau = d.actuator_force.copy()
-        lin1, ang1 = self._body_velocities(self._kinematics_at(d.qpos, d.qvel))
-        dt = m.opt.timestep
-        xquat = self._q_pre[3:7]
-        base_rot = np.empty(9)
-        mujoco.mju_quat2Mat(base_rot, xquat)
-        snap = Snapshot(
-            time=float(d.time) - dt, dt=dt,
-            q=self._q_pre[self._qadr].copy(), qd=self._v_pre[self._dadr].copy(), tau=tau,
-            base_pos=self._q_pre[0:3].copy(), base_quat=xquat.copy(),
-            base_lin_vel=self._v_pre[0:3].copy(),
-            base_ang_vel=base_rot.reshape(3, 3) @ self._v_pre[3:6],  # free joint: local axes
-            body_names=self._names,
-            bodies=Bodies(mass=m.body_mass[1:].copy(), com=com, lin_vel=lin0, ang_vel=ang0,
-                          inertia=inertia, lin_acc=(lin1 - lin0) / dt,
-                          ang_acc=(ang1 - ang0) / dt),
-            contacts=contacts, external=self._applied,
-            link_pos=d.xpos[1:].copy(), link_rot=d.xmat[1:].reshape(-1, 3, 3).copy(),
-        )
-        self._cache = snap
-        return snap
-
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
         out = super().describe()
         out["servo"] = "native position actuators (identical to the explicit law with Euler)"
         return out
+
+    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray] | None:
+        """``n`` steps in ``mujoco.rollout``, bit-identical to the step loop (see
+        :mod:`locoframe_mujoco.rollout`); None if this MuJoCo has no ``rollout.Rollout``."""
+        try:
+            from mujoco import rollout
+        except ImportError:
+            return None
+        if not hasattr(rollout, "Rollout"):
+            return None
+        from locoframe_mujoco.rollout import open_loop_rollout
+
+        return open_loop_rollout(self, targets, forces)
+
+    def engine_joint_torques(self) -> np.ndarray:
+        """Joint torques MuJoCo applied during the step just taken: ``qfrc_actuator`` at the
+        joints' dofs, the generalised actuator force of ``mj_fwdActuation`` at the step's
+        start (``mj_step`` leaves it in ``data``), after MuJoCo's own force clamping; not
+        ``actuator_force``, which is the same law in actuator space."""
+        dofs = [self.model.joint(j).dofadr[0] for j in self._robot().joint_names]
+        return self.data.qfrc_actuator[dofs].copy()

@@ -1,0 +1,73 @@
+"""Scripted controllers for the ``stand`` and ``check`` experiments: hold the posture, sway.
+
+They are open loop (they never read the observation) and are not registered as plugins: they
+are test motions, not gaits.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydantic import Field
+
+from locoframe.controller import Controller, ControllerParams, Observation
+from locoframe.robot import Robot
+
+
+class HoldPosture(Controller):
+    """Targets = the posture the run started from, every step."""
+
+    name = "hold"
+    open_loop = True
+
+    def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
+              q0: np.ndarray) -> None:
+        """Hold the robot's standing posture (role convention)."""
+        self._q = robot.standing_roles.copy()
+
+    def step(self, t: float, obs: Observation) -> np.ndarray:
+        """The standing posture (n,)."""
+        return self._q
+
+
+class SwayParams(ControllerParams):
+    """The scripted sway of the ``check`` experiment."""
+
+    frequency_hz: float = Field(0.5, gt=0)
+    roll_rad: float = Field(math.radians(5.0), description="hip/ankle roll amplitude")
+    bend_rad: float = Field(math.radians(10.0), description="peak hip pitch of the knee bend")
+
+
+class Sway(Controller):
+    """A lateral sway (hip and ankle roll, sine) with a knee bend (1 - cos), from standing.
+
+    roll(t) = R sin(2 pi f t); bend(t) = B (1 - cos(2 pi f t)) / 2; per side: hip roll +roll,
+    ankle roll -roll, hip pitch -bend, knee +2 bend, ankle pitch -bend (the feet stay flat).
+    """
+
+    name = "sway"
+    Params = SwayParams
+    params: SwayParams
+    open_loop = True
+
+    def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
+              q0: np.ndarray) -> None:
+        """Direction vectors of the roll and the bend over the robot's roles."""
+        idx = robot.role_index
+        self._stand = robot.standing_roles.copy()
+        self._roll = np.zeros(len(robot.roles))
+        self._bend = np.zeros(len(robot.roles))
+        for side in "lr":
+            self._roll[idx[f"{side}_hip_roll"]] = 1.0
+            self._roll[idx[f"{side}_ankle_roll"]] = -1.0
+            self._bend[idx[f"{side}_hip_pitch"]] = -1.0
+            self._bend[idx[f"{side}_knee"]] = 2.0
+            self._bend[idx[f"{side}_ankle_pitch"]] = -1.0
+
+    def step(self, t: float, obs: Observation) -> np.ndarray:
+        """Targets (n,) at time t."""
+        p = self.params
+        w = 2 * math.pi * p.frequency_hz * t
+        return (self._stand + (p.roll_rad * math.sin(w)) * self._roll
+                + (p.bend_rad * (1 - math.cos(w)) / 2) * self._bend)

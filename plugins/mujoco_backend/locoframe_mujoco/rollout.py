@@ -1,0 +1,173 @@
+"""Open-loop stretches on MuJoCo through ``mujoco.rollout``: no Python between the steps.
+
+:func:`open_loop_rollout` runs ``n`` steps whose servo targets and COM forces are known in
+advance (``Backend.open_loop_rollout``). ``mujoco.rollout`` takes them as per-step controls with
+``control_spec = mjSTATE_CTRL | mjSTATE_XFRC_APPLIED``, starts from the backend's own
+``mjSTATE_FULLPHYSICS`` state and ``qacc_warmstart``, and steps the backend's own ``MjData``
+with ``mj_step`` in C (GIL released), so the engine is left in the state after the last step.
+That is exactly what the step loop computes, bit for bit: a force at the COM is written by the
+step loop as ``xfrc_applied = (force, 0)``, the same row the control carries.
+
+Divergence. ``mujoco.rollout`` stops stepping at the first MuJoCo warning (it copies the last
+state into the remaining rows) and knows nothing of locoframe's divergence rule
+(``locoframe.backend_core``: velocity, position and root-height limits, MuJoCo's automatic
+resets). So the returned states are screened, vectorised and with a safety margin, for
+anything that could make ``step()`` raise: any warning, a time that did not advance, a
+non-finite value, or a state near a limit. A chunk that fails the screen is replayed from its
+start with the backend's own ``set_targets``/``apply_force``/``step``, which raises exactly the
+error (message, step) the step loop raises. Only states that pass the screen are trusted.
+
+One :class:`mujoco.rollout.Rollout` is kept per backend (``nthread=0``: a single trajectory
+always runs on the calling thread; a thread pool only helps a batch of trajectories).
+"""
+
+from __future__ import annotations
+
+import weakref
+from typing import Any
+
+import mujoco
+import numpy as np
+from mujoco import rollout as mj_rollout
+
+from locoframe.backend import ExternalForces
+from locoframe.backend_core import MAX_POSITION, MAX_SPEED, MIN_ROOT_Z
+from locoframe.errors import LocoframeError, SimulationDivergedError
+
+_FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+_CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_XFRC_APPLIED)
+_MARGIN = 1e-6  # relative, on the squared norms: far above the rounding of a dot product
+
+_RUNNERS: weakref.WeakKeyDictionary[Any, _Runner] = weakref.WeakKeyDictionary()
+
+
+def open_loop_rollout(backend: Any, targets: np.ndarray, forces: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """Steps ``targets`` (n, nj) joint-convention servo targets with ``forces`` (n, nb, 3) N at
+    the body COMs (world); base positions (n, 3) and quaternions (n, 4) after each step.
+
+    Raises :class:`SimulationDivergedError` as ``step()`` would, with ``step`` (index within
+    this call of the step that diverged), ``base_pos`` and ``base_quat`` (the poses of the
+    steps before it) set on the exception.
+    """
+    runner = _RUNNERS.get(backend)
+    if runner is None or runner.model is not backend.model:
+        runner = _RUNNERS[backend] = _Runner(backend.model)
+    return runner.run(backend, targets, forces)
+
+
+class _Runner:
+    """The Rollout object, sizes and scratch data of one compiled model."""
+
+    def __init__(self, model: mujoco.MjModel):
+        self.model = model
+        self.rollout = mj_rollout.Rollout(nthread=0)
+        self.nstate = mujoco.mj_stateSize(model, _FULL)
+        self.ncontrol = mujoco.mj_stateSize(model, _CONTROL)
+        self.qpos0 = mujoco.mj_stateSize(model, int(mujoco.mjtState.mjSTATE_TIME))
+        self.qvel0 = self.qpos0 + model.nq
+        if self.ncontrol != model.nu + 6 * model.nbody:
+            raise LocoframeError("unexpected mujoco.rollout control layout")
+        self.kin = mujoco.MjData(model)  # COMs for the record of the last step's forces
+
+    def run(self, be: Any, targets: np.ndarray, forces: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+        m, d = self.model, be.data
+        targets = np.asarray(targets, dtype=float)
+        forces = np.asarray(forces, dtype=float)
+        n, nb = len(targets), m.nbody - 1
+        if targets.shape != (n, m.nu) or forces.shape != (n, nb, 3):
+            raise ValueError(f"targets must be (n, {m.nu}) and forces (n, {nb}, 3), got "
+                             f"{targets.shape} and {forces.shape}")
+        if be._pending:
+            raise LocoframeError("open_loop_rollout: forces queued with apply_force() would "
+                                 "act in its first step; pass them in `forces` instead")
+        if n == 0:
+            return np.empty((0, 3)), np.empty((0, 4))
+        k0 = be._k
+        warnings0 = [w.number for w in d.warning]
+        state0 = np.empty((1, self.nstate))
+        mujoco.mj_getState(m, d, state0[0], _FULL)
+        warm0 = d.qacc_warmstart.copy()[None]
+        control = np.zeros((1, n, self.ncontrol))
+        control[0, :, :m.nu] = targets
+        xfrc = control[0, :, m.nu:].reshape(n, m.nbody, 6)
+        xfrc[:, 1:, :3] = forces
+        state = np.empty((1, n, self.nstate))
+        self.rollout.rollout([m], [d], state0, control, control_spec=_CONTROL, skip_checks=True,
+                             nstep=n, initial_warmstart=warm0, state=state)
+        d.xfrc_applied[:] = 0.0  # the step loop clears them after each step
+        state = state[0]
+        qpos = state[:, self.qpos0:self.qvel0]
+        if not self._trusted(d, state, qpos, k0, be.dt):
+            return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces)
+        for w, number in zip(d.warning, warnings0, strict=True):
+            w.number = number  # no warning arose (else not trusted): the counters as before
+        be._k = k0 + n
+        be._xfrc_dirty = False
+        be._cache = None
+        be._pre = None
+        be._want_pre = False
+        pre = state0[0] if n == 1 else state[-2]
+        be._applied = self._applied(pre, forces[-1])
+        return qpos[:, 0:3].copy(), qpos[:, 3:7].copy()
+
+    def _trusted(self, d: mujoco.MjData, state: np.ndarray, qpos: np.ndarray, k0: int,
+                 dt: float) -> bool:
+        """Whether no step can have tripped a warning or the divergence rule (with margin)."""
+        if any(w.number for w in d.warning):
+            return False
+        if not np.isfinite(state).all():
+            return False
+        times = state[:, 0]
+        steps = k0 + 1 + np.arange(len(times))
+        if (times < (steps - 0.5) * dt).any() or (np.diff(times) <= 0).any():
+            return False
+        qvel = state[:, self.qvel0:self.qvel0 + self.model.nv]
+        qq = np.einsum("ij,ij->i", qpos, qpos)
+        vv = np.einsum("ij,ij->i", qvel, qvel)
+        return bool((qq < MAX_POSITION**2 * (1 - _MARGIN)).all()
+                    and (vv < MAX_SPEED**2 * (1 - _MARGIN)).all()
+                    and (qpos[:, 2] > MIN_ROOT_Z + _MARGIN).all())
+
+    def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: list[int],
+                k0: int, targets: np.ndarray, forces: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """The same steps through the backend's own step loop, from the same start."""
+        m, d = self.model, be.data
+        mujoco.mj_setState(m, d, state0, _FULL)
+        d.qacc_warmstart[:] = warm0
+        d.xfrc_applied[:] = 0.0
+        for w, number in zip(d.warning, warnings0, strict=True):
+            w.number = number
+        be._k = k0
+        be._xfrc_dirty = False
+        be._cache = None
+        n = len(targets)
+        pos, quat = np.empty((n, 3)), np.empty((n, 4))
+        pushed = np.flatnonzero(forces.any(axis=2).any(axis=1))
+        bodies = {int(i): np.flatnonzero(forces[i].any(axis=1)) for i in pushed}
+        for i in range(n):
+            be.set_targets(targets[i])
+            for b in bodies.get(i, ()):
+                be.apply_force(int(b), forces[i, b])
+            try:
+                be.step()
+            except SimulationDivergedError as exc:
+                exc.step = i
+                exc.base_pos, exc.base_quat = pos[:i].copy(), quat[:i].copy()
+                raise
+            pos[i], quat[i] = be.base_pose()
+        return pos, quat
+
+    def _applied(self, pre: np.ndarray, force: np.ndarray) -> ExternalForces:
+        """The forces of the last step as ``step()`` records them (points: the COMs then)."""
+        bodies = np.flatnonzero(force.any(axis=1))
+        if not len(bodies):
+            return ExternalForces.empty()
+        m, k = self.model, self.kin
+        k.qpos[:] = pre[self.qpos0:self.qvel0]
+        mujoco.mj_kinematics(m, k)
+        mujoco.mj_comPos(m, k)
+        return ExternalForces(bodies.astype(int), k.xipos[bodies + 1].copy(),
+                              force[bodies].copy())
