@@ -1,18 +1,27 @@
-"""Step rate: the engine's own stepping versus locoframe's walk loop, per installed backend.
+"""Step rate of locoframe's loops against the engine's own stepping, per installed backend.
 
     python benchmarks/bench_step_rate.py [--backends mujoco,pybullet,dart] [--steps 5000]
 
-"raw" is the backend's plain ``step()`` with fixed servo targets (for MuJoCo additionally the
-bare ``mujoco.mj_step`` on the same model); "walk" is :func:`run_episode` with the sine
-controller and the robot's ``gentle`` gait (target filter, fall check, lazy observation);
-"+indicators" is the same loop sampling every registered indicator at the six sections. Runs are
-interleaved and repeated, and the ratio is taken of medians measured in this one run, because
-the machine is shared and noisy.
+Per backend, in one run, interleaved and repeated (medians; the machine is shared and noisy, so
+only ratios measured side by side mean anything), in CPU seconds of this process:
+
+* ``engine``: bare ``mujoco.mj_step`` on the backend's model standing with native servos
+  (MuJoCo), or the backend's plain ``step()`` with fixed targets (PyBullet, DART: the servo law
+  runs in Python there, docs/engines.md §1);
+* ``sine``: :func:`run_episode` with the sine controller and the robot's default gait;
+* ``feedback``: the CPG controller with load feedback (reads the foot sensors every step);
+* ``+indicators``: the sine loop sampling every registered indicator at the six sections.
+
+Targets (issue 8): sine/engine >= 0.8 (MuJoCo) or 0.9 (PyBullet, DART); feedback/sine >= 0.7;
+sampling <= 10 % of the loop. The last column extrapolates a thesis-size open-loop sweep
+(51 force levels x 100 runs of 5 s + 10 cycles at 0.75 Hz, every run walked to the end, which
+bounds it from above) to this machine's cores at the measured sine rate.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -21,43 +30,52 @@ from locoframe.experiments.episode import hold, place_standing, run_episode
 from locoframe.registry import get_registry
 from locoframe.session import make_controller, make_indicators, resolve_gait
 
+SWEEP_RUNS = 51 * 100
+SWEEP_RUN_S = 5.0 + 10 / 0.75  # start-up, then 10 gait cycles at 0.75 Hz
 
-def raw_rate(backend, robot, steps: int) -> float:
-    """Steps per second of ``backend.step()`` standing with fixed targets."""
+
+def _cpu_rate(steps: int, fn) -> float:
+    t = time.process_time()
+    fn()
+    return steps / (time.process_time() - t)
+
+
+def engine_rate(backend, robot, steps: int) -> float:
+    """Steps per CPU second of the engine's stepping, standing with fixed targets."""
     place_standing(backend, robot)
     hold(backend, robot.standing_joints, 0.2)
-    t = time.perf_counter()
-    for _ in range(steps):
-        backend.step()
-    return steps / (time.perf_counter() - t)
+    if backend.name == "mujoco":
+        import mujoco
+
+        m, d = backend.model, backend.data
+
+        def run() -> None:
+            for _ in range(steps):
+                mujoco.mj_step(m, d)
+    else:
+        def run() -> None:
+            for _ in range(steps):
+                backend.step()
+    return _cpu_rate(steps, run)
 
 
-def mj_step_rate(backend, robot, steps: int) -> float:
-    """Steps per second of bare ``mujoco.mj_step`` on the backend's compiled model."""
-    import mujoco
-
-    place_standing(backend, robot)
-    m, d = backend.model, backend.data
-    t = time.perf_counter()
-    for _ in range(steps):
-        mujoco.mj_step(m, d)
-    return steps / (time.perf_counter() - t)
-
-
-def walk_rate(backend, robot, steps: int, *, sample: bool = False) -> float:
-    """Steps per second of the walk loop (sine controller, gentle gait: walks on every engine);
-    with ``sample``, every registered indicator sampled at the Poincaré sections from t = 0."""
-    _, gait = resolve_gait(robot, "gentle")
-    ctrl = make_controller("sine", robot, gait)
+def loop_rate(backend, robot, steps: int, *, controller: str = "sine",
+              params: dict | None = None, sample: bool = False) -> float:
+    """Steps per CPU second of run_episode (settling excluded) with one controller."""
+    _, gait = resolve_gait(robot, None)
+    ctrl = make_controller(controller, robot, gait, params)
     observers = ([PoincareSampler(robot, backend, make_indicators(None), start_s=0.0)]
                  if sample else [])
     res = run_episode(backend, robot, ctrl, duration_s=steps * backend.dt, seed=0,
-                      settle_s=0.2, observers=observers)
-    return res.steps_per_second
+                      settle_s=0.0, observers=observers)
+    cpu = res.cpu_time_s
+    if res.steps < steps:
+        print(f"  ({backend.name} {controller}: fell after {res.steps} steps)")
+    return res.steps / cpu
 
 
 def main() -> None:
-    """Print raw, walk and their ratio per backend."""
+    """Print the rates and their ratios per backend."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     reg = get_registry()
     ap.add_argument("--backends", default=",".join(sorted(reg.classes("backends"))))
@@ -67,25 +85,25 @@ def main() -> None:
     from locoframe.robot import load_robot
 
     robot = load_robot(reg.robot_path("hoap2"))
-    print(f"{'backend':10} {'engine':>10} {'raw steps/s':>12} {'walk steps/s':>13} "
-          f"{'walk/raw':>9} {'+indicators':>12} {'ind/walk':>9}")
+    cores = os.cpu_count() or 1
+    print(f"{'backend':9} {'engine/s':>9} {'sine/s':>8} {'sine/eng':>8} {'fb/s':>7} "
+          f"{'fb/sine':>7} {'ind/s':>7} {'ind/sine':>8} {f'sweep min ({cores} cores)':>20}")
     for name in a.backends.split(","):
         backend = reg.get("backends", name)()
         backend.load(robot)
-        rates: dict[str, list[float]] = {"raw": [], "walk": [], "mj_step": [], "ind": []}
+        rates: dict[str, list[float]] = {"engine": [], "sine": [], "fb": [], "ind": []}
         for _ in range(a.repeats):
-            rates["raw"].append(raw_rate(backend, robot, a.steps))
-            rates["walk"].append(walk_rate(backend, robot, a.steps))
-            rates["ind"].append(walk_rate(backend, robot, a.steps, sample=True))
-            if name == "mujoco":
-                rates["mj_step"].append(mj_step_rate(backend, robot, a.steps))
-        raw, walk = statistics.median(rates["raw"]), statistics.median(rates["walk"])
-        ind = statistics.median(rates["ind"])
-        print(f"{name:10} {backend.engine_version():>10} {raw:12.0f} {walk:13.0f} "
-              f"{walk / raw:9.2f} {ind:12.0f} {ind / walk:9.2f}")
-        if rates["mj_step"]:
-            bare = statistics.median(rates["mj_step"])
-            print(f"{'  mj_step':10} {'':>10} {bare:12.0f} {'':>13} {walk / bare:9.2f}")
+            rates["engine"].append(engine_rate(backend, robot, a.steps))
+            rates["sine"].append(loop_rate(backend, robot, a.steps))
+            rates["fb"].append(loop_rate(backend, robot, a.steps, controller="cpg",
+                                         params={"feedback_gains": (0.01, 0.01)}))
+            rates["ind"].append(loop_rate(backend, robot, a.steps, sample=True))
+        med = {k: statistics.median(v) for k, v in rates.items()}
+        sweep_min = SWEEP_RUNS * SWEEP_RUN_S / backend.dt / (med["sine"] * cores) / 60
+        print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} "
+              f"{med['sine'] / med['engine']:8.2f} {med['fb']:7.0f} "
+              f"{med['fb'] / med['sine']:7.2f} {med['ind']:7.0f} "
+              f"{med['ind'] / med['sine']:8.2f} {sweep_min:20.0f}")
         backend.close()
 
 

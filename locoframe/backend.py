@@ -6,9 +6,11 @@ forces acting during step k, and accelerations ``a_k = (v_{k+1} - v_k) / dt`` (C
 angular), so that the Newton–Euler identities of docs/physics.md §2 hold sample by sample
 (per engine: docs/timing.md).
 
-Engines that only report the post-step state (PyBullet, DART) need the state before the step
-too: call ``prepare_snapshot()`` before a ``step()`` whose snapshot you will want. It costs a
-state read, so the loop does it only at the steps it samples; MuJoCo needs nothing (no-op).
+Call ``prepare_snapshot()`` before a ``step()`` whose snapshot you will want: the backend then
+records the state at the start of that step (on engines that report only the post-step state,
+PyBullet and DART, that is a full state read; on MuJoCo a copy of qpos/qvel). The loop does it
+only at the steps it samples. The engine-independent half of every backend, and the place
+where this contract is met, is :class:`locoframe.backend_core.BackendCore`.
 
 Arrays are world-frame float64, SI units; joints are in the robot's role order but joint
 convention (``role = sign * joint``); bodies follow ``body_names``.
@@ -177,6 +179,17 @@ class Backend(ABC):
     def contact_bodies(self) -> frozenset[int]:
         """Bodies touching the ground in the step just taken (engines may do this cheaply)."""
         return frozenset(int(b) for b in self.contacts().body)
+
+    def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contacts of the step just taken on ``bodies`` only: body (k,), position (k, 3) and
+        normal force (k,) N (force along the contact normal; what a load sensor measures).
+
+        Engines read only those bodies' contacts where that is cheaper (the load-feedback path
+        calls this every step); the conformance suite checks it against ``contacts()``.
+        """
+        c = self.contacts()
+        keep = np.isin(c.body, bodies)
+        return c.body[keep], c.position[keep], (c.force[keep] * c.normal[keep]).sum(axis=1)
 
     def engine_joint_torques(self) -> np.ndarray:
         """Optional: joint torques (nj,) the engine applied during the step just taken, N m.

@@ -25,6 +25,9 @@ class RobotSensors:
                       (robot.foot("left"), robot.foot("right"))]
         self._sensor_xy = [np.asarray(f.sensors, float) for _, f in self._feet]
         self._sole = [np.asarray(f.sole_center, float) for _, f in self._feet]
+        self._foot_bodies = tuple(b for b, _ in self._feet)
+        self._sensors = np.array(self._sensor_xy)  # (2, 4, 2)
+        self._sole_xy = np.array([c[:2] for c in self._sole])  # (2, 2)
         self._last_imu: tuple[float, np.ndarray] | None = None
 
     def q(self) -> np.ndarray:
@@ -36,26 +39,32 @@ class RobotSensors:
         return self._sign * self.backend.joint_state()[1]
 
     def foot_loads(self) -> np.ndarray:
-        """(2, 4) load sensors (left, right), N, from the contacts by corrected eq. 5.6.
+        """(2, 4) load sensors (left, right), N, from the feet's contacts by corrected eq. 5.6.
 
         Inlined :func:`locoframe.analysis.load_sensors.sensor_loads` (same weights, tested
-        against it): a feedback controller reads this every step.
+        against it) on ``backend.foot_contacts`` (the feet's contacts only, tested against the
+        full decode): a feedback controller reads this every step.
         """
-        contacts = self.backend.contacts()
+        body, position, fn = self.backend.foot_contacts(self._foot_bodies)
         out = np.zeros((2, 4))
-        for k, (body, _foot) in enumerate(self._feet):
-            sel = contacts.body == body
-            if not sel.any():
-                continue
-            pos, rot = self.backend.link_pose(body)
-            xy = ((contacts.position[sel] - pos) @ rot)[:, :2] - self._sole[k][:2]
-            fn = (contacts.force[sel] * contacts.normal[sel]).sum(axis=1)
-            diff = self._sensor_xy[k][:, None, :] - xy[None, :, :]  # (4, m, 2)
-            delta = np.sqrt((diff * diff).sum(axis=2))
-            at = delta <= AT_SENSOR_TOL_M
-            inv = np.where(at, 1.0, 1.0 / np.where(at, 1.0, delta))
-            inv = np.where(at.any(axis=0), at.astype(float), inv)
-            out[k] = (inv / inv.sum(axis=0)) @ np.maximum(fn, 0.0)
+        if not len(body):
+            return out
+        slot = (body == self._foot_bodies[1]).astype(int)  # (k,) 0 left, 1 right
+        poses = [self.backend.link_pose(b) for b in self._foot_bodies]
+        origin = np.array([pose[0] for pose in poses])[slot]  # (k, 3)
+        axes = np.array([pose[1][:, :2] for pose in poses])[slot]  # (k, 3, 2) sole x, y
+        xy = ((position - origin)[:, :, None] * axes).sum(axis=1) - self._sole_xy[slot]
+        diff = self._sensors[slot] - xy[:, None, :]  # (k, 4, 2)
+        delta = np.sqrt((diff * diff).sum(axis=2))  # (k, 4)
+        at = delta <= AT_SENSOR_TOL_M
+        if at.any():  # a contact at a sensor loads only that sensor (or those sensors)
+            inv = np.where(at.any(axis=1, keepdims=True), at.astype(float),
+                           1.0 / np.where(at, 1.0, delta))
+        else:
+            inv = 1.0 / delta
+        share = inv * (np.maximum(fn, 0.0) / inv.sum(axis=1))[:, None]  # (k, 4)
+        out[0] = share[slot == 0].sum(axis=0)
+        out[1] = share[slot == 1].sum(axis=0)
         return out
 
     def imu(self) -> dict[str, np.ndarray]:

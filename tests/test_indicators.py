@@ -28,8 +28,9 @@ def inside_hull(p: np.ndarray, pts: np.ndarray, tol: float) -> bool:
     """Whether the point ``p`` (2,) lies within ``tol`` of the convex hull of ``pts`` (k, 2),
     written out independently of :mod:`locoframe.analysis.support_polygon`: a line through two
     of the points with every point on one side of it bounds the hull, and ``p`` may not be more
-    than ``tol`` beyond any such line; collinear points (a segment) and a single point are
-    compared by distance."""
+    than ``tol`` beyond any such line (near a vertex that admits points a little farther than
+    ``tol`` from the hull; the tolerances here are µm or less); collinear points (a segment)
+    and a single point are compared by distance."""
     p = np.asarray(p, float)
     pts = np.unique(np.asarray(pts, float), axis=0)
     d = pts[:, None, :] - pts[None, :, :]
@@ -130,20 +131,27 @@ def test_cop_lies_in_the_hull_of_the_raw_contact_points(walk_samples) -> None:
 
 
 def test_contacts_lie_on_the_soles(walk_samples, hoap2) -> None:
-    """Every contact point is on its foot's sole rectangle (robot spec: centre, size; foot
-    frame from ``link_pose``), within the engine's penetration (at most 2 mm here) normal to
-    it and 0.1 mm in its plane (corner and edge contacts sit on the rectangle's boundary)."""
+    """Every contact point lies on its foot's sole rectangle (robot spec: centre and size; the
+    foot frame from ``link_pose``), the sole being the only part of the robot that touches.
+
+    In the sole frame a point is (x, y, h), h its offset normal to the sole. Engines put the
+    point up to a penetration depth off the surfaces along the world normal, which the foot's
+    tilt θ turns into at most |h| tan θ <= |h| in the sole's plane: |x| <= a + |h|,
+    |y| <= b + |h|. And a loaded sole sinks less than 1 mm into the floor on every engine
+    (a sanity bound on the contact models: MuJoCo's solimp width is 1 mm)."""
+    sink_m = 1e-3
     _, _, sampler = walk_samples
     names = sampler._feet
     for t, (pos, _, body, feet) in sampler.raw.items():
+        assert set(body.tolist()) <= {b for b, _ in names.values()}, (t, body)
         for side, (link_body, foot) in names.items():
-            sel = body == link_body
             link_pos, link_rot = feet[side]
-            local = (pos[sel] - (link_pos + link_rot @ np.asarray(foot.sole_center))) @ link_rot
+            center = link_pos + link_rot @ np.asarray(foot.sole_center)
+            local = (pos[body == link_body] - center) @ link_rot
+            h = np.abs(local[:, 2])
             half = np.asarray(foot.sole_size) / 2
-            assert np.all(np.abs(local[:, :2]) <= half + 1e-4), (t, side, local)
-            assert np.all(np.abs(local[:, 2]) <= 2e-3), (t, side, local)
-        assert set(body.tolist()) <= {b for b, _ in names.values()}
+            assert np.all(np.abs(local[:, :2]) <= half + h[:, None]), (t, side, local)
+            assert np.all(h <= sink_m), (t, side, h.max())
 
 
 def test_sensor_cop_inside_the_loaded_sensors(walk_samples, hoap2) -> None:

@@ -64,3 +64,53 @@ def test_inlined_sensor_loads_equal_the_reference(standing, hoap2) -> None:
         fn = np.maximum((c.force[sel] * c.normal[sel]).sum(axis=1), 0.0)
         want = sensor_loads(xy, fn, np.asarray(foot.sensors))
         np.testing.assert_allclose(sensors.foot_loads()[k], want, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("backend_name", installed_backends())
+def test_cheap_foot_contacts_equal_the_full_decode_during_a_walk(backend_name, hoap2) -> None:
+    """At every step of a pushed walk: ``foot_contacts`` = the feet's rows of ``contacts()``
+    (same points, normal force = force · normal), and the per-step sensor loads = the reference
+    :func:`sensor_loads` on the full decode."""
+    from locoframe.analysis.load_sensors import sensor_loads
+    from locoframe.experiments.episode import run_episode
+    from locoframe.perturbations.push import RandomPush
+    from locoframe.session import make_controller, resolve_gait
+
+    backend = get_registry().get("backends", backend_name)()
+    backend.load(hoap2)
+    feet = [hoap2.foot(s) for s in ("left", "right")]
+    bodies = tuple(backend.body_index(f.link) for f in feet)
+    seen = {"steps": 0, "contacts": 0}
+
+    class Compare:
+        def before_step(self, t, b, c):
+            pass
+
+        def on_step(self, t, b, c):
+            body, pos, fn = b.foot_contacts(bodies)
+            full = b.contacts()
+            keep = np.isin(full.body, bodies)
+            order = np.lexsort((pos[:, 1], pos[:, 0], body))
+            want = np.lexsort((full.position[keep][:, 1], full.position[keep][:, 0],
+                               full.body[keep]))
+            np.testing.assert_array_equal(body[order], full.body[keep][want])
+            np.testing.assert_allclose(pos[order], full.position[keep][want], atol=1e-12)
+            fn_full = (full.force[keep] * full.normal[keep]).sum(axis=1)
+            np.testing.assert_allclose(fn[order], fn_full[want], rtol=1e-9, atol=1e-9)
+            loads = RobotSensors(b, hoap2).foot_loads()
+            for k, (foot, body_k) in enumerate(zip(feet, bodies, strict=True)):
+                sel = full.body == body_k
+                p, r = b.link_pose(body_k)
+                xy = ((full.position[sel] - p) @ r)[:, :2] - np.asarray(foot.sole_center)[:2]
+                f = np.maximum((full.force[sel] * full.normal[sel]).sum(axis=1), 0.0)
+                ref = sensor_loads(xy, f, np.asarray(foot.sensors))
+                np.testing.assert_allclose(loads[k], ref, rtol=1e-9, atol=1e-9)
+            seen["steps"] += 1
+            seen["contacts"] += len(body)
+
+    _, gait = resolve_gait(hoap2, None)
+    push = RandomPush({"force_n": 3.0, "start_s": 0.2, "pause_s": (0.0, 0.3)})
+    run_episode(backend, hoap2, make_controller("sine", hoap2, gait), duration_s=1.5, seed=3,
+                perturbations=[push], observers=[Compare()])
+    backend.close()
+    assert seen["steps"] == 1500 and seen["contacts"] > 1500  # the feet did touch the ground

@@ -6,7 +6,7 @@ residuals of every step. Scenarios (each starts from the standing posture, settl
 
 * ``static``: standing still, servos holding;
 * ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, 0.5 Hz;
-* ``push``: the sway with a constant horizontal 5 N push on the torso COM.
+* ``push``: the sway with a constant horizontal push of (5, 3, 0) N (5.83 N) on the torso COM.
 
 Per sample (every step of the measured window, excluding F_z < 0.2 M g) the residuals of
 I1 (force balance), I2 (CoP = ZMP with push terms), I4 (static CoP = ground CoM) and I5 (CMP

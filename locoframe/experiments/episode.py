@@ -53,6 +53,7 @@ class EpisodeResult:
     steps: int
     wall_time_s: float
     diverged: str | None = None
+    cpu_time_s: float = math.nan  # CPU time of the loop (this process), for benchmarks
     perturbation_log: list[dict[str, Any]] = field(default_factory=list)
 
     @property
@@ -131,7 +132,7 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
                                                backend.step, backend.base_pose)
     n = round(duration_s / dt)
     fell_at, diverged, k = None, None, 0
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     try:
         for k in range(n):
             t = k * dt
@@ -150,7 +151,7 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
                 break
     except SimulationDivergedError as exc:
         diverged = str(exc)
-    wall = time.perf_counter() - wall
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     steps = k + 1 if n else 0
     forward, lateral = _displacement(start, quat0, backend.base_pose()[0])
     if diverged:
@@ -158,7 +159,7 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
     return EpisodeResult(
         sim_time_s=steps * backend.dt, fell=fell_at is not None or diverged is not None,
         fall_time_s=fell_at if not diverged else (k * backend.dt), forward_m=forward,
-        lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged,
+        lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged, cpu_time_s=cpu,
         perturbation_log=[e for p in perturbations for e in p.log()])
 
 

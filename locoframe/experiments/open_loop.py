@@ -37,8 +37,8 @@ from locoframe.controller import Controller, Observation
 from locoframe.errors import LocoframeError, SimulationDivergedError
 from locoframe.experiments.episode import (
     EpisodeResult,
+    FallCheck,
     _displacement,
-    has_fallen,
     hold,
     place_standing,
 )
@@ -80,6 +80,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     obs = Observation(_NoSensors())
     targets = TargetFilter(robot, dt, backend.joint_state()[0])
     recorder = _ForceRecorder(backend, nb)
+    fallen = FallCheck(robot)
     memo = {id(backend): backend, id(robot): robot}  # perturbations may hold these: not copied
     n = round(duration_s / dt)
     chunk = max(1, round(chunk_s / dt))
@@ -103,7 +104,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
             out = backend.open_loop_rollout(tgt, frc)
         except SimulationDivergedError as exc:
             i = exc.step  # type: ignore[attr-defined] - set by open_loop_rollout
-            j = _first_fall(robot, exc.base_pos, exc.base_quat)  # type: ignore[attr-defined]
+            j = _first_fall(fallen, exc.base_pos, exc.base_quat)  # type: ignore[attr-defined]
             if j is None:
                 k, diverged = c0 + i, str(exc)
             else:
@@ -113,7 +114,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         if out is None:
             return None
         pos, quat = out
-        j = _first_fall(robot, pos, quat)
+        j = _first_fall(fallen, pos, quat)
         if j is not None:
             k, fell_at, end = c0 + j, (c0 + j) * dt + dt, pos[j]
             log_from = (saved, c0) if j < m - 1 else None
@@ -140,22 +141,17 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         perturbation_log=log)
 
 
-def _first_fall(robot: Robot, pos: np.ndarray, quat: np.ndarray) -> int | None:
-    """Index of the first pose (n, 3), (n, 4) that ``has_fallen``, or None.
+def _first_fall(fallen: FallCheck, pos: np.ndarray, quat: np.ndarray) -> int | None:
+    """Index of the first pose (n, 3), (n, 4) that has fallen, or None.
 
-    A vectorised screen with a margin picks the poses that may have fallen; ``has_fallen``
-    itself decides on those, so the answer is the step loop's exactly.
+    A vectorised screen (the criterion with a margin) picks the poses that may have fallen;
+    the step loop's own check decides on those, so the answer is exactly the step loop's.
     """
-    fall = robot.spec.fall
     x, y = quat[:, 1], quat[:, 2]
-    c = 1 - 2 * (x * x + y * y)  # cos(tilt)
-    if 0.0 < fall.max_tilt_rad < math.pi:
-        upright = c > math.cos(fall.max_tilt_rad) + 1e-9
-    else:
-        upright = np.zeros(len(c), dtype=bool)
-    safe = (pos[:, 2] >= fall.min_torso_height_m) & upright
-    for j in np.flatnonzero(~safe):
-        if has_fallen(robot, pos[j], quat[j]):
+    near = (pos[:, 2] < fallen.min_height + 1e-9) | (
+        1.0 - 2.0 * (x * x + y * y) < fallen.min_cos_tilt + 1e-9) | ~np.isfinite(pos[:, 2])
+    for j in np.flatnonzero(near):
+        if fallen(pos[j], quat[j]):
             return int(j)
     return None
 

@@ -262,6 +262,21 @@ class PybulletBackend(BackendCore):
                                  physicsClientId=self._client)
         return decode_contacts(pts, self._body_of_link)
 
+    def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contacts on ``bodies`` (one ``getContactPoints`` per link): body (k,), position on the
+        robot (k, 3), normal force (k,) N; points without force are dropped, as in
+        ``contacts()``."""
+        rows = []
+        for b in bodies:
+            pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
+                                     linkIndexA=self._links[b], physicsClientId=self._client)
+            rows += [(b, *pt[5], pt[9]) for pt in pts
+                     if pt[9] != 0.0 or pt[10] != 0.0 or pt[12] != 0.0]
+        if not rows:
+            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        a = np.array(rows)
+        return a[:, 0].astype(int), a[:, 1:4], a[:, 4]
+
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
         out = super().describe()

@@ -5,8 +5,10 @@ with the Euler integrator and no joint damping is exactly the servo law
 tau = clip(kp (q* - q) - kd qd, ±tau_max) evaluated at the start of the step.
 
 Timing: after ``mj_step`` only qpos/qvel are post-step; positions, velocities, contacts and
-actuator forces in ``data`` describe the start of the step. ``snapshot`` reads those first, then
-recomputes the kinematics at the post-step state for v_{k+1} and differences.
+actuator forces in ``data`` describe the start of the step. The pre-step record is therefore
+only qpos/qvel; the rest is read after the step (``_complete_pre_step``), and the kinematics
+are recomputed at the post-step state for v_{k+1} (docs/timing.md §4). The bookkeeping around
+the engine is :class:`locoframe.backend_core.BackendCore`'s.
 """
 
 from __future__ import annotations
@@ -109,6 +111,9 @@ class MujocoBackend(BackendCore):
         self._floor = m.geom("floor").id
         self._root_of = m.body_rootid[1:]
         self._mass = m.body_mass[1:].copy()
+        self._geom_body_list = (m.geom_bodyid - 1).tolist()
+        self._pyramidal = m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+        self._edges = np.arange(4)
         self._f6 = np.zeros(6)
         self._xfrc_dirty = False
         # views held once: attribute reads on MjData cost more than the arithmetic
@@ -264,6 +269,36 @@ class MujocoBackend(BackendCore):
         g1, g2 = geom[active, 0], geom[active, 1]
         robot = np.concatenate([g1[g2 == self._floor], g2[g1 == self._floor]])
         return frozenset((self.model.geom_bodyid[robot] - 1).tolist())
+
+    def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N.
+
+        The normal force is the contact frame's first component: the sum of the pyramid's edge
+        forces (pyramidal cone), else ``mj_contactForce``; nothing is rotated.
+        """
+        d = self.data
+        n = d.ncon
+        if n == 0:
+            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        con = d.contact
+        floor, geom_body, wanted = self._floor, self._geom_body_list, set(bodies)
+        rows, owners = [], []
+        # a few contacts: a plain loop over Python ints beats numpy's set operations here
+        for i, ((g1, g2), adr) in enumerate(zip(con.geom[:n].tolist(),
+                                                 con.efc_address[:n].tolist(), strict=True)):
+            b = geom_body[g2] if g1 == floor else geom_body[g1] if g2 == floor else -1
+            if adr >= 0 and b in wanted:
+                rows.append(i)
+                owners.append(b)
+        if not rows:
+            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        idx = np.array(rows)
+        adr = con.efc_address[idx]
+        if self._pyramidal and np.all(con.dim[idx] == 3):
+            fn = d.efc_force[adr[:, None] + self._edges].sum(axis=1)
+        else:
+            fn = self._local_forces(idx, adr, con.dim[idx], con.friction[idx])[:, 0]
+        return np.array(owners), con.pos[idx], fn
 
     def _local_forces(self, idx: np.ndarray, adr: np.ndarray, dim: np.ndarray,
                       mu: np.ndarray) -> np.ndarray:

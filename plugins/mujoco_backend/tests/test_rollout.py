@@ -114,6 +114,20 @@ def test_divergence_is_reported_like_the_step_loop(backend, robot) -> None:
     assert a.diverged and a.fell and math.isnan(a.forward_m)
 
 
+def test_other_open_loop_controllers_and_pushes(backend, robot) -> None:
+    """The scripted sway under a constant push (one force every step)."""
+    from locoframe.controllers.scripted import Sway
+    from locoframe.perturbations.push import ConstantPush
+
+    kw = {"duration_s": 1.5, "seed": 4}
+    a = run_episode(backend, robot, Sway(), perturbations=(ConstantPush({"force_n": (2, 1, 0)}),),
+                    **kw)
+    b = run_open_loop(backend, robot, Sway(),
+                      perturbations=(ConstantPush({"force_n": (2, 1, 0)}),), chunk_s=0.4, **kw)
+    assert b is not None
+    _assert_same(a, b)
+
+
 def test_zero_duration(backend, robot) -> None:
     _compare(backend, robot, duration_s=0.0, seed=0)
 
