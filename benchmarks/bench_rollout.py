@@ -4,8 +4,9 @@
 
 The same 10 s walk (sine controller, the robot's default gait, seed 0) through
 :func:`run_episode` and :func:`run_open_loop`; steps/s are those the results report (the
-stepping loop, settle excluded: for the open loop including the target computation). Bare
-``mujoco.mj_step`` on the same model is printed for reference. Runs are interleaved and
+stepping loop, settle excluded: for the open loop including the target computation), by
+wall clock and by CPU time of this process (less sensitive to other load on a shared machine).
+Bare ``mujoco.mj_step`` on the same model is printed for reference. Runs are interleaved and
 repeated and the ratio is taken of medians from this one run, because the machine is shared and
 noisy; the two results are checked to be identical.
 """
@@ -26,17 +27,17 @@ FIELDS = ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps"
           "perturbation_log")
 
 
-def mj_step_rate(backend, robot, steps: int) -> float:
-    """Steps per second of bare ``mujoco.mj_step`` standing, on the backend's model."""
+def mj_step_rate(backend, robot, steps: int) -> tuple[float, float]:
+    """Steps per wall and per CPU second of bare ``mujoco.mj_step`` standing."""
     import mujoco
 
     place_standing(backend, robot)
     hold(backend, robot.standing_joints, 0.2)
     m, d = backend.model, backend.data
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for _ in range(steps):
         mujoco.mj_step(m, d)
-    return steps / (time.perf_counter() - t)
+    return steps / (time.perf_counter() - t), steps / (time.process_time() - c)
 
 
 def main() -> None:
@@ -51,7 +52,7 @@ def main() -> None:
     backend = reg.get("backends", "mujoco")()
     backend.load(robot)
     _, gait = resolve_gait(robot, None)
-    rates: dict[str, list[float]] = {"loop": [], "open": [], "mj_step": []}
+    rates: dict[str, list[tuple[float, float]]] = {"loop": [], "open": [], "mj_step": []}
     identical = True
     for _ in range(a.repeats):
         ref = run_episode(backend, robot, make_controller("sine", robot, gait),
@@ -61,15 +62,19 @@ def main() -> None:
         if res is None:
             raise SystemExit("run_open_loop is not applicable here")
         identical &= all(getattr(ref, f) == getattr(res, f) for f in FIELDS)
-        rates["loop"].append(ref.steps_per_second)
-        rates["open"].append(res.steps_per_second)
+        for key, r in (("loop", ref), ("open", res)):
+            rates[key].append((r.steps / r.wall_time_s, r.steps / r.cpu_time_s))
         rates["mj_step"].append(mj_step_rate(backend, robot, ref.steps))
-    loop, open_, bare = (statistics.median(rates[k]) for k in ("loop", "open", "mj_step"))
     print(f"MuJoCo {backend.engine_version()}, {a.duration:g} s walk ({ref.steps} steps, "
-          f"fell: {ref.fell}), {a.repeats} interleaved repeats, medians")
-    print(f"{'run_episode':14} {loop:9.0f} steps/s")
-    print(f"{'run_open_loop':14} {open_:9.0f} steps/s   x{open_ / loop:.2f} vs run_episode")
-    print(f"{'bare mj_step':14} {bare:9.0f} steps/s   open loop at {open_ / bare:.0%} of it")
+          f"fell: {ref.fell}), {a.repeats} interleaved repeats, medians, steps/s")
+    print(f"{'':14} {'wall':>9} {'CPU':>9}")
+    med = {k: [statistics.median(r[i] for r in v) for i in (0, 1)] for k, v in rates.items()}
+    for name, key in (("run_episode", "loop"), ("run_open_loop", "open"),
+                      ("bare mj_step", "mj_step")):
+        print(f"{name:14} {med[key][0]:9.0f} {med[key][1]:9.0f}")
+    for i, clock in enumerate(("wall", "CPU")):
+        print(f"{clock}: open loop x{med['open'][i] / med['loop'][i]:.2f} vs run_episode, "
+              f"at {med['open'][i] / med['mj_step'][i]:.0%} of bare mj_step")
     print(f"results identical: {identical}")
     backend.close()
 

@@ -137,8 +137,8 @@ def test_contacts_lie_on_the_soles(walk_samples, hoap2) -> None:
     In the sole frame a point is (x, y, h), h its offset normal to the sole. Engines put the
     point up to a penetration depth off the surfaces along the world normal, which the foot's
     tilt θ turns into at most |h| tan θ <= |h| in the sole's plane: |x| <= a + |h|,
-    |y| <= b + |h|. And a loaded sole sinks less than 1 mm into the floor on every engine
-    (a sanity bound on the contact models: MuJoCo's solimp width is 1 mm)."""
+    |y| <= b + |h| (+ rounding). And a loaded sole sinks less than 1 mm into the floor on every
+    engine (a sanity bound on the contact models: MuJoCo's solimp width is 1 mm)."""
     sink_m = 1e-3
     _, _, sampler = walk_samples
     names = sampler._feet
@@ -150,7 +150,7 @@ def test_contacts_lie_on_the_soles(walk_samples, hoap2) -> None:
             local = (pos[body == link_body] - center) @ link_rot
             h = np.abs(local[:, 2])
             half = np.asarray(foot.sole_size) / 2
-            assert np.all(np.abs(local[:, :2]) <= half + h[:, None]), (t, side, local)
+            assert np.all(np.abs(local[:, :2]) <= half + h[:, None] + 1e-12), (t, side, local)
             assert np.all(h <= sink_m), (t, side, h.max())
 
 

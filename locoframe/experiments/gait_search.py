@@ -24,6 +24,7 @@ import numpy as np
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.experiments.episode import run_episode
+from locoframe.experiments.open_loop import run_open_loop
 from locoframe.experiments.resume import check_same_config
 from locoframe.optimize.pso import PSO, PSOSettings
 from locoframe.registry import get_registry
@@ -54,8 +55,13 @@ def evaluate(args: tuple[list[float], float, float, int]) -> dict[str, Any]:
     """Walk one candidate for the horizon; fitness and the walk's figures."""
     x, frequency, horizon, seed = args
     gait = SineGait.from_vector(x, frequency_hz=frequency)
-    res = run_episode(_WORKER["backend"], _WORKER["robot"], SineController({"gait": gait}),
-                      duration_s=horizon, seed=seed)
+    backend, robot = _WORKER["backend"], _WORKER["robot"]
+    controller = SineController({"gait": gait})
+    # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
+    res = run_open_loop(backend, robot, controller, duration_s=horizon, seed=seed,
+                        chunk_s=0.5)
+    if res is None:
+        res = run_episode(backend, robot, controller, duration_s=horizon, seed=seed)
     survived = res.sim_time_s / horizon
     fitness = max(res.forward_m, 0.0) * survived
     return {"x": list(x), "fitness": fitness, "forward_m": res.forward_m,

@@ -86,7 +86,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     chunk = max(1, round(chunk_s / dt))
     fell_at, diverged, k, end = None, None, 0, None
     log_from: tuple[list[Perturbation], int] | None = None  # replay (copies, first step)
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for c0 in range(0, n, chunk):
         m = min(chunk, n - c0)
         try:
@@ -120,7 +120,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
             log_from = (saved, c0) if j < m - 1 else None
             break
         k, end = c0 + m - 1, pos[-1]
-    wall = time.perf_counter() - wall
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     if log_from is None:
         log = [e for p in perturbations for e in p.log()]
     else:  # the perturbations ran on to the chunk's end: replay copies up to step k
@@ -137,7 +137,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     return EpisodeResult(
         sim_time_s=steps * dt, fell=fell_at is not None or diverged is not None,
         fall_time_s=fell_at if not diverged else (k * dt), forward_m=forward,
-        lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged,
+        lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged, cpu_time_s=cpu,
         perturbation_log=log)
 
 
