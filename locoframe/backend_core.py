@@ -26,12 +26,13 @@ from locoframe.kinematics import chain_pose, fk_chains
 from locoframe.robot import Robot
 
 #: Divergence thresholds, the same on every engine (docs/engines.md §1): a generalised velocity
-#: vector longer than this (rad/s and m/s mixed) is impossible for a walking robot ...
+#: vector longer than this (rad/s and m/s mixed; NaN and Inf fail too) is impossible for a
+#: walking robot ...
 MAX_SPEED = 1.0e3
-#: ... as is a root link this far below the floor (m) ...
+_MAX_SPEED2 = MAX_SPEED**2
+#: ... as is a root link this far below the floor (m). Positions need no check of their own:
+#: they start finite and each step adds dt times a velocity that passed the check.
 MIN_ROOT_Z = -1.0
-#: ... or a generalised position vector longer than this (m and rad; NaN and Inf fail too).
-MAX_POSITION = 1.0e6
 
 _NO_FORCES = ExternalForces.empty()
 
@@ -89,8 +90,8 @@ class BackendCore(Backend):
         only; return the points of application (e, 3) actually used."""
 
     @abstractmethod
-    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """Post-step generalised positions, velocities (views are fine) and root height, m."""
+    def _engine_health(self) -> tuple[np.ndarray, float]:
+        """Post-step generalised velocities (a view is fine) and root height, m."""
 
     def _engine_fault(self) -> str | None:
         """An engine-specific sign that the step went wrong (e.g. an automatic reset), or None."""
@@ -163,21 +164,19 @@ class BackendCore(Backend):
 
     def _check_health(self) -> None:
         """Raise :class:`SimulationDivergedError` if the state left the physical (docs §1)."""
-        q, v, z = self._engine_health()
-        qq, vv = float(q @ q), float(v @ v)
-        if qq < MAX_POSITION**2 and vv < MAX_SPEED**2 and z > MIN_ROOT_Z:
+        v, z = self._engine_health()
+        vv = float(v @ v)
+        if vv < _MAX_SPEED2 and z > MIN_ROOT_Z:
             fault = self._engine_fault()
             if fault is None:
                 return
             reason = fault
-        elif not (math.isfinite(qq) and math.isfinite(vv) and math.isfinite(z)):
+        elif not (math.isfinite(vv) and math.isfinite(z)):
             reason = "the state became non-finite (NaN/Inf)"
-        elif vv >= MAX_SPEED**2:
+        elif vv >= _MAX_SPEED2:
             reason = f"the generalised velocity reached {math.sqrt(vv):.3g} (limit {MAX_SPEED:g})"
-        elif z <= MIN_ROOT_Z:
-            reason = f"the root link fell through the floor (z = {z:.3g} m)"
         else:
-            reason = f"the position left the world ({math.sqrt(qq):.3g} from the origin)"
+            reason = f"the root link fell through the floor (z = {z:.3g} m)"
         raise SimulationDivergedError(
             f"{self.name}: {reason} at t = {self.time:.4f} s; the run is void "
             "(try a smaller timestep or softer contacts)")

@@ -1,4 +1,5 @@
-"""The command line on the defaults (MuJoCo, HOAP-2): JSON contract keys, figures, bad input."""
+"""The command line: JSON contract keys, figures, bad input; on the defaults (MuJoCo, HOAP-2:
+skipped without the MuJoCo backend) and, where the engine is a choice, on every installed one."""
 
 from __future__ import annotations
 
@@ -8,7 +9,13 @@ import sys
 
 import pytest
 
+from locoframe.registry import get_registry
+
 FACT_SHEET_TOTAL_KG = 7.15989
+BACKENDS = sorted(get_registry().classes("backends"))
+#: The CLI's default backend: the tests of the defaults need it.
+needs_default = pytest.mark.skipif("mujoco" not in BACKENDS,
+                                   reason="the default backend (MuJoCo) is not installed")
 
 STAND_KEYS = {"backend", "robot", "mass_kg", "weight_n", "normal_force_n", "cop_m", "gcom_m",
               "zmp_m", "base_height_m", "fell"}
@@ -31,29 +38,36 @@ def cli_json(*args: str) -> dict:
 def test_plugins_json() -> None:
     data = cli_json("plugins")
     assert set(data) >= PLUGIN_KINDS
-    mujoco = next(b for b in data["backends"] if b["name"] == "mujoco")
-    assert mujoco["distribution"] == "locoframe-mujoco" and mujoco["engine_version"]
+    listed = {b["name"]: b for b in data["backends"]}
+    for name, cls in get_registry().classes("backends").items():
+        assert listed[name]["distribution"] == cls.distribution and listed[name]["engine_version"]
     assert any(r["name"] == "hoap2" for r in data["robots"])
     assert {"name", "distribution", "version"} <= set(data["controllers"][0])
 
 
-def test_stand_done_when() -> None:
-    s = cli_json("stand", "--backend", "mujoco", "--robot", "hoap2", "--duration", "3")
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_stand_done_when(backend, hoap2) -> None:
+    s = cli_json("stand", "--backend", backend, "--robot", "hoap2", "--duration", "3")
     assert set(s) >= STAND_KEYS
-    assert abs(s["mass_kg"] - FACT_SHEET_TOTAL_KG) < 0.3
+    assert s["mass_kg"] == pytest.approx(hoap2.mass, rel=1e-9)  # the URDF's links
+    assert s["mass_kg"] == pytest.approx(FACT_SHEET_TOTAL_KG, abs=5e-6)  # its 5 decimals
     assert abs(s["normal_force_n"] - s["weight_n"]) < 0.01 * s["weight_n"]
     assert abs(s["cop_m"][0] - s["gcom_m"][0]) < 2e-3 and abs(s["cop_m"][1] - s["gcom_m"][1]) < 2e-3
     assert not s["fell"]
 
 
+@needs_default
 def test_walk_defaults_done_when() -> None:
+    """The default 20 s walk does not fall and goes forward (how far:
+    ``benchmarks/pinned_runs.py``, MuJoCo starter sine)."""
     w = cli_json("walk")
     assert set(w) >= WALK_KEYS
     assert w["backend"] == "mujoco" and w["robot"] == "hoap2" and w["gait"] == "starter"
     assert not w["fell"] and w["sim_time_s"] == pytest.approx(20.0)
-    assert w["forward_m"] >= 0.3
+    assert w["forward_m"] > 0
 
 
+@needs_default
 def test_walk_is_reproducible() -> None:
     a = cli_json("walk", "--duration", "3", "--seed", "4")
     b = cli_json("walk", "--duration", "3", "--seed", "4")
@@ -61,11 +75,13 @@ def test_walk_is_reproducible() -> None:
         assert a[k] == b[k]
 
 
-def test_check_passes() -> None:
-    c = cli_json("check", "--backend", "mujoco")
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_check_passes(backend) -> None:
+    c = cli_json("check", "--backend", backend)
     assert c["passed"] and all(v["passed"] for v in c["checks"].values())
 
 
+@needs_default
 def test_config_file_and_flag_override(tmp_path) -> None:
     cfg = tmp_path / "walk.toml"
     cfg.write_text('duration = 1.0\nseed = 3\n[backend_settings]\nfriction = 0.9\n')
@@ -77,8 +93,8 @@ def test_config_file_and_flag_override(tmp_path) -> None:
 @pytest.mark.parametrize(("args", "needle"), [
     (("walk", "--backend", "pybulet"), "unknown backend 'pybulet'"),
     (("walk", "--robot", "hoap3"), "unknown robot 'hoap3'"),
-    (("walk", "--controller", "sin"), "Did you mean 'sine'"),
-    (("walk", "--gait", "strter"), "Did you mean 'starter'"),
+    pytest.param(("walk", "--controller", "sin"), "Did you mean 'sine'", marks=needs_default),
+    pytest.param(("walk", "--gait", "strter"), "Did you mean 'starter'", marks=needs_default),
     (("walk", "--duration", "-2"), "field 'duration'"),
 ])
 def test_bad_names_exit_2_without_traceback(args, needle) -> None:
@@ -87,6 +103,7 @@ def test_bad_names_exit_2_without_traceback(args, needle) -> None:
     assert needle in out.stderr and "Traceback" not in out.stderr
 
 
+@needs_default
 def test_bad_config_file_names_file_and_field(tmp_path) -> None:
     cfg = tmp_path / "bad.toml"
     cfg.write_text("durration = 3\n")
@@ -100,6 +117,7 @@ def test_bad_config_file_names_file_and_field(tmp_path) -> None:
     assert out.returncode == 2 and "friction" in out.stderr and "Traceback" not in out.stderr
 
 
+@needs_default
 def test_bad_gait_file(tmp_path) -> None:
     g = tmp_path / "g.toml"
     g.write_text('frequency_hz = 1.0\nstartup_s = 0.5\n[hip_roll]\namplitude = 0.1\n'

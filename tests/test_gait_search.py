@@ -10,6 +10,11 @@ import pytest
 from locoframe.controllers.sine_gait import load_gait
 from locoframe.errors import ConfigError
 from locoframe.experiments.gait_search import run_search
+from locoframe.registry import get_registry
+
+#: Sweeps/searches run on their default backend, MuJoCo.
+pytestmark = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
+                                reason="the default backend (MuJoCo) is not installed")
 
 TINY = {"particles": 4, "horizon_s": 0.3, "workers": 1, "seed": 3, "quiet": True}
 

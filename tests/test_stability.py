@@ -9,6 +9,11 @@ import pytest
 
 from locoframe.errors import ConfigError
 from locoframe.experiments.stability import run_stability
+from locoframe.registry import get_registry
+
+#: Sweeps/searches run on their default backend, MuJoCo.
+pytestmark = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
+                                reason="the default backend (MuJoCo) is not installed")
 
 SWEEP = {"forces": [0.0, 3.0], "start_s": 1.0, "cycles": 2, "indicators": ["cop", "com"]}
 

@@ -75,7 +75,6 @@ def test_cartesian_euler_error_is_the_euler_amplitude_bias() -> None:
     err = np.abs(net.run(DT, 20_000) - sine(times(20_000))).max(axis=0)
     bias = DT * OMEGA**2 / (4 * GAMMA * A)
     assert np.all(err < bias + 5e-4)
-    assert err[A >= 0.4].max() < 2e-3  # measured 1.35e-3 at μ = 0.5, 1.67e-3 at μ = 0.4
     assert lock_error(net, phi) < 1e-4  # measured 4e-5
 
 

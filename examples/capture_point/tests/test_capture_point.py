@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 from locoframe.backend import GRAVITY, Bodies, Contacts, ExternalForces, Snapshot
+from locoframe.registry import get_registry
 
 HERE = Path(__file__).resolve().parents[1]
 
@@ -52,6 +53,8 @@ def test_found_by_locoframe_plugins(installed) -> None:
     assert rows["capture_point"]["distribution"] == "locoframe-capture-point"
 
 
+@pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
+                    reason="the CLI's default backend (MuJoCo) is not installed")
 def test_in_a_walks_output(installed, tmp_path) -> None:
     out = subprocess.run([sys.executable, "-m", "locoframe", "walk", "--duration", "4",
                           "--sample-after", "1", "--indicators", "cop,capture_point",

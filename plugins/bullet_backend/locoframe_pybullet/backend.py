@@ -159,9 +159,8 @@ class PybulletBackend(BackendCore):
         self._js = None
         self._raw = None
 
-    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
-        q, qd = self._joint_state()
-        return q, qd, self._base_raw()[0][2]
+    def _engine_health(self) -> tuple[np.ndarray, float]:
+        return self._joint_state()[1], self._base_raw()[0][2]
 
     def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]
                        ) -> np.ndarray:

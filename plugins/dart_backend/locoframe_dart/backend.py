@@ -144,9 +144,8 @@ class DartBackend(BackendCore):
         self._q = self.skel.getPositions()
         self._v = self.skel.getVelocities()
 
-    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
-        q = self._q
-        return q, self._v, q[5]
+    def _engine_health(self) -> tuple[np.ndarray, float]:
+        return self._v, self._q[5]
 
     def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]
                        ) -> np.ndarray:

@@ -144,9 +144,8 @@ class MujocoBackend(BackendCore):
             self.data.xfrc_applied[:] = 0.0
             self._xfrc_dirty = False
 
-    def _engine_health(self) -> tuple[np.ndarray, np.ndarray, float]:
-        qpos = self._qpos
-        return qpos, self._qvel, qpos[2]
+    def _engine_health(self) -> tuple[np.ndarray, float]:
+        return self._qvel, self._qpos[2]
 
     def _engine_fault(self) -> str | None:
         """MuJoCo zeroes a bad control and resets the whole state after a bad position,

@@ -31,7 +31,7 @@ import numpy as np
 from mujoco import rollout as mj_rollout
 
 from locoframe.backend import ExternalForces
-from locoframe.backend_core import MAX_POSITION, MAX_SPEED, MIN_ROOT_Z
+from locoframe.backend_core import MAX_SPEED, MIN_ROOT_Z
 from locoframe.errors import LocoframeError, SimulationDivergedError
 
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -124,10 +124,8 @@ class _Runner:
         if (times < (steps - 0.5) * dt).any() or (np.diff(times) <= 0).any():
             return False
         qvel = state[:, self.qvel0:self.qvel0 + self.model.nv]
-        qq = np.einsum("ij,ij->i", qpos, qpos)
         vv = np.einsum("ij,ij->i", qvel, qvel)
-        return bool((qq < MAX_POSITION**2 * (1 - _MARGIN)).all()
-                    and (vv < MAX_SPEED**2 * (1 - _MARGIN)).all()
+        return bool((vv < MAX_SPEED**2 * (1 - _MARGIN)).all()
                     and (qpos[:, 2] > MIN_ROOT_Z + _MARGIN).all())
 
     def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: list[int],
