@@ -38,9 +38,9 @@ VARIANTS = (("sine", "sine", {}), ("cpg phase euler", "cpg", {}),
             ("cpg cartesian rk4", "cpg", {"form": "cartesian", "integrator": "rk4"}))
 #: The static leaning posture of tests/controllers/test_cpg_controller.py.
 LEANING = SineGait(frequency_hz=1.0, startup_s=1.0, torso_pitch_rad=0.6,
-                   hip_roll={"amplitude": 0.0}, hip_pitch={"amplitude": 0.0},
-                   knee={"amplitude": 0.0, "offset": 0.3},
-                   ankle_pitch={"amplitude": 0.0, "offset": -0.2})
+                   hip_roll={"amplitude": 0.0}, hip_pitch={"amplitude": 0.0, "phase": 0.0},
+                   knee={"amplitude": 0.0, "phase": 0.0, "offset": 0.3},
+                   ankle_pitch={"amplitude": 0.0, "phase": 0.0, "offset": -0.2})
 LEAN_TRIM = {"l_hip_roll": -0.04, "r_hip_roll": -0.04}
 
 

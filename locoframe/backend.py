@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.robot import Robot
 
@@ -94,12 +94,20 @@ class Snapshot:
     link_rot: np.ndarray | None = None  # (n, 3, 3) link frame orientations, world axes
 
 
+#: Physics step bounds, s. Below 1 µs even a one-second run is a million steps; above 20 ms
+#: (50 Hz) the joint servos (kp up to 300 N·m/rad on HOAP-2's light links) are unstable on every
+#: engine (tests/test_engines.py shows MuJoCo diverging at 20 ms): larger is a typo.
+TIMESTEP_RANGE = (1e-6, 0.02)
+
+
 class BackendSettings(BaseModel):
-    """Engine settings that change results; each backend subclasses this (validated)."""
+    """Engine settings that change results; each backend subclasses this (validated: every
+    number finite, ``extra`` keys rejected)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    timestep: float = 0.001
+    timestep: float = Field(0.001, ge=TIMESTEP_RANGE[0], le=TIMESTEP_RANGE[1],
+                            description="physics step, s")
 
 
 class Backend(ABC):

@@ -55,3 +55,11 @@ def locoframe_register_optimizers() -> list[type]:
     from locoframe.optimize.pso import PSO
 
     return [PSO]
+
+
+@hookimpl
+def locoframe_register_executors() -> list[type]:
+    """Serial, local processes, Ray (docs/execution.md §1)."""
+    from locoframe.execution.executors import ProcessExecutor, RayExecutor, SerialExecutor
+
+    return [SerialExecutor, ProcessExecutor, RayExecutor]

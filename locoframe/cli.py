@@ -60,6 +60,8 @@ class CommandConfig(BaseModel):
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
     workers: int | None = Field(None, ge=1)
+    executor: str = Field("processes", description="serial, processes or ray")
+    address: str | None = Field(None, description="Ray cluster address (ray executor)")
     forces: list[float] | None = None
     runs: int = Field(10, ge=1)
     cycles: int = Field(10, ge=1)
@@ -111,6 +113,7 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--duration", type=float, help="evaluation horizon, s (default 10)")
     search.add_argument("--seed", type=int, help="random seed (default 0)")
     search.add_argument("--workers", type=int, help="processes (default: one per core)")
+    _executor_options(search)
     stab = sub.add_parser("stability", parents=[sim],
                           help="pushed walks per force level: success levels and spread")
     stab.add_argument("--out", required=True, help="folder for runs, samples, spread, success")
@@ -123,6 +126,7 @@ def _parser() -> argparse.ArgumentParser:
     stab.add_argument("--indicators", type=_names, help="comma-separated (default: all)")
     stab.add_argument("--seed", type=int, help="random seed (default 0)")
     stab.add_argument("--workers", type=int, help="processes (default: one per core)")
+    _executor_options(stab)
     cmp = sub.add_parser("compare", parents=[common],
                          help="stand, check and walk on several backends, side by side")
     cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
@@ -132,6 +136,11 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--duration", type=float, help="walk seconds (default 20)")
     cmp.add_argument("--seed", type=int, help="random seed (default 0)")
     return p
+
+
+def _executor_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--executor", help="serial, processes (default) or ray")
+    parser.add_argument("--address", help="Ray cluster address, e.g. auto (ray executor)")
 
 
 def _names(text: str) -> list[str]:
@@ -243,7 +252,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
                          frequency=cfg.frequency, particles=cfg.particles,
                          iterations=cfg.iterations, horizon_s=cfg.duration or 10.0,
-                         seed=cfg.seed, workers=cfg.workers or os.cpu_count() or 1,
+                         seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
+                         address=cfg.address,
                          settings=cfg.backend_settings, quiet=cfg.json_output)
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait": str(Path(cfg.out) / "best.toml")}
@@ -259,7 +269,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
-            seed=cfg.seed, workers=cfg.workers or os.cpu_count() or 1)
+            seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
+            progress=not cfg.json_output)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "compare":

@@ -21,11 +21,15 @@ M = TypeVar("M", bound=BaseModel)
 def load_toml(path: str | Path) -> dict[str, Any]:
     """Parse a TOML file; a missing or malformed file raises :class:`ConfigError`."""
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError("is a folder; expected a TOML file", file=str(path))
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
     except FileNotFoundError as exc:
         raise ConfigError("file not found", file=str(path)) from exc
+    except OSError as exc:
+        raise ConfigError(f"cannot be read: {exc.strerror or exc}", file=str(path)) from exc
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"not valid TOML: {exc}", file=str(path)) from exc
 
@@ -45,19 +49,21 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
         allowed = ""
         if err["type"] == "extra_forbidden":
             allowed = f"; allowed: {', '.join(_allowed_keys(model, err['loc'][:-1]))}"
-        raise ConfigError(f"{err['msg']}{shown}{allowed}", file=file and str(file),
+        msg = err["msg"].removeprefix("Value error, ")
+        raise ConfigError(f"{msg}{shown}{allowed}", file=file and str(file),
                           field=field) from None
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
-    """Field names of the (nested) model at ``loc``, as far as it can be followed."""
+    """Keys of the (nested) model at ``loc`` as written in a file (aliases), as far as it can
+    be followed."""
     for part in loc:
         field = model.model_fields.get(str(part)) if isinstance(part, str) else None
         sub = getattr(field, "annotation", None) if field else None
         if not (isinstance(sub, type) and issubclass(sub, BaseModel)):
-            return sorted(model.model_fields)
+            break
         model = sub
-    return sorted(model.model_fields)
+    return sorted(f.alias or name for name, f in model.model_fields.items())
 
 
 def load_model(model: type[M], path: str | Path) -> M:

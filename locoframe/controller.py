@@ -63,9 +63,10 @@ class Observation:
 
 
 class ControllerParams(BaseModel):
-    """Controller parameters; each controller subclasses this (validated, extra keys rejected)."""
+    """Controller parameters; each controller subclasses this (validated, extra keys rejected,
+    every number finite)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Controller(ABC):

@@ -20,6 +20,7 @@ class ConfigError(LocoframeError):
     def __init__(self, message: str, *, file: str | None = None, field: str | None = None):
         self.file = file
         self.field = field
+        self.reason = message  # the message without the file and field
         where = ", ".join(p for p in (file and f"file {file}", field and f"field {field!r}") if p)
         super().__init__(f"{where}: {message}" if where else message)
 
@@ -40,8 +41,20 @@ class UnknownNameError(ConfigError):
         super().__init__(msg)
 
 
-class DuplicateNameError(LocoframeError):
-    """Two plugin classes registered under one name."""
+class BrokenPluginError(LocoframeError):
+    """A plugin name that cannot be used: its import, hook, class or robot spec is broken, or the
+    name is taken (``locoframe plugins`` lists it under "broken" with the same reason)."""
+
+    def __init__(self, name: str, kind: str, reason: str):
+        self.name = name
+        self.kind = kind
+        self.reason = reason
+        super().__init__(f"plugin {name!r} is broken: {reason}")
+
+
+class DuplicateNameError(BrokenPluginError):
+    """A name registered by two classes (robots: two spec files); see :mod:`locoframe.registry`
+    for which one, if any, is used."""
 
 
 class EngineNotInstalledError(LocoframeError):

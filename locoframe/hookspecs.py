@@ -54,3 +54,8 @@ def locoframe_register_robots() -> list[Path]:
 @hookspec
 def locoframe_register_optimizers() -> list[type]:
     """Optimizer classes (each with a ``name``)."""
+
+
+@hookspec
+def locoframe_register_executors() -> list[type]:
+    """Executor classes (:class:`locoframe.execution.Executor`, each with a ``name``)."""

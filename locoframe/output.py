@@ -26,7 +26,7 @@ def print_plugins(table: dict[str, list[dict[str, Any]]]) -> None:
             continue
         t = Table(title=kind)
         for col in rows[0]:
-            t.add_column(col)
+            t.add_column(col, overflow="fold")  # paths and reasons whole, never cut
         for row in rows:
             t.add_row(*(_fmt(v) for v in row.values()))
         console.print(t)

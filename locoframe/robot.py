@@ -25,10 +25,11 @@ from locoframe.urdf import UrdfModel, load_urdf
 
 Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
 Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+Size2 = Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=2, max_length=2)]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class JointRoleSpec(_Strict):
@@ -48,7 +49,7 @@ class FootSpec(_Strict):
     side: Literal["left", "right"]
     link: str = Field(description="foot link name in the URDF")
     sole_center: Vec3 = Field(description="centre of the sole's bottom face in the link frame, m")
-    sole_size: Vec2 = Field(description="sole length (x) and width (y), m")
+    sole_size: Size2 = Field(description="sole length (x) and width (y), m")
     sensors: Annotated[list[Vec2], Field(min_length=4, max_length=4)] = Field(
         description="load sensor (x, y) in the sole frame, m: front-left, front-right, "
         "back-left, back-right")

@@ -99,8 +99,11 @@ def plugin_table() -> dict[str, list[dict[str, Any]]]:
                 dist, version = reg.distribution(cls)
                 row = {"name": name, "distribution": dist, "version": version}
                 if kind == "backends":
-                    row["engine_version"] = cls.engine_version()
+                    try:
+                        row["engine_version"] = cls.engine_version()
+                    except Exception as exc:  # listing must not fail on one backend
+                        row["engine_version"] = f"unavailable ({type(exc).__name__}: {exc})"
                 rows.append(row)
         out[kind] = rows
-    out["broken"] = [{"name": k, "error": v} for k, v in sorted(reg.broken.items())]
+    out["broken"] = [b.row() for b in reg.broken()]  # {name, kind, distribution, error}
     return out

@@ -150,16 +150,33 @@ def _inertial(path: Path, link: ET.Element) -> Inertial | None:
                                         ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
     except (AttributeError, TypeError, ValueError) as exc:
         raise ModelLoadError(f"{path}: link {link.get('name')!r}: bad <inertial>: {exc}") from exc
+    where = f"{path}: link {link.get('name')!r}: <inertial>"
+    if not (math.isfinite(mass) and mass > 0):
+        raise ModelLoadError(f"{where} <mass value>: expected a finite number > 0 kg, got {mass!r}")
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return Inertial(mass, _vec(origin, "xyz", "0 0 0"), rot @ inertia @ rot.T)
+    com = _vec(origin, "xyz", "0 0 0")
+    if not (np.all(np.isfinite(inertia)) and np.all(np.isfinite(com)) and np.all(np.isfinite(rot))):
+        raise ModelLoadError(f"{where}: <inertia> and <origin> must be finite numbers, got "
+                             f"inertia {[ixx, ixy, ixz, iyy, iyz, izz]}, origin {com.tolist()}")
+    return Inertial(mass, com, rot @ inertia @ rot.T)
 
 
-def _boxes(link: ET.Element) -> tuple[Box, ...]:
+def _boxes(path: Path, link: ET.Element) -> tuple[Box, ...]:
     out = []
     for col in link.findall("collision"):
         box = col.find("geometry/box")
         if box is not None:
-            out.append(Box(_vec(col.find("origin"), "xyz", "0 0 0"), _vec(box, "size", "0 0 0")))
+            try:
+                center, size = _vec(col.find("origin"), "xyz", "0 0 0"), _vec(box, "size", "0 0 0")
+            except ValueError as exc:
+                raise ModelLoadError(f"{path}: link {link.get('name')!r}: bad <collision> box: "
+                                     f"{exc}") from exc
+            if not (np.all(np.isfinite(center)) and size.shape == (3,) and np.all(size > 0)
+                    and np.all(np.isfinite(size))):
+                raise ModelLoadError(f"{path}: link {link.get('name')!r}: <collision> box: "
+                                     f"expected a finite origin and three finite sizes > 0 m, "
+                                     f"got origin {center.tolist()}, size {size.tolist()}")
+            out.append(Box(center, size))
     return tuple(out)
 
 
@@ -169,6 +186,7 @@ def _joint(path: Path, el: ET.Element) -> Joint:
         origin = el.find("origin")
         limit = el.find("limit")
         axis = _vec(el.find("axis"), "xyz", "1 0 0")
+        _check_joint(path, name, el.get("type", "fixed"), origin, axis, limit)
         return Joint(
             name=name, type=el.get("type", "fixed"),
             parent=el.find("parent").get("link"), child=el.find("child").get("link"),
@@ -181,6 +199,32 @@ def _joint(path: Path, el: ET.Element) -> Joint:
         )
     except (AttributeError, TypeError, ValueError) as exc:
         raise ModelLoadError(f"{path}: joint {name!r} is malformed: {exc}") from exc
+
+
+def _check_joint(path: Path, name: str, kind: str, origin: ET.Element | None,
+                 axis: np.ndarray, limit: ET.Element | None) -> None:
+    """Finite origin and axis, a non-zero axis, limits that are numbers (lower <= upper) and
+    positive effort and velocity limits; else :class:`ModelLoadError` naming the attribute."""
+    where = f"{path}: joint {name!r}"
+    for attr in ("xyz", "rpy"):
+        v = _vec(origin, attr, "0 0 0")
+        if v.shape != (3,) or not np.all(np.isfinite(v)):
+            raise ModelLoadError(f"{where}: <origin {attr}>: expected three finite numbers, "
+                                 f"got {v.tolist()}")
+    if kind != "fixed" and (axis.shape != (3,) or not np.all(np.isfinite(axis))
+                            or not np.any(axis)):
+        raise ModelLoadError(f"{where}: <axis xyz>: expected a finite non-zero vector, "
+                             f"got {axis.tolist()}")
+    if limit is None or kind == "fixed":
+        return
+    got = {k: float(limit.get(k)) for k in ("lower", "upper", "effort", "velocity")
+           if limit.get(k) is not None}
+    for k, v in got.items():
+        if math.isnan(v) or (k in ("effort", "velocity") and not v > 0):
+            allowed = "a number > 0" if k in ("effort", "velocity") else "a number"
+            raise ModelLoadError(f"{where}: <limit {k}>: expected {allowed}, got {v!r}")
+    if got.get("lower", -math.inf) > got.get("upper", math.inf):
+        raise ModelLoadError(f"{where}: <limit>: lower {got['lower']!r} > upper {got['upper']!r}")
 
 
 def load_urdf(path: str | Path) -> UrdfModel:
@@ -203,5 +247,5 @@ def load_urdf(path: str | Path) -> UrdfModel:
     roots = [name for name in links if name not in children]
     if len(roots) != 1:
         raise ModelLoadError(f"{path}: expected one root link, found {roots}")
-    boxes = {el.get("name"): _boxes(el) for el in root.findall("link")}
+    boxes = {el.get("name"): _boxes(path, el) for el in root.findall("link")}
     return UrdfModel(path, root.get("name", path.stem), links, inertials, boxes, joints, roots[0])

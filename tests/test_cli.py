@@ -121,6 +121,8 @@ def test_bad_config_file_names_file_and_field(tmp_path) -> None:
 def test_bad_gait_file(tmp_path) -> None:
     g = tmp_path / "g.toml"
     g.write_text('frequency_hz = 1.0\nstartup_s = 0.5\n[hip_roll]\namplitude = 0.1\n'
-                 '[hip_pitch]\namplitude = 0.1\n[knee]\namplitude = 5.0\n[ankle_pitch]\n')
+                 '[hip_pitch]\namplitude = 0.1\nphase = 0.0\n'
+                 '[knee]\namplitude = 5.0\nphase = 0.0\noffset = 0.1\n'
+                 '[ankle_pitch]\namplitude = 0.0\nphase = 0.0\noffset = 0.0\n')
     out = cli("walk", "--gait", str(g))
     assert out.returncode == 2 and str(g) in out.stderr and "knee.amplitude" in out.stderr

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import numpy as np
 import pytest
 
 from locoframe.controllers.sine_gait import load_gait
 from locoframe.errors import ConfigError
-from locoframe.experiments.gait_search import run_search
+from locoframe.execution import SerialExecutor
+from locoframe.experiments.gait_search import SearchRun, run_search, run_searches
 from locoframe.registry import get_registry
 
 #: Sweeps/searches run on their default backend, MuJoCo.
@@ -19,26 +21,47 @@ pytestmark = pytest.mark.skipif("mujoco" not in get_registry().classes("backends
 TINY = {"particles": 4, "horizon_s": 0.3, "workers": 1, "seed": 3, "quiet": True}
 
 
+def _index(folder) -> list[dict]:
+    return [json.loads(x) for x in (folder / "index.jsonl").read_text().splitlines()]
+
+
 def test_resume_equals_an_uninterrupted_search(tmp_path) -> None:
     straight = run_search(tmp_path / "a", iterations=3, **TINY)
     run_search(tmp_path / "b", iterations=2, **TINY)
     resumed = run_search(tmp_path / "b", iterations=3, **TINY)
     np.testing.assert_array_equal(resumed.g_best, straight.g_best)
     assert resumed.g_fit == straight.g_fit
-    rows = [json.loads(x) for x in (tmp_path / "b" / "evaluations.jsonl").read_text().splitlines()]
+    rows = sorted(_index(tmp_path / "b"), key=lambda r: r["run_id"])
     assert [r["iteration"] for r in rows] == [i for i in range(3) for _ in range(4)]
     gait = load_gait(tmp_path / "b" / "best.toml")
     assert gait.to_vector() == resumed.g_best.tolist()  # full precision
 
 
-def test_interrupted_iteration_is_redone(tmp_path) -> None:
-    run_search(tmp_path, iterations=1, **TINY)
-    log = tmp_path / "evaluations.jsonl"
-    stray = json.loads(log.read_text().splitlines()[0]) | {"iteration": 1}
-    log.write_text(log.read_text() + json.dumps(stray) + "\n")  # killed mid-iteration 1
-    run_search(tmp_path, iterations=2, **TINY)
-    rows = [json.loads(x) for x in log.read_text().splitlines()]
-    assert [r["iteration"] for r in rows] == [0] * 4 + [1] * 4
+def test_interrupted_iteration_keeps_its_finished_evaluations(tmp_path) -> None:
+    """Killed after two of iteration 1's four evaluations: those two are kept, not redone,
+    and the search ends as an uninterrupted one."""
+    straight = run_search(tmp_path / "a", iterations=2, **TINY)
+    run_search(tmp_path / "b", iterations=1, **TINY)
+    for p in (0, 1):  # the runs that had finished when the process was killed
+        shutil.copy(tmp_path / "a" / "runs" / f"i00001-p{p:03d}.json", tmp_path / "b" / "runs")
+    kept = (tmp_path / "b" / "runs" / "i00001-p000.json").stat().st_mtime_ns
+    resumed = run_search(tmp_path / "b", iterations=2, **TINY)
+    assert (tmp_path / "b" / "runs" / "i00001-p000.json").stat().st_mtime_ns == kept
+    np.testing.assert_array_equal(resumed.g_best, straight.g_best)
+    assert len(_index(tmp_path / "b")) == 8
+
+
+def test_searches_share_one_executor(tmp_path) -> None:
+    """Two searches stepped side by side on one executor give what each gives alone."""
+    cfg = {k: v for k, v in TINY.items() if k not in ("workers", "quiet")}
+    alone = [run_search(tmp_path / f"alone{s}", iterations=2, **{**TINY, "seed": s})
+             for s in (1, 2)]
+    runs = [SearchRun(tmp_path / f"shared{s}", iterations=2, **{**cfg, "seed": s})
+            for s in (1, 2)]
+    with runs[0], runs[1]:
+        run_searches(runs, SerialExecutor(), quiet=True)
+    for a, b in zip(alone, runs, strict=True):
+        np.testing.assert_array_equal(a.g_best, b.pso.g_best)
 
 
 def test_resume_with_other_settings_is_refused(tmp_path) -> None:

@@ -30,7 +30,7 @@ def test_sweep_resumes_and_does_not_depend_on_workers(tmp_path) -> None:
     sb = pd.read_parquet(tmp_path / "b" / "samples.parquet").sort_values(
         ["run", "time", "indicator", "component"]).reset_index(drop=True)
     pd.testing.assert_frame_equal(sa, sb)
-    lines = (tmp_path / "a" / "runs.jsonl").read_text().splitlines()
+    lines = (tmp_path / "a" / "index.jsonl").read_text().splitlines()
     assert len(lines) == 4 and len({json.loads(x)["run_id"] for x in lines}) == 4
 
 

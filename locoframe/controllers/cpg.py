@@ -46,7 +46,7 @@ from pydantic import Field
 from locoframe.analysis.load_sensors import load_errors
 from locoframe.backend import GRAVITY as G
 from locoframe.controller import Controller, ControllerParams, Observation
-from locoframe.controllers.cpg_network import CpgNetwork
+from locoframe.controllers.cpg_network import CpgNetwork, Gain
 from locoframe.controllers.hopf import CartesianHopfNetwork, HopfNetwork, PhaseHopfNetwork
 from locoframe.controllers.sine import role_arrays
 from locoframe.controllers.sine_gait import SineGait
@@ -74,10 +74,10 @@ class CpgParams(ControllerParams):
     start: Literal["limit_cycle", "posture"] = Field(
         "limit_cycle", description="sine ramp then the limit cycle, or §4.4.1 from the posture")
     r0: float = Field(0.01, ge=0, description="posture start: initial amplitude, rad")
-    gamma_r: dict[str, float] = Field(default_factory=dict,
-                                      description="group or node -> γ_r override")
-    gamma_c: dict[str, float] = Field(default_factory=dict,
-                                      description="group or node -> γ_c override, 1/s")
+    gamma_r: dict[str, Gain] = Field(default_factory=dict,
+                                     description="group or node -> γ_r override (>= 0)")
+    gamma_c: dict[str, Gain] = Field(default_factory=dict,
+                                     description="group or node -> γ_c override, 1/s (>= 0)")
     offset_trim: dict[str, float] = Field(
         default_factory=dict, description="role -> added to the gait's offset, rad")
     feedback_gains: tuple[float, float] = Field(

@@ -48,27 +48,40 @@ SEARCH_KEYS = (*BOUNDS, "startup_fraction")
 
 
 class Sine(BaseModel):
-    """One joint's sine: amplitude (rad), phase (rad), offset (rad)."""
+    """One joint's sine: amplitude (rad), phase (rad), offset (rad); all three required (a
+    missing one is an error naming it, never a silent 0)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    amplitude: float = Field(0.0, ge=0)
-    phase: float = 0.0
+    amplitude: float = Field(ge=0)
+    phase: float
+    offset: float
+
+
+class HipPitchSine(Sine):
+    """The frontal hip: amplitude and phase; the offset is fixed (0, may be left out)."""
+
     offset: float = 0.0
+
+
+class HipRollSine(HipPitchSine):
+    """The lateral hip: amplitude only; phase and offset are fixed (0, may be left out)."""
+
+    phase: float = 0.0
 
 
 class SineGait(BaseModel):
     """A gait file (``robots/<robot>/gaits/<name>.toml``)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str = "unnamed"
     description: str = ""
     frequency_hz: float = Field(gt=0, le=5)
     startup_s: float = Field(ge=0, description="linear ramp from standing, at most one period")
     torso_pitch_rad: float = Field(20 * DEG, description="fixed forward torso pitch")
-    hip_roll: Sine = Field(description="lateral hip: amplitude only (phase, offset fixed)")
-    hip_pitch: Sine = Field(description="frontal hip: amplitude and phase (offset fixed 0)")
+    hip_roll: HipRollSine = Field(description="lateral hip: amplitude only (phase, offset fixed)")
+    hip_pitch: HipPitchSine = Field(description="frontal hip: amplitude and phase (offset fixed 0)")
     knee: Sine
     ankle_pitch: Sine
 

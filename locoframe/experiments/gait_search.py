@@ -5,17 +5,20 @@ made the search find walkers on this model (docs/servo_and_gaits.md §5); the th
 distance-until-fall rewards lunges. Part of the swarm is seeded with small amplitudes and the
 amplitude bounds can be scaled down (``amplitude_scale``).
 
-Every evaluation is appended to ``evaluations.jsonl`` and the swarm state written to
-``state.json`` after each iteration, so an interrupted search resumes where it stopped.
+Evaluations run through :mod:`locoframe.execution`: each is a run of the search's run store
+(``runs/i<iteration>-p<particle>.json``, listed in ``index.jsonl``), written the moment it
+arrives; the swarm state goes to ``state.json`` after each iteration and the best gait to
+``best.toml``, so an interrupted search resumes where it stopped (docs/execution.md).
+Several searches can share one executor (:func:`run_searches`).
 
-    python -m locoframe.experiments.gait_search --out results/search-1hz --frequency 1.0
+    locoframe search --out results/search-1hz --frequency 1.0
 """
 
 from __future__ import annotations
 
-import argparse
 import json
-from concurrent.futures import ProcessPoolExecutor
+import sys
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
@@ -23,14 +26,12 @@ import numpy as np
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
+from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
+from locoframe.execution.store import read_json, write_atomic
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
-from locoframe.experiments.resume import check_same_config
 from locoframe.optimize.pso import PSO, PSOSettings
-from locoframe.registry import get_registry
-from locoframe.robot import load_robot
-
-_WORKER: dict[str, Any] = {}
+from locoframe.session import Session
 
 
 def search_bounds(amplitude_scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -43,19 +44,11 @@ def search_bounds(amplitude_scale: float) -> tuple[np.ndarray, np.ndarray, np.nd
     return lo, hi, periodic
 
 
-def _init_worker(backend: str, robot: str, settings: dict[str, Any]) -> None:
-    reg = get_registry()
-    rob = load_robot(reg.robot_path(robot))
-    be = reg.get("backends", backend)(settings)
-    be.load(rob)
-    _WORKER.update(backend=be, robot=rob)
-
-
-def evaluate(args: tuple[list[float], float, float, int]) -> dict[str, Any]:
-    """Walk one candidate for the horizon; fitness and the walk's figures."""
-    x, frequency, horizon, seed = args
+def evaluate(session: Session, job: tuple[list[float], float, float, int]) -> dict[str, Any]:
+    """Walk one candidate for the horizon (a job of the execution layer): fitness and figures."""
+    x, frequency, horizon, seed = job
+    backend, robot = session.backend, session.robot
     gait = SineGait.from_vector(x, frequency_hz=frequency)
-    backend, robot = _WORKER["backend"], _WORKER["robot"]
     controller = SineController({"gait": gait})
     # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
     res = run_open_loop(backend, robot, controller, duration_s=horizon, seed=seed,
@@ -63,9 +56,11 @@ def evaluate(args: tuple[list[float], float, float, int]) -> dict[str, Any]:
     if res is None:
         res = run_episode(backend, robot, controller, duration_s=horizon, seed=seed)
     survived = res.sim_time_s / horizon
-    fitness = max(res.forward_m, 0.0) * survived
+    failed = res.diverged is not None
+    fitness = 0.0 if failed else max(res.forward_m, 0.0) * survived
     return {"x": list(x), "fitness": fitness, "forward_m": res.forward_m,
-            "lateral_m": res.lateral_m, "fell": res.fell, "sim_time_s": res.sim_time_s}
+            "lateral_m": res.lateral_m, "fell": res.fell, "sim_time_s": res.sim_time_s,
+            "failed": failed, **({"error": res.diverged} if failed else {})}
 
 
 def seeded_particles(rng: np.random.Generator, k: int, lo: np.ndarray,
@@ -77,58 +72,109 @@ def seeded_particles(rng: np.random.Generator, k: int, lo: np.ndarray,
     return x
 
 
-def run_search(out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
-               frequency: float = 1.0, particles: int = 40, iterations: int = 100,
-               horizon_s: float = 10.0, seed: int = 0, workers: int = 2,
-               amplitude_scale: float = 0.5, settings: dict[str, Any] | None = None,
-               quiet: bool = False) -> PSO:
-    """Run (or resume) a search, writing results under ``out`` as it goes; returns the swarm.
+class SearchRun:
+    """One PSO search over a run store: each evaluation a run, the swarm state per iteration.
 
-    Resuming needs the same configuration (``iterations`` may grow); evaluations of an
-    iteration that was interrupted before its state was saved are dropped and redone.
+    Resume: the swarm continues from ``state.json`` (saved after every iteration); evaluations of
+    the interrupted iteration that finished are read back from the store, not redone, since the
+    swarm proposes the same candidates from the same state.
     """
-    out.mkdir(parents=True, exist_ok=True)
-    rng = np.random.default_rng(seed)
-    lo, hi, periodic = search_bounds(amplitude_scale)
-    pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles), periodic=periodic,
-              initial=seeded_particles(rng, particles // 3, lo, hi))
-    config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
-              "particles": particles, "horizon_s": horizon_s, "seed": seed,
-              "amplitude_scale": amplitude_scale, "settings": settings or {},
-              "keys": list(SEARCH_KEYS)}
-    state_file, config_file = out / "state.json", out / "config.json"
-    if state_file.exists():
-        check_same_config(config_file, config)
-        pso.restore(json.loads(state_file.read_text()))
-        _drop_unsaved(out / "evaluations.jsonl", pso.iteration)
-    config_file.write_text(json.dumps({**config, "iterations": iterations}, indent=2))
-    with ProcessPoolExecutor(workers, initializer=_init_worker,
-                             initargs=(backend, robot, settings or {})) as pool, \
-            (out / "evaluations.jsonl").open("a") as log:
-        while pso.iteration < iterations:
-            xs = pso.ask()
-            jobs = [(x.tolist(), frequency, horizon_s, seed) for x in xs]
-            results = list(pool.map(evaluate, jobs))
-            for i, r in enumerate(results):
-                log.write(json.dumps({"iteration": pso.iteration, "particle": i, **r}) + "\n")
-            log.flush()
-            pso.tell(np.array([r["fitness"] for r in results]))
-            state_file.write_text(json.dumps(pso.state()))
-            best = SineGait.from_vector(pso.g_best.tolist(), frequency_hz=frequency,
-                                        name=f"search-{frequency:g}hz")
-            write_gait(out / "best.toml", best, f"PSO best, fitness {pso.g_fit:.4f}")
+
+    def __init__(self, out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
+                 frequency: float = 1.0, particles: int = 40, iterations: int = 100,
+                 horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
+                 settings: dict[str, Any] | None = None):
+        self.out, self.iterations = Path(out), iterations
+        self.frequency, self.horizon_s, self.seed = frequency, horizon_s, seed
+        rng = np.random.default_rng(seed)
+        lo, hi, periodic = search_bounds(amplitude_scale)
+        self.pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles),
+                       periodic=periodic, initial=seeded_particles(rng, particles // 3, lo, hi))
+        self.worker = WorkerSpec(backend, robot, settings or {})
+        config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
+                  "particles": particles, "horizon_s": horizon_s, "seed": seed,
+                  "amplitude_scale": amplitude_scale, "settings": settings or {},
+                  "keys": list(SEARCH_KEYS), "iterations": iterations}
+        self.store = RunStore(self.out, config, ignore=("iterations",))  # more: fine
+
+    def __enter__(self) -> SearchRun:
+        self.store.__enter__()
+        state = self.out / "state.json"
+        if state.exists():
+            self.pso.restore(read_json(state))
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.store.__exit__(*exc)
+
+    @property
+    def done(self) -> bool:
+        """All iterations told."""
+        return self.pso.iteration >= self.iterations
+
+    def jobs(self) -> list[tuple[str, tuple[WorkerSpec, Any]]]:
+        """(run id, job) for the current iteration's evaluations not yet in the store."""
+        it, finished = self.pso.iteration, self.store.finished()
+        return [(f"i{it:05d}-p{i:03d}", (self.worker, (x.tolist(), self.frequency,
+                                                       self.horizon_s, self.seed)))
+                for i, x in enumerate(self.pso.ask()) if f"i{it:05d}-p{i:03d}" not in finished]
+
+    def accept(self, rid: str, result: Any) -> None:
+        """Store one evaluation (a failed job scores 0 and is recorded as failed)."""
+        it, particle = (int(part[1:]) for part in rid.split("-"))
+        if isinstance(result, JobError):
+            result = {"fitness": 0.0, "failed": True, "error": result.error}
+        self.store.add(rid, {"iteration": it, "particle": particle, **result})
+
+    def tell(self) -> None:
+        """All of this iteration's evaluations are in: move the swarm, save state and best."""
+        it = self.pso.iteration
+        fit = [self.store.record(f"i{it:05d}-p{i:03d}")["fitness"]
+               for i in range(self.pso.x.shape[0])]
+        self.pso.tell(np.array(fit, dtype=float))
+        write_atomic(self.out / "state.json", json.dumps(self.pso.state()))
+        best = SineGait.from_vector(self.pso.g_best.tolist(), frequency_hz=self.frequency,
+                                    name=f"search-{self.frequency:g}hz")
+        write_gait(self.out / "best.toml", best, f"PSO best, fitness {self.pso.g_fit:.4f}")
+
+
+def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool = False
+                 ) -> None:
+    """Run several searches side by side on one executor: each round submits the current
+    iteration of every unfinished search as one batch (one swarm cannot fill a cluster)."""
+    while True:
+        active = [s for s in searches if not s.done]
+        if not active:
+            return
+        tagged = [(s, rid, job) for s in active for rid, job in s.jobs()]
+        for i, result in executor.map_unordered(evaluate, [job for _, _, job in tagged]):
+            search, rid, _ = tagged[i]
+            search.accept(rid, result)
+        for s in active:
+            s.tell()
             if not quiet:
-                print(f"iter {pso.iteration}: best {pso.g_fit:.3f}", flush=True)
-    return pso
+                print(f"{s.out}: iteration {s.pso.iteration}, best {s.pso.g_fit:.3f}",
+                      file=sys.stderr, flush=True)
 
 
-def _drop_unsaved(log: Path, iteration: int) -> None:
-    """Keep only evaluations of iterations whose swarm state was saved."""
-    if not log.exists():
-        return
-    rows = [line for line in log.read_text().splitlines()
-            if line and json.loads(line)["iteration"] < iteration]
-    log.write_text("".join(f"{r}\n" for r in rows))
+def run_search(out: Path, *, workers: int | None = None, executor: str | Executor = "processes",
+               address: str | None = None, quiet: bool = False, **config: Any) -> PSO:
+    """Run (or resume) one search, writing results under ``out`` as it goes; returns the swarm.
+
+    ``config``: the :class:`SearchRun` keywords. Resuming needs the same configuration
+    (``iterations`` may grow).
+    """
+    own = not isinstance(executor, Executor)
+    ex = make_executor(executor, workers, address) if own else executor
+    try:
+        with SearchRun(out, **config) as search:
+            search.store.write_manifest({"locoframe_version": version("locoframe"),
+                                         **ex.describe()})
+            run_searches([search], ex, quiet=quiet)
+            return search.pso
+    finally:
+        if own:
+            ex.close()
 
 
 def write_gait(path: Path, gait: SineGait, description: str) -> None:
@@ -141,26 +187,3 @@ def write_gait(path: Path, gait: SineGait, description: str) -> None:
         lines += [f"[{joint}]", f"amplitude = {s.amplitude!r}", f"phase = {s.phase!r}",
                   f"offset = {s.offset!r}", ""]
     path.write_text("\n".join(lines))
-
-
-def main() -> None:
-    """Command-line entry (see the module docstring)."""
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--out", type=Path, required=True)
-    ap.add_argument("--backend", default="mujoco")
-    ap.add_argument("--robot", default="hoap2")
-    ap.add_argument("--frequency", type=float, default=1.0)
-    ap.add_argument("--particles", type=int, default=40)
-    ap.add_argument("--iterations", type=int, default=100)
-    ap.add_argument("--horizon", type=float, default=10.0)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--amplitude-scale", type=float, default=0.5)
-    a = ap.parse_args()
-    run_search(a.out, backend=a.backend, robot=a.robot, frequency=a.frequency,
-               particles=a.particles, iterations=a.iterations, horizon_s=a.horizon,
-               seed=a.seed, workers=a.workers, amplitude_scale=a.amplitude_scale)
-
-
-if __name__ == "__main__":
-    main()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 from importlib.metadata import version
 from pathlib import Path
 from typing import Any
@@ -11,17 +10,9 @@ from typing import Any
 from locoframe.analysis.plots import plot_sections
 from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler, describe_indicators
+from locoframe.json_safe import json_safe
 
-
-def json_safe(obj: Any) -> Any:
-    """``obj`` with non-finite floats as None (JSON has no NaN), recursively."""
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [json_safe(v) for v in obj]
-    return obj
+__all__ = ["json_safe", "write_run"]
 
 
 def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],

@@ -7,16 +7,18 @@ the Poincaré sections after the start-up, for up to ``cycles`` gait cycles (the
 runs of a force level at a section (std with ddof = 1, and n); the success level of a force is
 the fraction of runs that did not fall (Table 5.1).
 
-Runs are identified by (force index, run index) and seeded by that id, so results do not depend
-on the number of workers or on the order in which runs finish. Every finished run is written at
-once (``runs/<id>.parquet`` and a line of ``runs.jsonl``); rerunning the same command skips the
-runs already on disk, so an interrupted sweep resumes and loses at most the runs in flight.
+Runs are identified by (force index, run index) and seeded by ``SeedSequence([seed, k, r])``,
+so results do not depend on the executor, the number of workers or the order in which runs
+finish. Runs go through :mod:`locoframe.execution`: every finished run is in the run store the
+moment it arrives, and rerunning the same command resumes (docs/execution.md). A run that went
+wrong (the engine diverged, or the job raised) is recorded as failed with its reason and counted
+apart: it is neither a fall nor a success.
 """
 
 from __future__ import annotations
 
 import json
-from concurrent.futures import ProcessPoolExecutor
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
@@ -24,50 +26,51 @@ import pandas as pd
 
 from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.experiments.record import json_safe
-from locoframe.experiments.resume import check_same_config
+from locoframe.errors import ConfigError
+from locoframe.execution import (
+    BatchProgress,
+    Executor,
+    JobError,
+    RunStore,
+    WorkerSpec,
+    make_executor,
+    run_seed,
+)
+from locoframe.execution.store import write_atomic
+from locoframe.experiments.walk import run_walk
+from locoframe.json_safe import json_safe
 from locoframe.perturbations.push import RandomPush
-
-_WORKER: dict[str, Any] = {}
-
-
-def _init(spec: dict[str, Any]) -> None:
-    from locoframe.session import Session, make_controller, resolve_gait
-
-    session = Session(spec["backend"], spec["robot"], spec["settings"])
-    gait_name, gait = resolve_gait(session.robot, spec["gait"])
-    _WORKER.update(session=session, gait=gait, gait_name=gait_name, spec=spec,
-                   make_controller=make_controller)
+from locoframe.registry import get_registry
+from locoframe.robot import load_robot
+from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
 
-def _run_one(job: tuple[int, int, float]) -> tuple[dict[str, Any], pd.DataFrame]:
-    """One pushed walk; (record, samples) for run id (force index, run index)."""
-    from locoframe.experiments.walk import run_walk
-    from locoframe.session import make_indicators
-
-    k, r, force = job
-    w = _WORKER
-    spec, session = w["spec"], w["session"]
-    ctrl = w["make_controller"](spec["controller"], session.robot, w["gait"],
-                                spec["controller_params"])
-    sampler = PoincareSampler(session.robot, session.backend,
-                              make_indicators(spec["indicators"]), start_s=spec["start_s"],
-                              max_cycles=spec["cycles"])
+def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
+    """One pushed walk (a job of the execution layer): (record, samples)."""
+    spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
+    robot, backend = session.robot, session.backend
+    gait_name, gait = resolve_gait(robot, spec["gait"])
+    ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
+    sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
+                              start_s=spec["start_s"], max_cycles=spec["cycles"])
     push = RandomPush({"force_n": force, "start_s": spec["start_s"]})
-    seed = spec["seed"] * 1_000_003 + k * 10_007 + r
-    summary = run_walk(session.backend, session.robot, ctrl, gait=w["gait_name"],
-                       duration_s=spec["duration_s"], seed=seed, perturbations=[push],
-                       observers=[sampler])
-    run_id = f"f{k:03d}-r{r:05d}"
+    seed = run_seed(spec["seed"], k, r)
+    summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=spec["duration_s"],
+                       seed=seed, perturbations=[push], observers=[sampler])
     samples = sampler.table(run=k * 100_000 + r)
     samples.insert(1, "force_n", force)
-    record = {"run_id": run_id, "force_index": k, "force_n": force, "run": r, "seed": seed,
+    record = {"force_index": k, "force_n": force, "run": r, "seed": seed,
               **{key: summary[key] for key in ("fell", "fall_time_s", "forward_m",
                                                 "lateral_m", "sim_time_s")},
-              "samples": len(samples)}
+              "failed": bool(summary.get("failed", False)), "samples": len(samples)}
     if "error" in summary:
         record["error"] = summary["error"]
     return record, samples
+
+
+def run_id(k: int, r: int) -> str:
+    """The store id of run r at force index k."""
+    return f"f{k:03d}-r{r:05d}"
 
 
 def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "mujoco",
@@ -75,65 +78,100 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   controller_params: dict[str, Any] | None = None,
                   settings: dict[str, Any] | None = None, indicators: list[str] | None = None,
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
-                  seed: int = 0, workers: int = 1) -> dict[str, Any]:
+                  seed: int = 0, workers: int | None = None, executor: str | Executor =
+                  "processes", address: str | None = None, progress: bool = False
+                  ) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``."""
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "runs").mkdir(exist_ok=True)
+    if not forces or len(set(forces)) != len(forces):
+        raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
+                          field="forces")
     spec = {"backend": backend, "robot": robot, "controller": controller, "gait": gait,
             "controller_params": controller_params or {}, "settings": settings or {},
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
             "forces": list(forces), "runs": runs}
-    check_same_config(out / "config.json", spec, ignore=("runs",))  # more runs: fine
-    (out / "config.json").write_text(json.dumps(spec, indent=2))
-    spec["duration_s"] = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
-    done = _finished(out)
-    jobs = [(k, r, f) for k, f in enumerate(forces) for r in range(runs)
-            if f"f{k:03d}-r{r:05d}" not in done]
-    if jobs:
-        with ProcessPoolExecutor(workers, initializer=_init, initargs=(spec,)) as pool, \
-                (out / "runs.jsonl").open("a") as log:
-            for record, samples in pool.map(_run_one, jobs):
-                samples.to_parquet(out / "runs" / f"{record['run_id']}.parquet", index=False)
-                log.write(json.dumps(json_safe(record)) + "\n")
-                log.flush()
-    return summarise(out)
+    duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
+    with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
+        jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f}
+                for k, f in enumerate(forces) for r in range(runs)
+                if run_id(k, r) not in store.finished()]
+        own = not isinstance(executor, Executor)
+        ex = make_executor(executor, workers, address) if own else executor
+        try:
+            store.write_manifest(_manifest(spec, ex))
+            _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
+                      total=len(forces) * runs, progress=progress)
+            store.write_manifest(_manifest(spec, ex))
+        finally:
+            if own:
+                ex.close()
+        return summarise(store)
+
+
+def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict[str, Any]],
+              *, total: int, progress: bool) -> None:
+    """Run ``jobs``, writing each result to the store as it arrives."""
+    with BatchProgress(total, total - len(jobs), enabled=progress, label="pushed walks") as bar:
+        for i, result in ex.map_unordered(pushed_walk, [(worker, j) for j in jobs]):
+            job = jobs[i]
+            rid = run_id(job["k"], job["r"])
+            if isinstance(result, JobError):
+                record = {"force_index": job["k"], "force_n": job["force"], "run": job["r"],
+                          "seed": run_seed(job["spec"]["seed"], job["k"], job["r"]),
+                          "failed": True, "fell": None, "error": result.error}
+                store.add(rid, record)
+            else:
+                record, samples = result
+                store.add(rid, record, samples)
+            bar.advance(failed=bool(record.get("failed")))
+
+
+def _manifest(spec: dict[str, Any], ex: Executor) -> dict[str, Any]:
+    """Versions, engine settings and executor for ``manifest.json``."""
+    cls = get_registry().get("backends", spec["backend"])
+    return {"locoframe_version": version("locoframe"), "engine": {
+        "backend": cls.name, "engine_version": cls.engine_version(),
+        "settings": cls.Settings.model_validate(spec["settings"]).model_dump()},
+        **ex.describe()}
 
 
 def _gait_frequency(spec: dict[str, Any]) -> float:
-    from locoframe.registry import get_registry
-    from locoframe.robot import load_robot
-    from locoframe.session import resolve_gait
-
     robot = load_robot(get_registry().robot_path(spec["robot"]))
     return resolve_gait(robot, spec["gait"])[1].frequency_hz
 
 
-def _finished(out: Path) -> set[str]:
-    """Run ids whose record and samples are both on disk."""
-    log = out / "runs.jsonl"
-    if not log.exists():
-        return set()
-    ids = {json.loads(line)["run_id"] for line in log.read_text().splitlines() if line}
-    return {i for i in ids if (out / "runs" / f"{i}.parquet").exists()}
+def summarise(store: RunStore) -> dict[str, Any]:
+    """Success level per force, spread per (force, indicator, component, section); on disk too.
 
-
-def summarise(out: Path) -> dict[str, Any]:
-    """Success level per force, spread per (force, indicator, component, section); on disk too."""
-    records = pd.DataFrame([json.loads(line) for line in
-                            (out / "runs.jsonl").read_text().splitlines() if line])
-    records = records.drop_duplicates("run_id", keep="last")
-    frames = [pd.read_parquet(p) for p in sorted((out / "runs").glob("*.parquet"))]
-    samples = pd.concat([f for f in frames if len(f)], ignore_index=True) if frames else None
-    success = (records.groupby("force_n")["fell"].agg(lambda s: 1.0 - s.mean())
-               .rename("success").reset_index())
-    success["runs"] = records.groupby("force_n").size().to_numpy()
+    Failed runs (diverged or raised) are counted per force and left out of the success level.
+    A sweep whose runs produced no samples still writes its tables, and says why.
+    """
+    out = store.out
+    records = store.records()
+    rows, notes = [], []
+    for f in store.config["forces"]:
+        at = [r for r in records if r["force_n"] == f]
+        valid = [r for r in at if not r.get("failed")]
+        falls = sum(bool(r["fell"]) for r in valid)
+        rows.append({"force_n": f, "runs": len(valid), "failed": len(at) - len(valid),
+                     "success": 1.0 - falls / len(valid) if valid else None})
+    success = pd.DataFrame(rows)
     success.to_csv(out / "success.csv", index=False)
-    if samples is not None and len(samples):
+    frames = [store.samples(r["run_id"]) for r in store.records() if r.get("has_samples")]
+    frames = [f for f in frames if f is not None and len(f)]
+    if frames:
+        samples = pd.concat(frames, ignore_index=True)
         samples.to_parquet(out / "samples.parquet", index=False)
         spread = pd.concat([section_spread(g).assign(force_n=f)
                             for f, g in samples.groupby("force_n")], ignore_index=True)
         spread.to_parquet(out / "spread.parquet", index=False)
-    summary = {"out": str(out), "runs": len(records),
-               "success": success.to_dict(orient="records")}
-    (out / "summary.json").write_text(json.dumps(json_safe(summary), indent=2))
+    else:
+        notes.append("no run produced samples (every run fell or failed before sampling "
+                     "began, or none ran): no spread table")
+    failed_total = int(success["failed"].sum())
+    if failed_total:
+        notes.append(f"{failed_total} run(s) failed (engine diverged or the job raised); see "
+                     "their records in runs/ and the 'failed' column of success.csv")
+    summary = {"out": str(out), "runs": len(records), "failed": failed_total,
+               "success": success.to_dict(orient="records"), "notes": notes}
+    write_atomic(out / "summary.json", json.dumps(json_safe(summary), indent=2))
     return summary

@@ -7,6 +7,10 @@
         # checks this engine truly cannot meet, with the measured value and the reason:
         expected_failures = {"I2_sway": "measured 3.1 mm: contact set flickers between steps"}
 
+Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
+``push_impulse``, ``servo_law``, ``link_pose``, ``contact_bodies``, ``I3_identity``,
+``I3_still_foot`` and the identity checks' names (``CHECK_NAMES``).
+
 Every check uses the shared tolerances (``locoframe.experiments.check.TOLERANCES`` and the
 constants below); an expected failure is reported as XFAIL with its reason, and is strict: if the
 engine starts passing, the suite says so.

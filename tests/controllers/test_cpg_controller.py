@@ -283,9 +283,9 @@ class LoadErrors:
 #: A static posture: no oscillation, torso leaned forward and hips rolled so that the load sits
 #: at the front-left of the soles (ε_l, ε_f > 0 standing still).
 LEANING = SineGait(frequency_hz=1.0, startup_s=1.0, torso_pitch_rad=0.6,
-                   hip_roll={"amplitude": 0.0}, hip_pitch={"amplitude": 0.0},
-                   knee={"amplitude": 0.0, "offset": 0.3},
-                   ankle_pitch={"amplitude": 0.0, "offset": -0.2})
+                   hip_roll={"amplitude": 0.0}, hip_pitch={"amplitude": 0.0, "phase": 0.0},
+                   knee={"amplitude": 0.0, "phase": 0.0, "offset": 0.3},
+                   ankle_pitch={"amplitude": 0.0, "phase": 0.0, "offset": -0.2})
 LEAN_TRIM = {"l_hip_roll": -0.04, "r_hip_roll": -0.04}
 
 

@@ -17,7 +17,7 @@ from typing import Literal
 
 import mujoco
 import numpy as np
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from locoframe.backend import GRAVITY, BackendSettings, Contacts
 from locoframe.backend_core import BackendCore, PreStep, rotation_inertia
@@ -40,13 +40,25 @@ class MujocoSettings(BackendSettings):
         "Euler", description="Euler makes the native servo identical to the explicit law")
     solref_timeconst: float = Field(0.004, gt=0, description="contact stiffness time constant, s")
     solref_dampratio: float = Field(1.0, gt=0, description="contact damping ratio")
-    solimp: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
+    solimp: tuple[float, float, float, float, float] = Field(
+        (0.9, 0.95, 0.001, 0.5, 2.0), description="contact impedance: dmin, dmax, width (m), "
+        "midpoint, power (MuJoCo's ranges: 0 < dmin <= dmax < 1, width > 0, "
+        "0 < midpoint < 1, power >= 1)")
     friction: float = Field(1.0, ge=0, description="sliding friction coefficient")
     cone: Literal["pyramidal", "elliptic"] = "pyramidal"
     solver: Literal["Newton", "CG", "PGS"] = "Newton"
     iterations: int = Field(100, gt=0)
     tolerance: float = Field(1e-8, gt=0)
     self_collision: bool = Field(False, description="robot links collide with each other")
+
+    @field_validator("solimp")
+    @classmethod
+    def _solimp_in_range(cls, v: tuple[float, ...]) -> tuple[float, ...]:
+        dmin, dmax, width, midpoint, power = v
+        if not (0 < dmin <= dmax < 1 and width > 0 and 0 < midpoint < 1 and power >= 1):
+            raise ValueError("solimp is (dmin, dmax, width, midpoint, power) with "
+                             "0 < dmin <= dmax < 1, width > 0, 0 < midpoint < 1, power >= 1")
+        return v
 
 
 class MujocoBackend(BackendCore):

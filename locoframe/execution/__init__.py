@@ -1,0 +1,18 @@
+"""The execution layer: every batch of runs goes through one executor and one run store."""
+
+from locoframe.execution.executors import (
+    Executor,
+    JobError,
+    ProcessExecutor,
+    RayExecutor,
+    SerialExecutor,
+    WorkerSpec,
+    make_executor,
+)
+from locoframe.execution.progress import BatchProgress
+from locoframe.execution.seeds import run_seed
+from locoframe.execution.store import RunStore, StoreLockedError
+
+__all__ = ["BatchProgress", "Executor", "JobError", "ProcessExecutor", "RayExecutor",
+           "RunStore", "SerialExecutor", "StoreLockedError", "WorkerSpec", "make_executor",
+           "run_seed"]

@@ -1,0 +1,3 @@
+"""Its import fails: the module itself raises."""
+
+raise RuntimeError("fixture plugin crashes at import")
