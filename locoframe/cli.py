@@ -15,9 +15,9 @@ import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Annotated, Any, NoReturn, TextIO
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import ConfigError, LocoframeError
@@ -27,48 +27,147 @@ from locoframe.experiments.stand import stand
 from locoframe.experiments.walk import walk
 from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
+from locoframe.preflight import MAX_CYCLES, MAX_RUN_S, check_command
 from locoframe.quiet import flush_c_stdio
 from locoframe.session import Session
 
 
+def _distinct(levels: list[float]) -> list[float]:
+    repeated = sorted({f for f in levels if levels.count(f) > 1})
+    if repeated:
+        raise ValueError(f"force levels must be distinct; repeated: "
+                         f"{', '.join(map(repr, repeated))}")
+    return levels
+
+
+#: Push force levels, N: at least one, each finite and >= 0, no repeats.
+ForceLevels = Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1),
+                        AfterValidator(_distinct)]
+
+
 class CommandConfig(BaseModel):
-    """Options shared by every command; also the schema of ``--config`` files."""
+    """What every command takes; each command has its own model below, adding its keys (the
+    schema of its ``--config`` files: a key the command does not use is an error listing the
+    ones it does). Every number must be finite."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
+    json_output: bool = Field(False, alias="json")
+    _file: str | None = PrivateAttr(None)
+    _file_keys: frozenset[str] = PrivateAttr(frozenset())
+
+    def file_of(self, key: str) -> str | None:
+        """The ``--config`` file if the top-level ``key`` was read from it (not a flag)."""
+        return self._file if key in self._file_keys else None
+
+
+class PluginsConfig(CommandConfig):
+    """``plugins``."""
+
+
+class _EngineConfig(CommandConfig):
     backend: str = "mujoco"
     robot: str = "hoap2"
     backend_settings: dict[str, Any] = Field(default_factory=dict)
-    controller_params: dict[str, Any] = Field(default_factory=dict)
-    json_output: bool = Field(False, alias="json")
-    duration: float | None = Field(None, gt=0, le=3600)
-    seed: int = Field(0, ge=0)
+
+
+class StandConfig(_EngineConfig):
+    """``stand``."""
+
+    duration: float = Field(3.0, gt=0, le=MAX_RUN_S, description="s")
+
+
+class CheckConfig(_EngineConfig):
+    """``check``."""
+
+
+class _ControlledConfig(_EngineConfig):
     controller: str = "sine"
     gait: str | None = None
-    out: str | None = None
+    controller_params: dict[str, Any] = Field(default_factory=dict)
+    seed: int = Field(0, ge=0)
     indicators: list[str] | None = None
-    sample_after: float = Field(5.0, ge=0)
-    max_cycles: int | None = Field(None, gt=0)
+    sample_after: float = Field(5.0, ge=0, le=MAX_RUN_S, description="s")
+
+
+class WalkConfig(_ControlledConfig):
+    """``walk``."""
+
+    duration: float = Field(20.0, gt=0, le=MAX_RUN_S, description="s")
+    out: str | None = None
+    max_cycles: int | None = Field(None, gt=0, le=MAX_CYCLES)
     push: float = Field(0.0, ge=0, description="random torso pushes of this force, N")
     network: str | None = None
     feedback_gains: tuple[float, float] | None = None
     integrator: str | None = None
     form: str | None = None
-    kick: tuple[str, float, float] | None = None
-    backends: list[str] | None = None
-    frequency: float = Field(1.0, gt=0, le=5)
-    particles: int = Field(40, ge=2)
-    iterations: int = Field(100, ge=1)
+
+
+class StabilityConfig(_ControlledConfig):
+    """``stability``."""
+
+    out: str
+    forces: ForceLevels
+    runs: int = Field(10, ge=1, le=100_000, description="run ids number runs below 100 000")
+    cycles: int = Field(10, ge=1, le=MAX_CYCLES)
     workers: int | None = Field(None, ge=1)
     executor: str = Field("processes", description="serial, processes or ray")
     address: str | None = Field(None, description="Ray cluster address (ray executor)")
-    forces: list[float] | None = None
-    runs: int = Field(10, ge=1)
-    cycles: int = Field(10, ge=1)
+
+
+class SearchConfig(_EngineConfig):
+    """``search``."""
+
+    out: str
+    frequency: float = Field(1.0, gt=0, le=5, description="Hz")
+    particles: int = Field(40, ge=2)
+    iterations: int = Field(100, ge=1)
+    duration: float = Field(10.0, gt=0, le=MAX_RUN_S, description="evaluation horizon, s")
+    seed: int = Field(0, ge=0)
+    workers: int | None = Field(None, ge=1)
+    executor: str = Field("processes", description="serial, processes or ray")
+    address: str | None = Field(None, description="Ray cluster address (ray executor)")
+
+
+class CpgPlotConfig(CommandConfig):
+    """``cpg-plot``."""
+
+    out: str
+    robot: str = "hoap2"
+    gait: str | None = None
+    duration: float = Field(10.0, gt=0, le=MAX_RUN_S, description="s")
+    kick: tuple[str, Annotated[float, Field(ge=0)], float] | None = None
+    form: str | None = None
+    integrator: str | None = None
+
+
+class CompareConfig(CommandConfig):
+    """``compare``."""
+
+    backends: list[str] | None = Field(None, min_length=1)
+    robot: str = "hoap2"
+    gait: str | None = None
+    controller: str = "sine"
+    duration: float = Field(20.0, gt=0, le=MAX_RUN_S, description="walk, s")
+    seed: int = Field(0, ge=0)
+
+
+#: Command -> the model of its options and ``--config`` keys.
+COMMAND_CONFIGS: dict[str, type[CommandConfig]] = {
+    "plugins": PluginsConfig, "stand": StandConfig, "walk": WalkConfig, "check": CheckConfig,
+    "cpg-plot": CpgPlotConfig, "search": SearchConfig, "stability": StabilityConfig,
+    "compare": CompareConfig}
+
+
+class _Parser(argparse.ArgumentParser):
+    """Bad arguments are one line (a :class:`ConfigError`: exit status 2), not a usage dump."""
+
+    def error(self, message: str) -> NoReturn:
+        raise ConfigError(f"{message} (see '{self.prog} --help')")
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="locoframe", description=__doc__.splitlines()[0])
+    p = _Parser(prog="locoframe", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--config", help="TOML file with the same keys as the options")
@@ -117,7 +216,8 @@ def _parser() -> argparse.ArgumentParser:
     stab = sub.add_parser("stability", parents=[sim],
                           help="pushed walks per force level: success levels and spread")
     stab.add_argument("--out", required=True, help="folder for runs, samples, spread, success")
-    stab.add_argument("--forces", type=_floats, required=True, help="force levels, N: 0,0.5,1")
+    stab.add_argument("--forces", type=parse_forces, required=True,
+                      help="force levels, N: 0,0.5,1")
     stab.add_argument("--runs", type=int, help="runs per force level (default 10)")
     stab.add_argument("--controller", help="controller name (default sine)")
     stab.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
@@ -147,11 +247,21 @@ def _names(text: str) -> list[str]:
     return [t.strip() for t in text.split(",") if t.strip()]
 
 
-def _floats(text: str) -> list[float]:
+def parse_forces(text: str) -> list[float]:
+    """``--forces``: comma-separated levels, N (``"0,0.5,1"``); each item goes through
+    :func:`_force_item`. Finite, >= 0 and distinct are the config model's checks."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("no force levels given; expected e.g. 0,0.5,1 (N)")
+    return [level for item in text.split(",") for level in _force_item(item.strip(), text)]
+
+
+def _force_item(item: str, text: str) -> list[float]:
+    """The levels of one item of ``--forces``: a number (one level)."""
     try:
-        return [float(t) for t in text.split(",") if t.strip()]
+        return [float(item)]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected numbers 'a,b,...', got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"{item!r} in {text!r} is not a number; expected "
+                                         "force levels in N, e.g. 0,0.5,1") from None
 
 
 def _pair(text: str) -> tuple[float, float]:
@@ -171,26 +281,29 @@ def _kick(text: str) -> tuple[str, float, float]:
 
 
 def _controller_params(cfg: CommandConfig) -> dict[str, Any]:
-    params: dict[str, Any] = dict(cfg.controller_params)
-    if cfg.form is not None:
-        params["form"] = cfg.form
-    if cfg.network is not None:
-        params["network"] = cfg.network
-    if cfg.feedback_gains is not None:
-        params["feedback_gains"] = cfg.feedback_gains
-    if cfg.integrator is not None:
-        params["integrator"] = cfg.integrator
+    params: dict[str, Any] = dict(getattr(cfg, "controller_params", {}))
+    for key in ("form", "network", "feedback_gains", "integrator"):
+        if getattr(cfg, key, None) is not None:
+            params[key] = getattr(cfg, key)
     return params
 
 
 def _config(args: argparse.Namespace) -> CommandConfig:
+    """The command's options: the ``--config`` file, flags over it, validated by the
+    command's model; an error names the file only for a key read from it."""
     data: dict[str, Any] = {}
     if args.config:
         data = load_toml(args.config)
     flags = {k: v for k, v in vars(args).items() if v is not None and k not in
              ("config", "command")}
-    merged = {**data, **flags}
-    return validate(CommandConfig, merged, file=args.config if set(data) else None)
+    try:
+        cfg = validate(COMMAND_CONFIGS[args.command], {**data, **flags}, file=args.config)
+    except ConfigError as exc:
+        if (exc.field or "").split(".")[0] in flags or not data:
+            raise ConfigError(exc.reason, field=exc.field) from None
+        raise
+    cfg._file, cfg._file_keys = args.config, frozenset(set(data) - set(flags))
+    return cfg
 
 
 @contextlib.contextmanager
@@ -229,6 +342,7 @@ def run(argv: list[str] | None = None) -> int:
     """Parse ``argv``, run the command, print its result; returns the exit status."""
     args = _parser().parse_args(argv)
     cfg = _config(args)
+    check_command(args.command, cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)
     with _stdout_reserved_for_json() as out:
@@ -262,8 +376,6 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
     elif args.command == "stability":
         from locoframe.experiments.stability import run_stability
 
-        if any(f < 0 for f in cfg.forces or []):
-            raise ConfigError(f"force levels must be >= 0 N, got {cfg.forces}", field="forces")
         result = run_stability(
             Path(cfg.out), forces=cfg.forces or [], runs=cfg.runs, backend=cfg.backend,
             robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
@@ -314,6 +426,6 @@ def main(argv: list[str] | None = None) -> None:
     try:
         status = run(argv)
     except LocoframeError as exc:
-        print(f"locoframe: error: {exc}", file=sys.stderr)
+        print(f"locoframe: error: {' '.join(str(exc).splitlines())}", file=sys.stderr)
         status = 2
     sys.exit(status)

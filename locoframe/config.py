@@ -47,9 +47,10 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
         value = err.get("input")
         shown = "" if err["type"] == "missing" else f" (got {value!r})"
         allowed = ""
-        if err["type"] == "extra_forbidden":
-            allowed = f"; allowed: {', '.join(_allowed_keys(model, err['loc'][:-1]))}"
         msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+            allowed = f"; allowed: {', '.join(_allowed_keys(model, err['loc'][:-1]))}"
         raise ConfigError(f"{msg}{shown}{allowed}", file=file and str(file),
                           field=field) from None
 

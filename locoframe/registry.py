@@ -90,7 +90,10 @@ def _why(exc: BaseException) -> str:
 
 
 def _short(obj: Any) -> str:
-    text = repr(obj)
+    try:
+        text = repr(obj)
+    except Exception:  # a plugin's object may fail even at that
+        text = f"<{type(obj).__name__} object>"
     return f"{text if len(text) <= 80 else text[:77] + '...'} ({type(obj).__name__})"
 
 
@@ -143,8 +146,11 @@ class _ItemError(Exception):
 
 
 def _item_name(obj: Any) -> str:
-    name = getattr(obj, "name", None)
-    return name if isinstance(name, str) and name else repr(obj)[:80]
+    try:
+        name = getattr(obj, "name", None)
+    except Exception:
+        name = None
+    return name if isinstance(name, str) and name else _short(obj).rsplit(" (", 1)[0]
 
 
 def _check_class(kind: str, cls: Any, where: str, of: str) -> str:

@@ -329,3 +329,12 @@ def test_command_line_lists_broken_plugins_and_refuses_their_names() -> None:
     assert use.returncode == 2 and "Traceback" not in use.stderr
     assert "plugin 'fixture_backend' is broken: class plugins_fixtures.bad_hooks.NotABackend" in (
         use.stderr)
+
+
+def test_known_backend_whose_plugin_fails_to_import_names_the_package(monkeypatch) -> None:
+    monkeypatch.syspath_prepend(str(TESTS))
+    reg = Registry(load_entry_points=False)
+    reg.add_entry_points([md.EntryPoint("mujoco", "plugins_fixtures.import_error", "locoframe")])
+    with pytest.raises(EngineNotInstalledError, match=r"plugin 'mujoco' is broken: .*"
+                       r"locoframe_fixture_no_such_engine.*install locoframe-mujoco"):
+        reg.get("backends", "mujoco")

@@ -90,21 +90,21 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
             "forces": list(forces), "runs": runs}
     duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
-    with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
-        jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f}
-                for k, f in enumerate(forces) for r in range(runs)
-                if run_id(k, r) not in store.finished()]
-        own = not isinstance(executor, Executor)
-        ex = make_executor(executor, workers, address) if own else executor
-        try:
+    own = not isinstance(executor, Executor)
+    ex = make_executor(executor, workers, address) if own else executor
+    try:
+        with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
+            jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f}
+                    for k, f in enumerate(forces) for r in range(runs)
+                    if run_id(k, r) not in store.finished()]
             store.write_manifest(_manifest(spec, ex))
             _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
                       total=len(forces) * runs, progress=progress)
             store.write_manifest(_manifest(spec, ex))
-        finally:
-            if own:
-                ex.close()
-        return summarise(store)
+            return summarise(store)
+    finally:
+        if own:
+            ex.close()
 
 
 def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict[str, Any]],

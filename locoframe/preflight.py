@@ -1,0 +1,191 @@
+"""Checks before anything is simulated: everything a command will use, loaded and checked.
+
+The command line validates its options with the command's own model (:mod:`locoframe.cli`)
+and then calls :func:`check_command` before it starts an engine: the backend and its settings,
+the robot (spec and URDF), the gait, the controller with its parameters (reset once, which
+reads a CPG network file), the indicators, the limits that involve several options and the
+output folder. A problem is one :class:`~locoframe.errors.ConfigError` naming the file (the
+``--config`` file for its keys, nothing for a flag; the robot, gait or network file for theirs),
+the field, the bad value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+
+from locoframe.backend import BackendSettings
+from locoframe.config import validate
+from locoframe.controller import Controller
+from locoframe.controllers.sine_gait import SineGait
+from locoframe.errors import ConfigError, LocoframeError
+from locoframe.registry import Registry, get_registry
+from locoframe.robot import Robot, load_robot
+from locoframe.session import resolve_gait
+
+#: Longest simulated run a command accepts, s: an hour (hours of wall time on the slower
+#: engines); longer is a typo, not an experiment.
+MAX_RUN_S = 3600.0
+#: Most gait cycles a run can hold: :data:`MAX_RUN_S` at the highest gait frequency (5 Hz,
+#: :class:`~locoframe.controllers.sine_gait.SineGait`).
+MAX_CYCLES = int(MAX_RUN_S * 5)
+#: Controller parameters that also have their own option (walk: ``--form`` etc.).
+CONTROLLER_OPTIONS = ("form", "network", "feedback_gains", "integrator")
+
+T = TypeVar("T")
+
+
+def check_command(command: str, cfg: Any) -> None:
+    """Load and check what ``command`` will use (``cfg``: its validated options, with
+    ``file_of(key)``); raises :class:`ConfigError` at the first problem."""
+    if command == "plugins":
+        return
+    reg = get_registry()
+    dt = 0.001
+    if hasattr(cfg, "backend"):
+        dt = _backend_settings(reg, cfg).timestep
+    if command == "compare":
+        _backends(reg, cfg)
+    robot = _named(cfg, "robot", lambda: load_robot(reg.robot_path(cfg.robot)))
+    if command in ("walk", "stability", "compare", "cpg-plot"):
+        gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
+        if command == "cpg-plot":
+            params = {k: getattr(cfg, k) for k in ("form", "integrator")
+                      if getattr(cfg, k) is not None}
+            ctrl = _controller(reg, cfg, "cpg", params, robot, gait, dt)
+            _kick(cfg, ctrl)
+        else:
+            ctrl = _controller(reg, cfg, cfg.controller, None, robot, gait, dt)
+        for name in getattr(cfg, "indicators", None) or []:
+            _named(cfg, "indicators", lambda n=name: reg.get("indicators", n))
+        if command == "walk" and cfg.out is not None and cfg.sample_after >= cfg.duration:
+            raise ConfigError(
+                f"{cfg.sample_after!r} s is not before the end of the walk ({cfg.duration!r} s, "
+                "duration): nothing would be sampled; allowed: 0 <= sample_after < duration",
+                file=cfg.file_of("sample_after"), field="sample_after")
+        if command == "stability":
+            _run_length(cfg, gait)
+    if getattr(cfg, "out", None) is not None:
+        _out_folder(cfg)
+
+
+def _named(cfg: Any, key: str, load: Callable[[], T]) -> T:
+    """``load()``; an error that names no file and no field gets ``key`` (and its file)."""
+    try:
+        return load()
+    except ConfigError as exc:
+        if exc.file or exc.field:
+            raise
+        raise ConfigError(exc.reason, file=cfg.file_of(key), field=key) from None
+    except LocoframeError as exc:  # a broken or missing plugin
+        raise ConfigError(str(exc), file=cfg.file_of(key), field=key) from None
+
+
+def _backend_settings(reg: Registry, cfg: Any) -> BackendSettings:
+    cls = _named(cfg, "backend", lambda: reg.get("backends", cfg.backend))
+    try:
+        return validate(cls.Settings, dict(cfg.backend_settings))
+    except ConfigError as exc:
+        field = f"backend_settings.{exc.field}" if exc.field else "backend_settings"
+        raise ConfigError(f"backend {cfg.backend!r}: {exc.reason}",
+                          file=cfg.file_of("backend_settings"), field=field) from None
+
+
+def _backends(reg: Registry, cfg: Any) -> None:
+    names = cfg.backends or []
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ConfigError(f"{', '.join(map(repr, repeated))} listed twice (got {names}); "
+                          "allowed: distinct installed backends", file=cfg.file_of("backends"),
+                          field="backends")
+    for name in names:
+        _named(cfg, "backends", lambda n=name: reg.get("backends", n))
+
+
+def _controller(reg: Registry, cfg: Any, name: str, params: dict[str, Any] | None,
+                robot: Robot, gait: SineGait, dt: float) -> Controller:
+    """The controller, its parameters validated and reset once on ``robot`` (no engine)."""
+    cls = _named(cfg, "controller", lambda: reg.get("controllers", name))
+    origin: dict[str, str] = {}  # parameter -> the option (field) it came from
+    if params is None:
+        params = dict(getattr(cfg, "controller_params", {}))
+        origin = {k: f"controller_params.{k}" for k in params}
+        for key in CONTROLLER_OPTIONS:
+            if getattr(cfg, key, None) is not None:
+                params[key], origin[key] = getattr(cfg, key), key
+    origin = {k: origin.get(k, k) for k in params}
+
+    def fail(exc: ConfigError) -> ConfigError:
+        top, _, rest = (exc.field or "").partition(".")
+        field = origin.get(top, "controller_params") + (f".{rest}" if rest else "")
+        return ConfigError(f"controller {name!r}: {exc.reason}",
+                           file=cfg.file_of(field.split(".")[0]), field=field)
+
+    takes = sorted(set(cls.Params.model_fields) - {"gait"})
+    for key, value in params.items():
+        if key not in takes:
+            raise ConfigError(f"controller {name!r} has no parameter {key!r} (got {value!r}); "
+                              f"its parameters: {', '.join(takes) or '(none)'}",
+                              file=cfg.file_of(origin[key].split(".")[0]), field=origin[key])
+    if "gait" in cls.Params.model_fields:
+        params = {**params, "gait": gait}
+    try:
+        ctrl = cls(validate(cls.Params, params))
+    except ConfigError as exc:
+        raise fail(exc) from None
+    try:
+        ctrl.reset(robot, np.random.default_rng(0), dt=dt, q0=robot.standing_roles)
+    except ConfigError as exc:
+        if exc.file:  # the network file, the robot spec: they name themselves
+            raise
+        raise fail(exc) from None
+    return ctrl
+
+
+def _kick(cfg: Any, ctrl: Controller) -> None:
+    if cfg.kick is None:
+        return
+    role, t, _ = cfg.kick
+    nodes = list(getattr(ctrl, "nodes", ()))
+    if role not in nodes:
+        close = difflib.get_close_matches(role, nodes, n=1)
+        hint = f". Did you mean {close[0]!r}?" if close else ""
+        raise ConfigError(f"unknown oscillator role {role!r} (got {list(cfg.kick)}); the "
+                          f"network's roles: {', '.join(nodes)}{hint}",
+                          file=cfg.file_of("kick"), field="kick")
+    if t >= cfg.duration:
+        raise ConfigError(f"kick time {t!r} s is not within the plot (0 to {cfg.duration!r} s, "
+                          "duration)", file=cfg.file_of("kick"), field="kick")
+
+
+def _run_length(cfg: Any, gait: SineGait) -> None:
+    """Start-up plus the sampled cycles must fit in :data:`MAX_RUN_S`."""
+    length = cfg.sample_after + cfg.cycles / gait.frequency_hz
+    if length > MAX_RUN_S:
+        most = max(0, math.floor((MAX_RUN_S - cfg.sample_after) * gait.frequency_hz))
+        raise ConfigError(
+            f"{cfg.cycles} cycles at {gait.frequency_hz:g} Hz after {cfg.sample_after:g} s of "
+            f"start-up make a {length:.6g} s run; the cap is {MAX_RUN_S:g} s: at most {most} "
+            "cycles", file=cfg.file_of("cycles"), field="cycles")
+
+
+def _out_folder(cfg: Any) -> None:
+    """``out`` is a folder, or one that can be created (nothing is created here)."""
+    path = Path(cfg.out).absolute()
+    file = cfg.file_of("out")
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"{cfg.out!r} is a file; expected a folder (existing, or one that can "
+                          "be created)", file=file, field="out")
+    existing = next(p for p in (path, *path.parents) if p.exists())
+    if not existing.is_dir():
+        raise ConfigError(f"cannot create the folder {cfg.out!r}: {str(existing)!r} is a file",
+                          file=file, field="out")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ConfigError(f"cannot write the folder {cfg.out!r}: {str(existing)!r} is not "
+                          "writable", file=file, field="out")
