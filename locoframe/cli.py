@@ -119,6 +119,8 @@ class SearchConfig(_EngineConfig):
     """``search``."""
 
     out: str
+    backends: list[str] | None = Field(None, description="score on several engines (minimum)")
+    initial_gaits: list[str] | None = Field(None, description="gaits that seed the swarm")
     frequency: float = Field(1.0, gt=0, le=5, description="Hz")
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
@@ -212,6 +214,10 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--duration", type=float, help="evaluation horizon, s (default 10)")
     search.add_argument("--seed", type=int, help="random seed (default 0)")
     search.add_argument("--workers", type=int, help="processes (default: one per core)")
+    search.add_argument("--backends", type=_names,
+                        help="score every candidate on these engines; fitness = the minimum")
+    search.add_argument("--initial-gaits", type=_names,
+                        help="gait names or .toml paths that seed the first particles")
     _executor_options(search)
     stab = sub.add_parser("stability", parents=[sim],
                           help="pushed walks per force level: success levels and spread")
@@ -236,6 +242,18 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--duration", type=float, help="walk seconds (default 20)")
     cmp.add_argument("--seed", type=int, help="random seed (default 0)")
     return p
+
+
+def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
+    """Search vectors of the ``--initial-gaits`` (the robot's gait names or .toml paths)."""
+    if not cfg.initial_gaits:
+        return None
+    from locoframe.registry import get_registry
+    from locoframe.robot import load_robot
+    from locoframe.session import resolve_gait
+
+    robot = load_robot(get_registry().robot_path(cfg.robot))
+    return [resolve_gait(robot, g)[1].to_vector() for g in cfg.initial_gaits]
 
 
 def _executor_options(parser: argparse.ArgumentParser) -> None:
@@ -367,7 +385,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                          frequency=cfg.frequency, particles=cfg.particles,
                          iterations=cfg.iterations, horizon_s=cfg.duration or 10.0,
                          seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
-                         address=cfg.address,
+                         address=cfg.address, backends=cfg.backends,
+                         initial=_initial_vectors(cfg),
                          settings=cfg.backend_settings, quiet=cfg.json_output)
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait": str(Path(cfg.out) / "best.toml")}

@@ -68,3 +68,17 @@ def test_resume_with_other_settings_is_refused(tmp_path) -> None:
     run_search(tmp_path, iterations=1, **TINY)
     with pytest.raises(ConfigError, match="particles"):
         run_search(tmp_path, iterations=2, **{**TINY, "particles": 6})
+
+
+@pytest.mark.skipif(len(get_registry().classes("backends")) < 2, reason="needs two engines")
+def test_a_search_over_several_engines_scores_the_worst(tmp_path) -> None:
+    """Fitness of a candidate = the minimum of its fitness on each engine; one evaluation per
+    (particle, engine) in the store."""
+    engines = sorted(get_registry().classes("backends"))[:2]
+    pso = run_search(tmp_path, iterations=1, backends=engines, **TINY)
+    rows = _index(tmp_path)
+    assert sorted({r["backend"] for r in rows}) == engines and len(rows) == 4 * len(engines)
+    per_particle = {}
+    for r in rows:
+        per_particle.setdefault(r["particle"], []).append(r["fitness"])
+    assert pso.g_fit == max(min(v) for v in per_particle.values())

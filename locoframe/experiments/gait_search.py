@@ -83,18 +83,31 @@ class SearchRun:
     def __init__(self, out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
                  frequency: float = 1.0, particles: int = 40, iterations: int = 100,
                  horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
-                 settings: dict[str, Any] | None = None):
+                 settings: dict[str, Any] | None = None, backends: list[str] | None = None,
+                 initial: list[list[float]] | None = None):
+        """``backends``: score each candidate on several engines, fitness = the minimum over
+        them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
+        ``initial``: start vectors for the first particles (e.g. known gaits)."""
         self.out, self.iterations = Path(out), iterations
         self.frequency, self.horizon_s, self.seed = frequency, horizon_s, seed
         rng = np.random.default_rng(seed)
         lo, hi, periodic = search_bounds(amplitude_scale)
+        start = seeded_particles(rng, particles // 3, lo, hi)
+        if initial:
+            start = np.vstack([np.clip(np.array(initial, float), lo, hi), start])[:particles]
         self.pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles),
-                       periodic=periodic, initial=seeded_particles(rng, particles // 3, lo, hi))
-        self.worker = WorkerSpec(backend, robot, settings or {})
+                       periodic=periodic, initial=start)
+        self.backends = list(backends) if backends else [backend]
+        multi = backends is not None
+        self.workers = {b: WorkerSpec(b, robot, (settings or {}).get(b, {}) if multi
+                                      else settings or {}) for b in self.backends}
         config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
                   "particles": particles, "horizon_s": horizon_s, "seed": seed,
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
-                  "keys": list(SEARCH_KEYS), "iterations": iterations}
+                  "keys": list(SEARCH_KEYS), "iterations": iterations,
+                  **({"backends": self.backends, "fitness": "min over engines"} if multi
+                     else {}), **({"initial": initial} if initial else {})}
+        self._suffix = multi
         self.store = RunStore(self.out, config, ignore=("iterations",))  # more: fine
 
     def __enter__(self) -> SearchRun:
@@ -112,24 +125,30 @@ class SearchRun:
         """All iterations told."""
         return self.pso.iteration >= self.iterations
 
+    def _rid(self, it: int, particle: int, backend: str) -> str:
+        return f"i{it:05d}-p{particle:03d}" + (f"-{backend}" if self._suffix else "")
+
     def jobs(self) -> list[tuple[str, tuple[WorkerSpec, Any]]]:
         """(run id, job) for the current iteration's evaluations not yet in the store."""
         it, finished = self.pso.iteration, self.store.finished()
-        return [(f"i{it:05d}-p{i:03d}", (self.worker, (x.tolist(), self.frequency,
-                                                       self.horizon_s, self.seed)))
-                for i, x in enumerate(self.pso.ask()) if f"i{it:05d}-p{i:03d}" not in finished]
+        return [(self._rid(it, i, b), (self.workers[b], (x.tolist(), self.frequency,
+                                                          self.horizon_s, self.seed)))
+                for i, x in enumerate(self.pso.ask()) for b in self.backends
+                if self._rid(it, i, b) not in finished]
 
     def accept(self, rid: str, result: Any) -> None:
         """Store one evaluation (a failed job scores 0 and is recorded as failed)."""
-        it, particle = (int(part[1:]) for part in rid.split("-"))
+        it, particle = (int(part[1:]) for part in rid.split("-")[:2])
         if isinstance(result, JobError):
             result = {"fitness": 0.0, "failed": True, "error": result.error}
-        self.store.add(rid, {"iteration": it, "particle": particle, **result})
+        backend = rid.split("-")[2] if self._suffix else self.backends[0]
+        self.store.add(rid, {"iteration": it, "particle": particle, "backend": backend,
+                             **result})
 
     def tell(self) -> None:
         """All of this iteration's evaluations are in: move the swarm, save state and best."""
         it = self.pso.iteration
-        fit = [self.store.record(f"i{it:05d}-p{i:03d}")["fitness"]
+        fit = [min(self.store.record(self._rid(it, i, b))["fitness"] for b in self.backends)
                for i in range(self.pso.x.shape[0])]
         self.pso.tell(np.array(fit, dtype=float))
         write_atomic(self.out / "state.json", json.dumps(self.pso.state()))
