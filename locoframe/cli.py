@@ -154,11 +154,25 @@ class CompareConfig(CommandConfig):
     seed: int = Field(0, ge=0)
 
 
+class TransferConfig(CommandConfig):
+    """``transfer``."""
+
+    gaits: list[str] = Field(min_length=1)
+    backends: list[str] | None = Field(None, min_length=1)
+    robot: str = "hoap2"
+    duration: float = Field(60.0, gt=0, le=MAX_RUN_S, description="walk, s")
+    seed: int = Field(0, ge=0)
+    out: str | None = None
+    workers: int | None = Field(None, ge=1)
+    executor: str = Field("processes", description="serial, processes or ray")
+    address: str | None = Field(None, description="Ray cluster address (ray executor)")
+
+
 #: Command -> the model of its options and ``--config`` keys.
 COMMAND_CONFIGS: dict[str, type[CommandConfig]] = {
     "plugins": PluginsConfig, "stand": StandConfig, "walk": WalkConfig, "check": CheckConfig,
     "cpg-plot": CpgPlotConfig, "search": SearchConfig, "stability": StabilityConfig,
-    "compare": CompareConfig}
+    "compare": CompareConfig, "transfer": TransferConfig}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -241,6 +255,16 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--controller", help="controller name (default sine)")
     cmp.add_argument("--duration", type=float, help="walk seconds (default 20)")
     cmp.add_argument("--seed", type=int, help="random seed (default 0)")
+    tr = sub.add_parser("transfer", parents=[common],
+                        help="every gait open loop on every engine: distance, speed, fall time")
+    tr.add_argument("--gaits", type=_names, required=True, help="gait names or .toml paths")
+    tr.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
+    tr.add_argument("--robot", help="robot name or path to a robot.toml (default hoap2)")
+    tr.add_argument("--duration", type=float, help="walk seconds (default 60)")
+    tr.add_argument("--seed", type=int, help="random seed (default 0)")
+    tr.add_argument("--out", help="folder for the table's run store (resumes)")
+    tr.add_argument("--workers", type=int, help="processes (default: one per core)")
+    _executor_options(tr)
     return p
 
 
@@ -402,6 +426,15 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
             progress=not cfg.json_output)
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "transfer":
+        from locoframe.experiments.transfer import run_transfer
+
+        result = run_transfer(cfg.gaits, backends=cfg.backends, robot=cfg.robot,
+                              duration_s=cfg.duration, seed=cfg.seed,
+                              out=Path(cfg.out) if cfg.out else None, executor=cfg.executor,
+                              workers=cfg.workers, address=cfg.address)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "compare":

@@ -26,6 +26,9 @@ def fk_chains(robot: Robot, names: tuple[str, ...]) -> list[list[ChainJoint]]:
     child frame is rotated by J R(q) = J + sin q (J K) + (1 - cos q) (J K²) (Rodrigues).
     """
     urdf = robot.urdf
+    anchors = getattr(urdf, "anchors", {})
+    if anchors:  # MJCF joints away from their body origin: the full forward kinematics
+        return [[("anchored", name)] for name in names]
     role = {j: i for i, j in enumerate(robot.joint_names)}
     parent_joint = {j.child: j for j in urdf.joints}
     chains = []
@@ -50,6 +53,8 @@ def chain_pose(pos: np.ndarray, rot: np.ndarray, chain: list[ChainJoint],
 
     ``q``: the joint angles (nj,), joint convention, indexed by the chain's role indices.
     """
+    if chain and chain[0][0] == "anchored":
+        raise NotImplementedError("link_pose of a model with joint anchors: use the engine's")
     for role, xyz, jrot, jk, jk2 in chain:
         pos = pos + rot @ xyz
         if role is None:

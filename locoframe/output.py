@@ -47,11 +47,18 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
         return
     if command == "stability":
         t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
-        for col in ("force (N)", "runs", "success (no fall)"):
+        for col in ("force (N)", "runs", "failed", "success (no fall)"):
             t.add_column(col)
         for row in result["success"]:
-            t.add_row(f"{row['force_n']:g}", str(row["runs"]), f"{row['success']:.2f}")
+            ok = row.get("success")
+            t.add_row(f"{row['force_n']:g}", str(row["runs"]), str(row.get("failed", 0)),
+                      "—" if ok is None else f"{ok:.2f}")
         console.print(t)
+        for note in result.get("notes", []):
+            console.print(escape(note))
+        return
+    if command == "transfer":
+        print_transfer(result)
         return
     t = Table(title=command)
     t.add_column("key")
@@ -76,4 +83,23 @@ def print_comparison(result: dict[str, Any]) -> None:
         t.add_column(row["backend"])
     for label, cells in comparison_rows(result):
         t.add_row(label, *cells)
+    console.print(t)
+
+
+def print_transfer(result: dict[str, Any]) -> None:
+    """The gait x engine table: forward distance, speed, fall time."""
+    t = Table(title=f"transfer: {result['duration_s']:g} s open loop, robot {result['robot']}")
+    t.add_column("gait")
+    for b in result["backends"]:
+        t.add_column(b, justify="right")
+    for gait in result["gaits"]:
+        cells = []
+        for b in result["backends"]:
+            c = result["table"][gait][b]
+            if c.get("failed"):
+                cells.append(escape(f"failed: {c.get('error', '')}"[:40]))
+                continue
+            fall = "no fall" if c["fall_time_s"] is None else f"fell {c['fall_time_s']:.1f} s"
+            cells.append(f"{c['forward_m']:.2f} m, {c['speed_m_s']:.3f} m/s, {fall}")
+        t.add_row(gait, *cells)
     console.print(t)

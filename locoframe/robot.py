@@ -14,14 +14,15 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from locoframe.config import load_model
 from locoframe.errors import ConfigError, ModelLoadError
-from locoframe.urdf import UrdfModel, load_urdf
+from locoframe.model import engine_model_path, read_model
+from locoframe.urdf import UrdfModel
 
 Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
 Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
@@ -53,6 +54,16 @@ class FootSpec(_Strict):
     sensors: Annotated[list[Vec2], Field(min_length=4, max_length=4)] = Field(
         description="load sensor (x, y) in the sole frame, m: front-left, front-right, "
         "back-left, back-right")
+    sole_rpy: Vec3 = Field([0.0, 0.0, 0.0], description="sole frame orientation in the link "
+                           "frame (URDF roll-pitch-yaw, rad): x forward, y left, z up out of "
+                           "the sole; default: the link frame's axes")
+
+    @property
+    def sole_rot(self) -> np.ndarray:
+        """(3, 3) sole frame axes in the link frame (columns x, y, z)."""
+        from locoframe.urdf import rpy_matrix
+
+        return rpy_matrix(np.asarray(self.sole_rpy, float))
 
     @model_validator(mode="after")
     def _sensors_on_sole(self) -> FootSpec:
@@ -79,7 +90,7 @@ class RobotFile(_Strict):
 
     name: str
     description: str = ""
-    model: str = Field(description="URDF path, relative to the spec file")
+    model: str = Field(description="URDF or MJCF path, relative to the spec file")
     torso_link: str
     feet: Annotated[list[FootSpec], Field(min_length=2, max_length=2)]
     joints: dict[str, JointRoleSpec] = Field(description="role name -> joint")
@@ -87,6 +98,12 @@ class RobotFile(_Strict):
     fall: FallSpec
     default_gait: str | None = None
     cpg_network: str | None = Field(None, description="CPG structure file, relative")
+    engines: dict[str, dict[str, Any]] = Field(
+        default_factory=dict, description="backend name -> settings for this robot (contact "
+        "softness, solver iterations, ...); the user's settings override them")
+    gait: dict[str, Any] = Field(
+        default_factory=dict, description="sine gait defaults for this robot: torso_pitch_rad, "
+        "hip_pitch_offset_rad, bounds (parameter -> [low, high]) or bounds_scale")
 
     @model_validator(mode="after")
     def _feet_sides(self) -> RobotFile:
@@ -115,8 +132,23 @@ class Robot:
 
     @property
     def urdf_path(self) -> Path:
-        """Absolute path of the URDF."""
+        """Absolute path of the model file (URDF or MJCF) as the spec names it."""
         return (self.directory / self.spec.model).resolve()
+
+    @property
+    def model_format(self) -> str:
+        """``"urdf"`` or ``"mjcf"``."""
+        return getattr(self.urdf, "format", "urdf")
+
+    @cached_property
+    def engine_model_path(self) -> Path:
+        """The file engines load: the URDF normalised for them, or the MJCF
+        (:mod:`locoframe.model.engine_file`)."""
+        return engine_model_path(self.urdf)
+
+    def engine_settings(self, backend: str) -> dict[str, Any]:
+        """The spec's settings for ``backend`` (``[engines.<backend>]``), possibly empty."""
+        return dict(self.spec.engines.get(backend, {}))
 
     @cached_property
     def roles(self) -> tuple[str, ...]:
@@ -191,10 +223,18 @@ class Robot:
         return self.urdf.total_mass
 
     def standing_base_height(self) -> float:
-        """Height of the root link origin that puts the lowest sole corner on z = 0, m."""
+        """Height of the root link origin that puts the lowest point of the collision
+        geometry (any shape, any link) on z = 0 at the standing posture, m."""
         q = dict(zip(self.joint_names, self.standing_joints, strict=True))
-        corners = [self.urdf.box_corners(q, f.link) for f in self.spec.feet]
-        return float(-np.concatenate(corners)[:, 2].min())
+        lowest = getattr(self.urdf, "lowest_z", None)
+        if lowest is None:  # a plain UrdfModel: its unrotated boxes
+            corners = [self.urdf.box_corners(q, f.link) for f in self.spec.feet]
+            return float(-np.concatenate(corners)[:, 2].min())
+        z = lowest(q)
+        if not np.isfinite(z):
+            raise ConfigError("the model has no collision geometry to stand on",
+                              file=str(self.spec_path), field="model")
+        return float(-z)
 
     @property
     def gaits_dir(self) -> Path:
@@ -215,7 +255,7 @@ def load_robot(spec_path: str | Path) -> Robot:
         raise ConfigError(f"model file {str(model)!r} does not exist", file=str(spec_path),
                           field="model")
     try:
-        urdf = load_urdf(model)
+        urdf = read_model(model)
     except ModelLoadError as exc:
         raise ConfigError(str(exc), file=str(spec_path), field="model") from exc
     _cross_check(spec, spec_path, urdf)

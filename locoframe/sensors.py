@@ -28,6 +28,9 @@ class RobotSensors:
         self._foot_bodies = tuple(b for b, _ in self._feet)
         self._sensors = np.array(self._sensor_xy)  # (2, 4, 2)
         self._sole_xy = np.array([c[:2] for c in self._sole])  # (2, 2)
+        #: sole frames that are not the link frame (robot.toml ``sole_rpy``), else None
+        self._sole_rot = (None if not any(any(f.sole_rpy) for _, f in self._feet)
+                          else [f.sole_rot for _, f in self._feet])
         self._last_imu: tuple[float, np.ndarray] | None = None
 
     def q(self) -> np.ndarray:
@@ -51,9 +54,15 @@ class RobotSensors:
             return out
         slot = (body == self._foot_bodies[1]).astype(int)  # (k,) 0 left, 1 right
         poses = [self.backend.link_pose(b) for b in self._foot_bodies]
-        origin = np.array([pose[0] for pose in poses])[slot]  # (k, 3)
-        axes = np.array([pose[1][:, :2] for pose in poses])[slot]  # (k, 3, 2) sole x, y
-        xy = ((position - origin)[:, :, None] * axes).sum(axis=1) - self._sole_xy[slot]
+        if self._sole_rot is None:
+            origin = np.array([pose[0] for pose in poses])[slot]  # (k, 3)
+            axes = np.array([pose[1][:, :2] for pose in poses])[slot]  # (k, 3, 2) sole x, y
+            xy = ((position - origin)[:, :, None] * axes).sum(axis=1) - self._sole_xy[slot]
+        else:  # the sole frame: centre and axes from the link frame
+            centre = np.array([p + r @ c for (p, r), c in zip(poses, self._sole, strict=True)])
+            axes = np.array([(r @ s)[:, :2] for (_, r), s in zip(poses, self._sole_rot,
+                                                                  strict=True)])[slot]
+            xy = ((position - centre[slot])[:, :, None] * axes).sum(axis=1)
         diff = self._sensors[slot] - xy[:, None, :]  # (k, 4, 2)
         delta = np.sqrt((diff * diff).sum(axis=2))  # (k, 4)
         at = delta <= AT_SENSOR_TOL_M

@@ -63,8 +63,10 @@ class Session:
         reg = get_registry()
         self.robot = load_robot(reg.robot_path(robot))
         cls = reg.get("backends", backend)
+        # the robot's own engine settings ([engines.<backend>] in its spec), the user's over them
+        merged = {**self.robot.engine_settings(cls.name), **(settings or {})}
         try:
-            checked = validate(cls.Settings, settings or {})
+            checked = validate(cls.Settings, merged)
         except ConfigError as exc:
             raise ConfigError(f"backend {backend!r}: {exc} (see the engine's settings with "
                               f"'locoframe stand --backend {backend} --json')",

@@ -1,11 +1,21 @@
 """Stability under perturbation (thesis §5.3–5.4): many pushed walks per force level.
 
-Each run walks with random horizontal torso pushes of one force level (``RandomPush``: U(0.25,
+Each run walks with random torso pushes of one force level (``RandomPush``: U(0.25,
 0.75) s pushes, U(0, 2) s pauses, random direction, from ``start_s``), samples the indicators at
 the Poincaré sections after the start-up, for up to ``cycles`` gait cycles (thesis: 20 steps =
 10 cycles), and stops at a fall. Instability is the spread of each indicator component across all
-runs of a force level at a section (std with ddof = 1, and n); the success level of a force is
-the fraction of runs that did not fall (Table 5.1).
+runs of a force level at a section (std with ddof = 1, and n). Success per force is measured
+both ways, with intervals: the thesis' mean fraction of the steps walked (a step is half a gait
+cycle after the start-up; Table 5.1) and the fraction of runs without a fall
+(:mod:`locoframe.analysis.success`); indicator quality is in
+:mod:`locoframe.analysis.indicator_quality`. ``summary.json`` is documented in
+docs/stability.md §1; a sweep ends by writing ``report.html`` (:mod:`locoframe.report`).
+
+Pushes are horizontal by default (``push_direction="horizontal"``); ``"perpendicular"`` is the
+thesis' wording, perpendicular to the torso's up axis (:mod:`locoframe.perturbations.push`).
+The default stays horizontal so that existing sweep folders resume as the same experiment and
+the README's figures keep their meaning; while walking the HOAP-2's torso tilts by a few
+degrees, so the two differ by a small vertical component (sin of the tilt) of the push.
 
 Runs are identified by (force index, run index) and seeded by ``SeedSequence([seed, k, r])``,
 so results do not depend on the executor, the number of workers or the order in which runs
@@ -24,8 +34,9 @@ from typing import Any
 
 import pandas as pd
 
-from locoframe.analysis.poincare import section_spread
+from locoframe.analysis.indicator_quality import indicator_quality, spread_table
 from locoframe.analysis.sampler import PoincareSampler
+from locoframe.analysis.success import level_key, steps_walked, success_levels, success_table
 from locoframe.errors import ConfigError
 from locoframe.execution import (
     BatchProgress,
@@ -53,16 +64,29 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
     sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
                               start_s=spec["start_s"], max_cycles=spec["cycles"])
-    push = RandomPush({"force_n": force, "start_s": spec["start_s"]})
+    push = RandomPush({"force_n": force, "start_s": spec["start_s"],
+                       "direction": spec.get("push_direction", "horizontal")})
     seed = run_seed(spec["seed"], k, r)
     summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=spec["duration_s"],
                        seed=seed, perturbations=[push], observers=[sampler])
     samples = sampler.table(run=k * 100_000 + r)
     samples.insert(1, "force_n", force)
+    failed = bool(summary.get("failed", False))
+    end = summary["sim_time_s"]
+    pushes = [e for e in push.log() if e["t_s"] < end]
     record = {"force_index": k, "force_n": force, "run": r, "seed": seed,
               **{key: summary[key] for key in ("fell", "fall_time_s", "forward_m",
                                                 "lateral_m", "sim_time_s")},
-              "failed": bool(summary.get("failed", False)), "samples": len(samples)}
+              "failed": failed, "samples": len(samples),
+              # steps (half cycles) walked after the start-up, from the fall time and the
+              # gait's frequency (analysis.success.steps_walked; docs/stability.md §2)
+              "steps_walked": steps_walked(
+                  fell=None if failed else summary["fell"], fall_time_s=summary["fall_time_s"],
+                  start_s=spec["start_s"], frequency_hz=gait.frequency_hz,
+                  cycles=spec["cycles"]),
+              "gait_frequency_hz": gait.frequency_hz,
+              "pushes": len(pushes),
+              "push_s": sum(min(e["duration_s"], end - e["t_s"]) for e in pushes)}
     if "error" in summary:
         record["error"] = summary["error"]
     return record, samples
@@ -79,9 +103,14 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   settings: dict[str, Any] | None = None, indicators: list[str] | None = None,
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
-                  "processes", address: str | None = None, progress: bool = False
+                  "processes", address: str | None = None, progress: bool = False,
+                  push_direction: str = "horizontal", report: bool = True
                   ) -> dict[str, Any]:
-    """Run (or resume) the sweep; returns the summary also written to ``summary.json``."""
+    """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
+
+    ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
+    axis; module docstring). ``report``: also write ``report.html`` and ``report.md``.
+    """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
                           field="forces")
@@ -89,6 +118,11 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             "controller_params": controller_params or {}, "settings": settings or {},
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
             "forces": list(forces), "runs": runs}
+    if push_direction not in ("horizontal", "perpendicular"):
+        raise ConfigError(f"push direction {push_direction!r}; allowed: horizontal, "
+                          "perpendicular", field="push_direction")
+    if push_direction != "horizontal":  # absent means horizontal: older folders still resume
+        spec["push_direction"] = push_direction
     duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
@@ -101,10 +135,15 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
                       total=len(forces) * runs, progress=progress)
             store.write_manifest(_manifest(spec, ex))
-            return summarise(store)
+            summary = summarise(store)
     finally:
         if own:
             ex.close()
+    if report:
+        from locoframe.report import write_report
+
+        write_report(out)
+    return summary
 
 
 def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict[str, Any]],
@@ -135,35 +174,52 @@ def _manifest(spec: dict[str, Any], ex: Executor) -> dict[str, Any]:
 
 
 def _gait_frequency(spec: dict[str, Any]) -> float:
+    return _gait(spec)[1]
+
+
+def _gait(spec: dict[str, Any]) -> tuple[str, float]:
+    """The gait's name and frequency, Hz."""
     robot = load_robot(get_registry().robot_path(spec["robot"]))
-    return resolve_gait(robot, spec["gait"])[1].frequency_hz
+    name, gait = resolve_gait(robot, spec["gait"])
+    return name, gait.frequency_hz
 
 
-def summarise(store: RunStore) -> dict[str, Any]:
-    """Success level per force, spread per (force, indicator, component, section); on disk too.
+def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
+    """Success measures, success levels, spread and indicator quality; on disk too.
 
-    Failed runs (diverged or raised) are counted per force and left out of the success level.
+    Writes ``success.csv`` (one row per force: both measures with intervals), ``samples.parquet``,
+    ``spread.parquet`` (std with its bootstrap interval per force, indicator, component,
+    section), ``indicator_quality.csv`` (the ranking) and ``summary.json`` (docs/stability.md
+    §1). Failed runs (diverged or raised) are counted per force and left out of both measures.
     A sweep whose runs produced no samples still writes its tables, and says why.
     """
-    out = store.out
-    records = store.records()
-    rows, notes = [], []
-    for f in store.config["forces"]:
-        at = [r for r in records if r["force_n"] == f]
-        valid = [r for r in at if not r.get("failed")]
-        falls = sum(bool(r["fell"]) for r in valid)
-        rows.append({"force_n": f, "runs": len(valid), "failed": len(at) - len(valid),
-                     "success": 1.0 - falls / len(valid) if valid else None})
-    success = pd.DataFrame(rows)
+    out, spec = store.out, store.config
+    forces = list(spec["forces"])
+    gait_name, frequency = _gait(spec)
+    cycles = int(spec["cycles"])
+    records = [_with_steps(r, spec, frequency) for r in store.records()]
+    notes: list[str] = []
+    success = success_table(records, forces, steps_per_run=2 * cycles, confidence=confidence,
+                            seed=spec["seed"])
+    success["success"] = success["no_fall"]  # the earlier column name, kept for its readers
     success.to_csv(out / "success.csv", index=False)
-    frames = [store.samples(r["run_id"]) for r in store.records() if r.get("has_samples")]
+    levels = success_levels(forces, success["steps_fraction"], success["steps_fraction_lo"],
+                            success["steps_fraction_hi"])
+    levels_no_fall = success_levels(forces, success["no_fall"], success["no_fall_lo"],
+                                    success["no_fall_hi"])
+    frames = [store.samples(r["run_id"]) for r in records if r.get("has_samples")]
     frames = [f for f in frames if f is not None and len(f)]
+    quality = pd.DataFrame()
     if frames:
         samples = pd.concat(frames, ignore_index=True)
         samples.to_parquet(out / "samples.parquet", index=False)
-        spread = pd.concat([section_spread(g).assign(force_n=f)
-                            for f, g in samples.groupby("force_n")], ignore_index=True)
+        spread = spread_table(samples, confidence=confidence, seed=spec["seed"])
         spread.to_parquet(out / "spread.parquet", index=False)
+        quality = indicator_quality(samples, records, spread, frequency_hz=frequency)
+        quality.to_csv(out / "indicator_quality.csv", index=False)
+        if not quality["auc_within_force"].notna().any():
+            notes.append("no force level has both runs that fell and runs that did not (with "
+                         "samples): no fall-separation AUC; the ranking is by rank correlation")
     else:
         notes.append("no run produced samples (every run fell or failed before sampling "
                      "began, or none ran): no spread table")
@@ -171,7 +227,69 @@ def summarise(store: RunStore) -> dict[str, Any]:
     if failed_total:
         notes.append(f"{failed_total} run(s) failed (engine diverged or the job raised); see "
                      "their records in runs/ and the 'failed' column of success.csv")
-    summary = {"out": str(out), "runs": len(records), "failed": failed_total,
-               "success": success.to_dict(orient="records"), "notes": notes}
-    write_atomic(out / "summary.json", json.dumps(json_safe(summary), indent=2))
+    if _rises(success["steps_fraction"].to_numpy(dtype=float)):
+        notes.append("the steps measure rises with force somewhere on the grid (not monotone); "
+                     "success_levels use the first dip below each level (docs/stability.md §2)")
+    manifest = _read_manifest(out)
+    rows = [{"force_n": r["force_n"], "runs": r["runs"], "failed": r["failed"],
+             "falls": r["falls"], "steps_fraction": r["steps_fraction"],
+             "steps_fraction_ci": [r["steps_fraction_lo"], r["steps_fraction_hi"]],
+             "no_fall": r["no_fall"], "no_fall_ci": [r["no_fall_lo"], r["no_fall_hi"]],
+             "success": r["no_fall"]} for r in success.to_dict(orient="records")]
+    summary = {
+        "out": str(out), "backend": spec["backend"],
+        "engine_version": manifest.get("engine", {}).get("engine_version"),
+        "locoframe_version": manifest.get("locoframe_version"),
+        "robot": spec["robot"], "gait": gait_name, "gait_frequency_hz": frequency,
+        "controller": spec["controller"], "controller_params": spec["controller_params"],
+        "push_direction": spec.get("push_direction", "horizontal"),
+        "runs_per_level": spec["runs"], "cycles": cycles, "steps_per_run": 2 * cycles,
+        "start_s": spec["start_s"], "seed": spec["seed"], "confidence": confidence,
+        "forces": forces, "runs": len(records), "failed": failed_total,
+        "success": rows,
+        "success_levels": {level_key(x["level"]): x["force_n"] for x in levels},
+        "success_levels_detail": levels,
+        "success_levels_no_fall": {level_key(x["level"]): x["force_n"] for x in levels_no_fall},
+        "success_levels_no_fall_detail": levels_no_fall,
+        "indicator_quality": quality.to_dict(orient="records"),
+        "pushes": _push_summary(records, forces),
+        "notes": notes}
+    summary = json_safe(summary)
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2))
     return summary
+
+
+def _with_steps(record: dict[str, Any], spec: dict[str, Any], frequency: float
+                ) -> dict[str, Any]:
+    """The record with ``steps_walked`` (computed for records written before it existed)."""
+    if "steps_walked" in record:
+        return record
+    failed = bool(record.get("failed")) or record.get("fell") is None
+    return {**record, "steps_walked": steps_walked(
+        fell=None if failed else record["fell"], fall_time_s=record.get("fall_time_s"),
+        start_s=spec["start_s"], frequency_hz=frequency, cycles=spec["cycles"])}
+
+
+def _rises(curve: Any) -> bool:
+    """Does the curve (NaN points skipped) go up anywhere?"""
+    finite = curve[pd.notna(curve)]
+    return bool(len(finite) > 1 and (finite[1:] > finite[:-1] + 1e-12).any())
+
+
+def _push_summary(records: list[dict[str, Any]], forces: list[float]) -> list[dict[str, Any]]:
+    """Per force: the runs with a push log, mean pushes per run and mean pushed time per run
+    (s, up to the run's end)."""
+    out = []
+    for f in forces:
+        at = [r for r in records if r["force_n"] == f and "pushes" in r]
+        out.append({"force_n": f, "runs": len(at),
+                    "pushes_per_run": (sum(r["pushes"] for r in at) / len(at)) if at else None,
+                    "push_s_per_run": (sum(r["push_s"] for r in at) / len(at)) if at else None})
+    return out
+
+
+def _read_manifest(out: Path) -> dict[str, Any]:
+    try:
+        return json.loads((out / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return {}

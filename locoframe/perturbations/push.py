@@ -1,10 +1,20 @@
-"""Random horizontal pushes on the torso (thesis §5.3): constant force in a random direction for
-U(0.25, 0.75) s, then a pause of U(0, 2) s, repeated, from ``start_s`` on."""
+"""Random pushes on the torso (thesis §5.3): constant force in a random direction for
+U(0.25, 0.75) s, then a pause of U(0, 2) s, repeated, from ``start_s`` on.
+
+The direction (``direction``): ``horizontal`` (the default) is the angle a ~ U(−π, π) in the
+world's ground plane, (cos a, sin a, 0); ``perpendicular`` is the thesis' wording,
+"perpendicular to the torso in the up direction, with a uniformly random angle": cos a x_t +
+sin a y_t, with x_t, y_t the torso link's x and y axes (world frame) when the push starts, i.e.
+a direction perpendicular to the torso's up axis z_t. Both draw the same random numbers, so one
+seed gives the same push times and angles in either mode, and with an upright torso (the robot
+convention: x forward, z up at the zero pose) the same force. The direction is held for the
+push's length.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -21,6 +31,8 @@ class PushParams(PerturbationParams):
     start_s: float = Field(5.0, ge=0, description="no push before this controller time, s")
     duration_s: tuple[float, float] = Field((0.25, 0.75), description="U(lo, hi) push length")
     pause_s: tuple[float, float] = Field((0.0, 2.0), description="U(lo, hi) pause length")
+    direction: Literal["horizontal", "perpendicular"] = Field(
+        "horizontal", description="in the ground plane, or perpendicular to the torso's up axis")
 
 
 class RandomPush(Perturbation):
@@ -39,14 +51,18 @@ class RandomPush(Perturbation):
         self._until = self.params.start_s + rng.uniform(*self.params.pause_s)
         self._pushing = False
 
-    def _next(self, t: float) -> None:
+    def _next(self, t: float, backend: Backend) -> None:
         p = self.params
         if self._pushing:
             self._pushing = False
             self._until = t + self._rng.uniform(*p.pause_s)
             return
         angle = self._rng.uniform(-math.pi, math.pi)
-        self._force = p.force_n * np.array([math.cos(angle), math.sin(angle), 0.0])
+        if p.direction == "perpendicular":
+            rot = backend.link_pose(self._body)[1]
+            self._force = p.force_n * (math.cos(angle) * rot[:, 0] + math.sin(angle) * rot[:, 1])
+        else:
+            self._force = p.force_n * np.array([math.cos(angle), math.sin(angle), 0.0])
         length = self._rng.uniform(*p.duration_s)
         self._events.append({"t_s": t, "duration_s": length, "force_n": self._force.tolist()})
         self._pushing = True
@@ -57,7 +73,7 @@ class RandomPush(Perturbation):
         if t < self.params.start_s:
             return
         while t >= self._until:
-            self._next(self._until)
+            self._next(self._until, backend)
         if self._pushing and self.params.force_n > 0:
             backend.apply_force(self._body, self._force)
 

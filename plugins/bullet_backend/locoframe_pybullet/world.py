@@ -43,11 +43,14 @@ def build_world(client: int, settings: PybulletSettings, robot: Robot) -> tuple[
     flags = p.URDF_USE_INERTIA_FROM_FILE
     if s.self_collision:
         flags |= p.URDF_USE_SELF_COLLISION
+    from locoframe.model import require_format
+
+    require_format("pybullet", robot.urdf, ("urdf",))  # loadMJCF is unusable (ENGINE_NOTES)
+    path = robot.engine_model_path  # the URDF normalised for engines (locoframe.model)
     try:
-        rid = p.loadURDF(str(robot.urdf_path), useFixedBase=False, flags=flags,
-                         physicsClientId=c)
+        rid = p.loadURDF(str(path), useFixedBase=False, flags=flags, physicsClientId=c)
     except p.error as exc:
-        raise ModelLoadError(f"{robot.urdf_path}: PyBullet cannot load it: {exc}") from exc
+        raise ModelLoadError(f"{path}: PyBullet cannot load it: {exc}") from exc
     nlinks = p.getNumJoints(rid, physicsClientId=c)
     p.setJointMotorControlArray(rid, list(range(nlinks)), p.VELOCITY_CONTROL,
                                 forces=[0.0] * nlinks, physicsClientId=c)

@@ -64,12 +64,16 @@ class DartBackend(BackendCore):
         opts.mDefaultInertia = dartpy.dynamics.Inertia(
             DEFAULT_LINK_MASS, np.zeros(3), DEFAULT_LINK_MASS * 1e-3 * np.eye(3))
         loader.setOptions(opts)
+        from locoframe.model import require_format
+
+        require_format("dart", robot.urdf, ("urdf",))  # DART's MJCF reader: ENGINE_NOTES
+        path = robot.engine_model_path  # the URDF normalised for engines (locoframe.model)
         try:
-            skel = loader.parseSkeleton(str(robot.urdf_path))
+            skel = loader.parseSkeleton(str(path))
         except Exception as exc:
-            raise ModelLoadError(f"{robot.urdf_path}: DART cannot load it: {exc}") from exc
+            raise ModelLoadError(f"{path}: DART cannot load it: {exc}") from exc
         if skel is None:
-            raise ModelLoadError(f"{robot.urdf_path}: DART cannot load it (see its log)")
+            raise ModelLoadError(f"{path}: DART cannot load it (see its log)")
         root = skel.getRootBodyNode()
         if root.getName() != robot.urdf.root or skel.getRootJoint().getType() != "FreeJoint":
             raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "

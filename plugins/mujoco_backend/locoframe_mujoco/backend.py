@@ -66,6 +66,7 @@ class MujocoBackend(BackendCore):
 
     name = "mujoco"
     distribution = "locoframe-mujoco"
+    model_formats = ("urdf", "mjcf")
     Settings = MujocoSettings
     settings: MujocoSettings
 
@@ -76,15 +77,38 @@ class MujocoBackend(BackendCore):
 
     # -- loading -------------------------------------------------------------------------
     def load(self, robot: Robot) -> None:
-        """Compile the robot's URDF with a free joint, a floor and one actuator per role."""
+        """Compile the robot's model (its engine URDF, or its MJCF) with a free joint, a floor
+        and one actuator per role. Only collision geometry collides (visual geoms, which MuJoCo
+        gives contype = conaffinity = 0, are left alone); the model's own actuators, keyframes,
+        contact pairs and world geoms (an MJCF's floor) are removed, and joint damping,
+        friction loss, armature and springs are zeroed, as on the other engines."""
         self.robot = robot
         s = self.settings
+        path = robot.engine_model_path
         try:
-            spec = mujoco.MjSpec.from_file(str(robot.urdf_path))
+            spec = mujoco.MjSpec.from_file(str(path))
         except Exception as exc:
-            raise ModelLoadError(f"{robot.urdf_path}: MuJoCo cannot load it: {exc}") from exc
+            raise ModelLoadError(f"{path}: MuJoCo cannot load it: {exc}") from exc
+        for obj in [*spec.actuators, *spec.keys, *spec.pairs, *spec.worldbody.geoms]:
+            spec.delete(obj)
+        for joint in spec.joints:
+            joint.damping = 0.0 * joint.damping
+            joint.frictionloss = 0.0
+            joint.armature = 0.0
+            joint.stiffness = 0.0 * joint.stiffness
         root = spec.body(robot.urdf.root)
-        root.add_freejoint()
+        if root is None:
+            raise ModelLoadError(f"{path}: MuJoCo has no body {robot.urdf.root!r}")
+        if not any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in root.joints):
+            root.add_freejoint()
+        for name in getattr(robot.urdf, "massless", ()):  # an MJCF's massless bodies
+            body = spec.body(name)
+            if body is not None and robot.model_format == "mjcf":
+                inertial = robot.urdf.inertials[name]
+                body.explicitinertial = True
+                body.mass = inertial.mass
+                body.ipos = [0.0, 0.0, 0.0]
+                body.inertia = np.diag(inertial.inertia).tolist()
         spec.option.timestep = s.timestep
         spec.option.integrator = _INTEGRATORS[s.integrator]
         spec.option.cone = _CONES[s.cone]
@@ -92,11 +116,13 @@ class MujocoBackend(BackendCore):
         spec.option.iterations = s.iterations
         spec.option.tolerance = s.tolerance
         spec.option.gravity = [0.0, 0.0, -GRAVITY]
-        for geom in spec.geoms:
+        colliding = [g for g in spec.geoms if g.contype or g.conaffinity]
+        for geom in colliding:
             geom.contype, geom.conaffinity = (1, 1) if s.self_collision else (0, 1)
-        spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], name="floor",
-                                contype=1, conaffinity=1)
-        for geom in spec.geoms:
+        colliding.append(spec.worldbody.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], name="floor", contype=1,
+            conaffinity=1))
+        for geom in colliding:
             geom.solref = [s.solref_timeconst, s.solref_dampratio]
             geom.solimp = list(s.solimp)
             geom.friction = [s.friction, 0.005, 0.0001]
@@ -110,7 +136,7 @@ class MujocoBackend(BackendCore):
         try:
             self.model = spec.compile()
         except Exception as exc:
-            raise ModelLoadError(f"{robot.urdf_path}: MuJoCo cannot compile it: {exc}") from exc
+            raise ModelLoadError(f"{path}: MuJoCo cannot compile it: {exc}") from exc
         self.data = mujoco.MjData(self.model)
         self._aux = mujoco.MjData(self.model)  # kinematics of other instants, leaves data intact
         self._index()

@@ -1,0 +1,70 @@
+"""Robot models from real robot files: URDF or MJCF, read without a physics engine.
+
+:func:`read_model` reads either format into a :class:`RobotModel`; the engines then load
+:func:`engine_model_path` (a URDF normalised for them, or the MJCF itself on engines that read
+MJCF). What is supported and what each engine is given: ``docs/robots.md``.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from locoframe.errors import ModelLoadError
+from locoframe.model.geometry import Geom
+from locoframe.model.tree import MASSLESS_KG, RobotModel
+
+__all__ = ["MASSLESS_KG", "Geom", "RobotModel", "engine_model_path", "model_format",
+           "read_model", "require_format"]
+
+
+def model_format(path: str | Path) -> str:
+    """``"urdf"`` or ``"mjcf"``, from the file's root element."""
+    path = Path(path)
+    try:
+        for _, el in ET.iterparse(path, events=("start",)):
+            return {"robot": "urdf", "mujoco": "mjcf"}.get(el.tag, el.tag)
+    except (OSError, ET.ParseError) as exc:
+        raise ModelLoadError(f"{path}: cannot read the model: {exc}") from exc
+    raise ModelLoadError(f"{path}: empty model file")
+
+
+def read_model(path: str | Path) -> RobotModel:
+    """A URDF (``<robot>``) or MJCF (``<mujoco>``) file as a :class:`RobotModel`."""
+    fmt = model_format(path)
+    if fmt == "urdf":
+        from locoframe.model.urdf_reader import read_urdf
+
+        return read_urdf(path)
+    if fmt == "mjcf":
+        from locoframe.model.mjcf_reader import read_mjcf
+
+        return read_mjcf(path)
+    raise ModelLoadError(f"{path}: root element is <{fmt}>, expected <robot> (URDF) or "
+                         "<mujoco> (MJCF)")
+
+
+def engine_model_path(model: RobotModel) -> Path:
+    """The file an engine should load: a normalised URDF, or the MJCF file itself."""
+    if model.format == "mjcf":
+        return model.path
+    from locoframe.model.engine_file import engine_urdf
+
+    return engine_urdf(model)
+
+
+def require_format(backend: str, model: RobotModel, formats: tuple[str, ...]) -> None:
+    """Raise :class:`ModelLoadError` if ``backend`` (reading ``formats``) cannot load ``model``,
+    naming the installed backends that can."""
+    if model.format in formats:
+        return
+    from locoframe.registry import get_registry
+
+    able = []
+    for name, cls in sorted(get_registry().classes("backends").items()):
+        if model.format in getattr(cls, "model_formats", ("urdf",)):
+            able.append(name)
+    raise ModelLoadError(
+        f"{model.path}: {backend} cannot load {model.format.upper()} models (it reads "
+        f"{', '.join(f.upper() for f in formats)}); backends that can: "
+        f"{', '.join(able) or 'none installed'} (or convert the model to URDF)")

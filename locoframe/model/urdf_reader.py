@@ -1,0 +1,177 @@
+"""Reading real-world URDF files into a :class:`~locoframe.model.tree.RobotModel`.
+
+On top of :mod:`locoframe.urdf` (whose inertial and joint checks it reuses), this reader takes:
+
+* joints in any order (sorted parent-first);
+* every collision shape: box, sphere, cylinder, capsule (the ``<capsule>`` extension) and mesh,
+  each with its full ``<origin xyz rpy>``;
+* a ``world`` link joined to the base by a ``floating`` or ``fixed`` joint (the robot's root is
+  then the base link; ``base_joint`` records the joint's type);
+* a ``<mujoco>`` extension block (its ``<compiler meshdir>`` is one of the places meshes are
+  looked for);
+* mesh file names relative to the URDF, to the ``meshdir`` of the ``<mujoco>`` block, absolute,
+  ``file://`` or ``package://pkg/...`` (found in a folder ``pkg`` next to or above the URDF, on
+  ``ROS_PACKAGE_PATH``, or ``pkg`` being the URDF's own folder or one above it);
+* links without ``<inertial>`` (listed in ``massless``; given :data:`MASSLESS_KG` everywhere).
+"""
+
+from __future__ import annotations
+
+import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from locoframe.errors import ModelLoadError
+from locoframe.model.geometry import Geom
+from locoframe.model.tree import RobotModel, massless_inertial, topological
+from locoframe.urdf import Box, _inertial, _joint, _vec, rpy_matrix
+
+WORLD = "world"
+
+
+def mujoco_meshdir(root: ET.Element) -> str | None:
+    """The ``meshdir`` (or ``assetdir``) of a URDF's ``<mujoco><compiler>`` block, if any."""
+    for comp in root.findall("mujoco/compiler"):
+        for key in ("meshdir", "assetdir"):
+            if comp.get(key):
+                return comp.get(key)
+    return None
+
+
+def resolve_mesh(filename: str, urdf: Path, meshdir: str | None = None) -> Path:
+    """The mesh file a URDF ``<mesh filename>`` means (see the module docstring)."""
+    base = urdf.parent
+    tried: list[Path] = []
+    if filename.startswith("file://"):
+        filename = filename[len("file://"):]
+    if filename.startswith("package://"):
+        pkg, _, rest = filename[len("package://"):].partition("/")
+        roots = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+        for folder in (base, *base.parents):
+            if folder.name == pkg:
+                tried.append(folder / rest)
+            tried.append(folder / pkg / rest)
+        tried += [r / pkg / rest for r in roots] + [base / rest]
+    else:
+        p = Path(filename)
+        if p.is_absolute():
+            tried.append(p)
+        else:
+            tried.append(base / p)
+            if meshdir:
+                tried.append(base / meshdir / p)
+                tried.append(base / meshdir / p.name)
+    for cand in tried:
+        if cand.is_file():
+            return cand.resolve()
+    raise ModelLoadError(f"{urdf}: mesh {filename!r} not found; looked in "
+                         f"{', '.join(str(t) for t in tried[:6])}")
+
+
+def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collision"
+           ) -> tuple[Geom, ...]:
+    out = []
+    for k, col in enumerate(link.findall(tag)):
+        geo = col.find("geometry")
+        shape = None if geo is None or len(geo) == 0 else geo[0]
+        where = f"{path}: link {link.get('name')!r}: <{tag}> {k}"
+        if shape is None:
+            raise ModelLoadError(f"{where}: no <geometry>")
+        origin = col.find("origin")
+        try:
+            xyz, rpy = _vec(origin, "xyz", "0 0 0"), _vec(origin, "rpy", "0 0 0")
+            mesh = None
+            if shape.tag == "box":
+                size = _vec(shape, "size", "")
+                ok = size.shape == (3,)
+            elif shape.tag == "sphere":
+                size = np.array([float(shape.get("radius"))])
+                ok = True
+            elif shape.tag in ("cylinder", "capsule"):
+                size = np.array([float(shape.get("radius")), float(shape.get("length"))])
+                ok = True
+            elif shape.tag == "mesh":
+                size = _vec(shape, "scale", "1 1 1")
+                if size.shape == (1,):
+                    size = np.repeat(size, 3)
+                ok = size.shape == (3,) and bool(shape.get("filename"))
+                if ok:
+                    mesh = resolve_mesh(shape.get("filename"), path, meshdir)
+            else:
+                raise ModelLoadError(f"{where}: unknown geometry <{shape.tag}>; known: box, "
+                                     "sphere, cylinder, capsule, mesh")
+        except (TypeError, ValueError) as exc:
+            raise ModelLoadError(f"{where}: bad <{shape.tag}>: {exc}") from exc
+        if not (ok and np.all(np.isfinite(size)) and np.all(size > 0)
+                and np.all(np.isfinite(xyz)) and np.all(np.isfinite(rpy)) and xyz.shape == (3,)
+                and rpy.shape == (3,)):
+            raise ModelLoadError(f"{where}: <{shape.tag}>: expected a finite origin and finite "
+                                 f"sizes > 0 m, got origin {xyz.tolist()} {rpy.tolist()}, "
+                                 f"size {size.tolist()}")
+        out.append(Geom(shape.tag, xyz, rpy_matrix(rpy), size, mesh, col.get("name") or ""))
+    return tuple(out)
+
+
+def read_urdf(path: str | Path) -> RobotModel:
+    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ModelLoadError(f"{path}: cannot read URDF: {exc}") from exc
+    if root.tag != "robot":
+        raise ModelLoadError(f"{path}: root element is <{root.tag}>, expected <robot>")
+    meshdir = mujoco_meshdir(root)
+    link_els = root.findall("link")
+    names = [el.get("name") for el in link_els]
+    if None in names or len(set(names)) != len(names):
+        dup = sorted({n for n in names if names.count(n) > 1} - {None})
+        raise ModelLoadError(f"{path}: every <link> needs a unique name"
+                             + (f" (repeated: {', '.join(dup)})" if dup else ""))
+    joints = [_joint(path, el) for el in root.findall("joint")]
+    _, order = topological(path, tuple(names), joints)
+    notes: list[str] = []
+    base_joint = None
+    world_el = next((el for el in link_els if el.get("name") == WORLD), None)
+    if world_el is not None:
+        from_world = [j for j in order if j.parent == WORLD]
+        if len(from_world) != 1 or from_world[0].type not in ("floating", "fixed"):
+            raise ModelLoadError(f"{path}: the 'world' link must have exactly one floating or "
+                                 f"fixed joint to the robot's base; found "
+                                 f"{[(j.name, j.type) for j in from_world]}")
+        wj = from_world[0]
+        if np.any(wj.xyz) or np.any(wj.rot != np.eye(3)):
+            notes.append(f"the origin of joint {wj.name!r} (world -> {wj.child}) is ignored: "
+                         "the robot is placed on the ground by its feet")
+        base_joint = wj.type
+        notes.append(f"link 'world' and its {wj.type} joint {wj.name!r} are left out; the base "
+                     f"{wj.child!r} floats on every engine")
+        order = [j for j in order if j is not wj]
+        link_els = [el for el in link_els if el is not world_el]
+        names = [n for n in names if n != WORLD]
+    for j in order:
+        if j.type in ("floating", "planar"):
+            raise ModelLoadError(f"{path}: joint {j.name!r} is {j.type}; only the joint from a "
+                                 "'world' link to the base may be floating")
+    inertials, massless = {}, []
+    for el in link_els:
+        inertial = _inertial(path, el)
+        if inertial is None:
+            massless.append(el.get("name"))
+            inertial = massless_inertial()
+        inertials[el.get("name")] = inertial
+    if massless:
+        notes.append(f"{len(massless)} link(s) without <inertial> get {massless_inertial().mass}"
+                     f" kg on every engine: {', '.join(massless[:8])}"
+                     + (" ..." if len(massless) > 8 else ""))
+    geoms = {el.get("name"): _geoms(path, el, meshdir) for el in link_els}
+    boxes = {n: tuple(Box(g.xyz, g.size) for g in gs
+                      if g.kind == "box" and np.array_equal(g.rot, np.eye(3)))
+             for n, gs in geoms.items()}
+    root_link, order = topological(path, tuple(names), order)
+    return RobotModel(path=path, name=root.get("name", path.stem), links=tuple(names),
+                      inertials=inertials, boxes=boxes, joints=tuple(order), root=root_link,
+                      geoms=geoms, format="urdf", base_joint=base_joint,
+                      massless=tuple(massless), notes=tuple(notes))
