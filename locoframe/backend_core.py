@@ -30,9 +30,23 @@ from locoframe.robot import Robot
 #: walking robot ...
 MAX_SPEED = 1.0e3
 _MAX_SPEED2 = MAX_SPEED**2
+#: ... as is a root link (the floating base) moving faster than this, |(v, ω)| with m/s and
+#: rad/s mixed: walking, pushed, kicked (10 N s) or falling onto the floor it stays below 20;
+#: the 1e6 N push of tests/test_divergence.py gives 130 to 1100. It is also the per-step
+#: screen: a generalised velocity shorter than this cannot carry a faster root, so the rule's
+#: slower checks run only past it (``_diagnose``) ...
+MAX_ROOT_SPEED = 1.0e2
+_SCREEN2 = MAX_ROOT_SPEED**2
 #: ... as is a root link this far below the floor (m). Positions need no check of their own:
 #: they start finite and each step adds dt times a velocity that passed the check.
 MIN_ROOT_Z = -1.0
+#: Servo targets (rad) are refused when their vector is NaN, Inf or longer than this: MuJoCo's
+#: mjMAXVAL, beyond which MuJoCo itself treats a control as bad (BADCTRL). Backends whose servo
+#: law runs in Python check ``targets @ targets < MAX_TARGET2`` before each step.
+MAX_TARGET = 1.0e10
+MAX_TARGET2 = MAX_TARGET**2
+_STATE_HINT = "an absurd force or target, or try a smaller timestep or softer contacts"
+_INPUT_HINT = "the step was not taken"
 
 _NO_FORCES = ExternalForces.empty()
 
@@ -73,6 +87,7 @@ class BackendCore(Backend):
         self._pre: PreStep | None = None
         self._cache: Snapshot | None = None
         self._chains: list | None = None
+        self._bad_force: str | None = None  # why a queued force cannot be applied
 
     # -- engine primitives (the plugin's part) ------------------------------------------
     @abstractmethod
@@ -94,8 +109,16 @@ class BackendCore(Backend):
         """Post-step generalised velocities (a view is fine) and root height, m."""
 
     def _engine_fault(self) -> str | None:
-        """An engine-specific sign that the step went wrong (e.g. an automatic reset), or None."""
+        """An engine-specific sign that the step went wrong (e.g. an automatic reset), or None.
+
+        Called after every step (keep it to a few attribute reads), and first when the state
+        fails the screen, so that the engine's own account of a fault is the reason given."""
         return None
+
+    #: An engine that caps every coordinate speed (PyBullet's max_joint_velocity) sets this to
+    #: the cap when the cap is at or above MAX_ROOT_SPEED: a velocity at the cap then means the
+    #: engine discarded the speed its dynamics produced, and the step is reported as diverged.
+    _velocity_cap: float | None = None
 
     @abstractmethod
     def _read_pre_step(self) -> PreStep:
@@ -128,15 +151,27 @@ class BackendCore(Backend):
                            np.asarray(base_quat, float))
         self._k = 0
         self._pending = []
+        self._bad_force = None
         self._applied = _NO_FORCES
         self._want_pre = False
         self._pre = None
         self._cache = None
 
     def apply_force(self, body: int, force: np.ndarray, point: np.ndarray | None = None) -> None:
-        """Queue ``force`` (3,) N at world ``point`` (default: the COM) for the next step only."""
-        self._pending.append((body, np.array(force, dtype=float),
-                              None if point is None else np.array(point, dtype=float)))
+        """Queue ``force`` (3,) N at world ``point`` (default: the COM) for the next step only.
+
+        A NaN/Inf force or point is not handed to the engine (MuJoCo would reset itself, DART
+        ignore it, PyBullet turn the state into NaN): the next ``step()`` raises
+        :class:`SimulationDivergedError` instead, without stepping."""
+        f = np.array(force, dtype=float)
+        p = None if point is None else np.array(point, dtype=float)
+        if not (np.isfinite(f).all() and (p is None or np.isfinite(p).all())):
+            names = self.body_names
+            where = names[body] if 0 <= body < len(names) else body
+            at = "its COM" if p is None else f"{p.tolist()}"
+            self._bad_force = (f"an external force {f.tolist()} N at {at} on body {where!r} "
+                               "was NaN/Inf")
+        self._pending.append((body, f, p))
 
     def prepare_snapshot(self) -> None:
         """Record the pre-step state at the next ``step()`` (what its snapshot needs)."""
@@ -151,6 +186,9 @@ class BackendCore(Backend):
             self._pre = pre
         if self._pending:
             pending, self._pending = self._pending, []
+            if self._bad_force is not None:
+                reason, self._bad_force = self._bad_force, None
+                raise self._diverged(reason, _INPUT_HINT)
             points = self._engine_forces(pending)
             self._applied = ExternalForces(np.array([b for b, _, _ in pending], int),
                                            np.asarray(points, float).reshape(-1, 3),
@@ -163,23 +201,61 @@ class BackendCore(Backend):
         self._check_health()
 
     def _check_health(self) -> None:
-        """Raise :class:`SimulationDivergedError` if the state left the physical (docs §1)."""
+        """Raise :class:`SimulationDivergedError` if the state has left the physical (docs §1).
+
+        Per step: one dot product, two comparisons and the engine's fault check. A state past
+        the screen (generalised velocity >= MAX_ROOT_SPEED, or the root below MIN_ROOT_Z) goes
+        to ``_diagnose``, which applies the rest of the rule."""
         v, z = self._engine_health()
-        vv = float(v @ v)
-        if vv < _MAX_SPEED2 and z > MIN_ROOT_Z:
-            fault = self._engine_fault()
-            if fault is None:
+        vv = float(v.dot(v))
+        if vv < _SCREEN2 and z > MIN_ROOT_Z:
+            reason = self._engine_fault()
+            if reason is None:
                 return
-            reason = fault
-        elif not (math.isfinite(vv) and math.isfinite(z)):
-            reason = "the state became non-finite (NaN/Inf)"
-        elif vv >= _MAX_SPEED2:
-            reason = f"the generalised velocity reached {math.sqrt(vv):.3g} (limit {MAX_SPEED:g})"
+            hint = _STATE_HINT
         else:
-            reason = f"the root link fell through the floor (z = {z:.3g} m)"
-        raise SimulationDivergedError(
-            f"{self.name}: {reason} at t = {self.time:.4f} s; the run is void "
-            "(try a smaller timestep or softer contacts)")
+            found = self._diagnose(v, vv, float(z))
+            if found is None:
+                return
+            reason, hint = found
+        raise self._diverged(reason, hint)
+
+    def _diagnose(self, v: np.ndarray, vv: float, z: float) -> tuple[str, str] | None:
+        """The rule for a state past the screen: (reason, hint), or None if it is healthy."""
+        fault = self._engine_fault()
+        if fault is not None:
+            return fault, _STATE_HINT
+        if not (math.isfinite(vv) and math.isfinite(z)):
+            return "the state became non-finite (NaN/Inf)", _STATE_HINT
+        if vv >= _MAX_SPEED2:
+            return (f"moving impossibly fast: the generalised velocity reached "
+                    f"{math.sqrt(vv):.3g} (limit {MAX_SPEED:g}, rad/s and m/s)"), _STATE_HINT
+        if z <= MIN_ROOT_Z:
+            return (f"the root link fell through the floor (z = {z:.3g} m, limit "
+                    f"{MIN_ROOT_Z:g} m)"), _STATE_HINT
+        cap = self._velocity_cap
+        if cap is not None and float(np.abs(v).max()) >= cap * (1.0 - 1e-9):
+            return (f"moving impossibly fast: a velocity reached the engine's cap, "
+                    f"max_joint_velocity = {cap:g} (the dynamics asked for more)"), _STATE_HINT
+        lin, ang = self.base_velocity()
+        root2 = float(lin.dot(lin) + ang.dot(ang))
+        if not root2 < _SCREEN2:
+            return (f"moving impossibly fast: the root link reached {math.sqrt(root2):.3g} "
+                    f"(limit {MAX_ROOT_SPEED:g}, m/s and rad/s)"), _STATE_HINT
+        return None
+
+    def _bad_targets(self, targets: np.ndarray) -> SimulationDivergedError:
+        """The error for servo targets that failed ``targets @ targets < MAX_TARGET2``."""
+        bad = np.flatnonzero(~(np.abs(targets) < MAX_TARGET))
+        names = self._robot().joint_names
+        which = ", ".join(f"{names[i]} = {targets[i]:g}" for i in bad[:3]) or "their norm"
+        return self._diverged(f"a servo target was NaN, Inf or beyond {MAX_TARGET:g} rad "
+                              f"({which})", _INPUT_HINT)
+
+    def _diverged(self, reason: str, hint: str) -> SimulationDivergedError:
+        """The error to raise: engine, reason, simulated time since reset (s), hint."""
+        return SimulationDivergedError(
+            f"{self.name}: {reason} at t = {self.time:.4f} s; the run is void ({hint})")
 
     @property
     def time(self) -> float:

@@ -51,10 +51,11 @@ def locoframe_register_perturbations() -> list[type]:
 
 @hookimpl
 def locoframe_register_optimizers() -> list[type]:
-    """The thesis' PSO."""
+    """The thesis' PSO and CMA-ES (``cma``)."""
+    from locoframe.optimize.cmaes import CMAES
     from locoframe.optimize.pso import PSO
 
-    return [PSO]
+    return [PSO, CMAES]
 
 
 @hookimpl

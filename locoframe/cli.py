@@ -15,9 +15,10 @@ import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated, Any, NoReturn, TextIO
+from decimal import Decimal, InvalidOperation
+from typing import Annotated, Any, Literal, NoReturn, TextIO
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import ConfigError, LocoframeError
@@ -40,9 +41,19 @@ def _distinct(levels: list[float]) -> list[float]:
     return levels
 
 
+def _force_text(value: Any) -> Any:
+    """A ``--config`` file's ``forces`` may be the flag's text too (``"0:5:0.1"``)."""
+    if isinstance(value, str):
+        try:
+            return parse_forces(value)
+        except argparse.ArgumentTypeError as exc:
+            raise ValueError(str(exc)) from None
+    return value
+
+
 #: Push force levels, N: at least one, each finite and >= 0, no repeats.
 ForceLevels = Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1),
-                        AfterValidator(_distinct)]
+                        BeforeValidator(_force_text), AfterValidator(_distinct)]
 
 
 class CommandConfig(BaseModel):
@@ -113,6 +124,15 @@ class StabilityConfig(_ControlledConfig):
     workers: int | None = Field(None, ge=1)
     executor: str = Field("processes", description="serial, processes or ray")
     address: str | None = Field(None, description="Ray cluster address (ray executor)")
+    push_direction: Literal["horizontal", "perpendicular"] = Field(
+        "horizontal", description="pushes in the ground plane, or perpendicular to the torso's "
+        "up axis (the thesis' wording)")
+
+
+class ReportConfig(CommandConfig):
+    """``report``."""
+
+    dir: str
 
 
 class SearchConfig(_EngineConfig):
@@ -121,6 +141,7 @@ class SearchConfig(_EngineConfig):
     out: str
     backends: list[str] | None = Field(None, description="score on several engines (minimum)")
     initial_gaits: list[str] | None = Field(None, description="gaits that seed the swarm")
+    optimizer: str = Field("pso", description="a registered optimiser: pso or cma")
     frequency: float = Field(1.0, gt=0, le=5, description="Hz")
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
@@ -173,6 +194,24 @@ COMMAND_CONFIGS: dict[str, type[CommandConfig]] = {
     "plugins": PluginsConfig, "stand": StandConfig, "walk": WalkConfig, "check": CheckConfig,
     "cpg-plot": CpgPlotConfig, "search": SearchConfig, "stability": StabilityConfig,
     "compare": CompareConfig, "transfer": TransferConfig}
+
+
+class RobotCommandConfig(CommandConfig):
+    """``robot init`` and ``robot check`` (:mod:`locoframe.robot_init`,
+    :mod:`locoframe.experiments.robot_check`)."""
+
+    robot_command: str
+    model: str | None = None
+    out: str | None = None
+    name: str | None = None
+    visual_meshes: bool = True
+    verify: bool = True
+    target: str | None = None
+    backends: list[str] | None = Field(None, min_length=1)
+
+
+COMMAND_CONFIGS["robot"] = RobotCommandConfig
+COMMAND_CONFIGS["report"] = ReportConfig
 
 
 class _Parser(argparse.ArgumentParser):
@@ -230,6 +269,7 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--workers", type=int, help="processes (default: one per core)")
     search.add_argument("--backends", type=_names,
                         help="score every candidate on these engines; fitness = the minimum")
+    search.add_argument("--optimizer", help="pso (the thesis', default) or cma (CMA-ES)")
     search.add_argument("--initial-gaits", type=_names,
                         help="gait names or .toml paths that seed the first particles")
     _executor_options(search)
@@ -237,7 +277,10 @@ def _parser() -> argparse.ArgumentParser:
                           help="pushed walks per force level: success levels and spread")
     stab.add_argument("--out", required=True, help="folder for runs, samples, spread, success")
     stab.add_argument("--forces", type=parse_forces, required=True,
-                      help="force levels, N: 0,0.5,1")
+                      help="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, "
+                           "stop included (0:5:0.1, the thesis' grid)")
+    stab.add_argument("--push-direction", choices=("horizontal", "perpendicular"),
+                      help="horizontal (default) or perpendicular to the torso's up axis")
     stab.add_argument("--runs", type=int, help="runs per force level (default 10)")
     stab.add_argument("--controller", help="controller name (default sine)")
     stab.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
@@ -247,6 +290,9 @@ def _parser() -> argparse.ArgumentParser:
     stab.add_argument("--seed", type=int, help="random seed (default 0)")
     stab.add_argument("--workers", type=int, help="processes (default: one per core)")
     _executor_options(stab)
+    rep = sub.add_parser("report", parents=[common],
+                         help="report.html and report.md of a stability sweep folder")
+    rep.add_argument("dir", help="the sweep's --out folder")
     cmp = sub.add_parser("compare", parents=[common],
                          help="stand, check and walk on several backends, side by side")
     cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
@@ -255,6 +301,7 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--controller", help="controller name (default sine)")
     cmp.add_argument("--duration", type=float, help="walk seconds (default 20)")
     cmp.add_argument("--seed", type=int, help="random seed (default 0)")
+    _robot_commands(sub, common)
     tr = sub.add_parser("transfer", parents=[common],
                         help="every gait open loop on every engine: distance, speed, fall time")
     tr.add_argument("--gaits", type=_names, required=True, help="gait names or .toml paths")
@@ -280,6 +327,55 @@ def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
     return [resolve_gait(robot, g)[1].to_vector() for g in cfg.initial_gaits]
 
 
+def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
+    """``robot init MODEL --out DIR`` and ``robot check R``."""
+    rob = sub.add_parser("robot", help="bring in a robot: init (draft a package), check")
+    rsub = rob.add_subparsers(dest="robot_command", required=True)
+    init = rsub.add_parser("init", parents=[common],
+                           help="draft an installable robot package from a URDF or MJCF")
+    init.add_argument("model", help="the robot's URDF or MJCF file")
+    init.add_argument("--out", required=True, help="folder for the package (pip install DIR)")
+    init.add_argument("--name", help="robot name (default: the model's)")
+    init.add_argument("--no-visual-meshes", dest="visual_meshes", action="store_const",
+                      const=False, default=None, help="leave visual meshes out of the copy")
+    init.add_argument("--no-verify", dest="verify", action="store_const", const=False,
+                      default=None, help="do not stand the draft on MuJoCo")
+    chk = rsub.add_parser("check", parents=[common],
+                          help="stand and check on every installed engine")
+    chk.add_argument("target", help="robot name or path to a robot.toml")
+    chk.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
+
+
+def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
+    from locoframe.output import print_summary
+
+    if cfg.robot_command == "init":
+        from locoframe.robot_init import robot_init
+
+        result = robot_init(cfg.model, cfg.out, name=cfg.name,
+                            visual_meshes=cfg.visual_meshes, verify=cfg.verify)
+        if not cfg.json_output:
+            print(f"robot {result['robot']!r}: package in {result['package']}, spec "
+                  f"{result['spec']}")
+            for key in ("notes", "undecided"):
+                for line in result[key]:
+                    print(f"{'NOT DECIDED' if key == 'undecided' else 'note'}: {line}")
+            print(f"stand on MuJoCo: {result.get('mujoco_stand')}")
+            print(f"next: pip install {result['package']} && locoframe robot check "
+                  f"{result['robot']}")
+        return result, 0
+    from locoframe.experiments.robot_check import check_robot
+
+    result = check_robot(cfg.target, cfg.backends)
+    if not cfg.json_output:
+        for name, row in result["engines"].items():
+            print(f"{name}: {'passed' if row['passed'] else 'FAILED'}")
+            for f in row["failures"]:
+                print(f"  {f}")
+        print_summary("robot check", {"robot": result["robot"], "passed": result["passed"]})
+    return result, 0 if result["passed"] else 1
+
+
 def _executor_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", help="serial, processes (default) or ray")
     parser.add_argument("--address", help="Ray cluster address, e.g. auto (ray executor)")
@@ -290,20 +386,58 @@ def _names(text: str) -> list[str]:
 
 
 def parse_forces(text: str) -> list[float]:
-    """``--forces``: comma-separated levels, N (``"0,0.5,1"``); each item goes through
-    :func:`_force_item`. Finite, >= 0 and distinct are the config model's checks."""
+    """``--forces``: comma-separated items, N (``"0,0.5,1"``, ``"0:5:0.1"``, ``"0:1:0.5,2"``);
+    each item goes through :func:`_force_item`. Finite, >= 0 and distinct are the config
+    model's checks (ranges check their own bounds)."""
     if not text.strip():
-        raise argparse.ArgumentTypeError("no force levels given; expected e.g. 0,0.5,1 (N)")
+        raise argparse.ArgumentTypeError("no force levels given; expected e.g. 0,0.5,1 or "
+                                         "0:5:0.1 (N)")
     return [level for item in text.split(",") for level in _force_item(item.strip(), text)]
 
 
+#: Most levels one ``start:stop:step`` item may give (run ids number force levels below 1000).
+MAX_FORCE_LEVELS = 1000
+
+
 def _force_item(item: str, text: str) -> list[float]:
-    """The levels of one item of ``--forces``: a number (one level)."""
+    """The levels of one item of ``--forces``: a number (one level) or ``start:stop:step``
+    (:func:`_force_range`)."""
+    if ":" in item:
+        return _force_range(item, text)
     try:
         return [float(item)]
     except ValueError:
         raise argparse.ArgumentTypeError(f"{item!r} in {text!r} is not a number; expected "
-                                         "force levels in N, e.g. 0,0.5,1") from None
+                                         "force levels in N, e.g. 0,0.5,1 or 0:5:0.1") from None
+
+
+def _force_range(item: str, text: str) -> list[float]:
+    """``start:stop:step``: start, start + step, ... while <= stop, stop included when the
+    steps reach it. Decimal arithmetic, so 0:5:0.1 is the 51 levels 0, 0.1, ..., 5 exactly as
+    written (0.3, not 0.30000000000000004)."""
+    def bad(why: str) -> argparse.ArgumentTypeError:
+        return argparse.ArgumentTypeError(f"{item!r} in {text!r}: {why}; expected "
+                                          "start:stop:step in N, e.g. 0:5:0.1")
+
+    parts = item.split(":")
+    if len(parts) != 3:
+        raise bad("a range has three parts")
+    try:
+        start, stop, step = (Decimal(p.strip()) for p in parts)
+    except InvalidOperation:
+        raise bad("not numbers") from None
+    if not all(x.is_finite() for x in (start, stop, step)):
+        raise bad("start, stop and step must be finite")
+    if start < 0:
+        raise bad("force levels must be >= 0 N")
+    if step <= 0:
+        raise bad("the step must be > 0")
+    if stop < start:
+        raise bad("stop is below start: no levels")
+    count = int((stop - start) // step) + 1
+    if count > MAX_FORCE_LEVELS:
+        raise bad(f"{count} levels; at most {MAX_FORCE_LEVELS}")
+    return [float(start + i * step) for i in range(count)]
 
 
 def _pair(text: str) -> tuple[float, float]:
@@ -384,7 +518,9 @@ def run(argv: list[str] | None = None) -> int:
     """Parse ``argv``, run the command, print its result; returns the exit status."""
     args = _parser().parse_args(argv)
     cfg = _config(args)
-    check_command(args.command, cfg)  # before anything is simulated
+    if args.command not in ("robot", "report"):  # robot init/check read and check the model
+        # themselves; report reads a sweep folder and says what is missing
+        check_command(args.command, cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)
     with _stdout_reserved_for_json() as out:
@@ -392,6 +528,11 @@ def run(argv: list[str] | None = None) -> int:
 
 
 def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) -> int:
+    if args.command == "robot":
+        result, status = _robot_command(cfg)
+        if json_out is not None:
+            json_out.write(json.dumps(json_safe(result)) + "\n")
+        return status
     if args.command == "plugins":
         from locoframe.session import plugin_table
 
@@ -410,7 +551,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                          iterations=cfg.iterations, horizon_s=cfg.duration or 10.0,
                          seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
                          address=cfg.address, backends=cfg.backends,
-                         initial=_initial_vectors(cfg),
+                         initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
                          settings=cfg.backend_settings, quiet=cfg.json_output)
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait": str(Path(cfg.out) / "best.toml")}
@@ -425,7 +566,13 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
-            progress=not cfg.json_output)
+            progress=not cfg.json_output, push_direction=cfg.push_direction)
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "report":
+        from locoframe.report import write_report
+
+        result = write_report(Path(cfg.dir))
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "transfer":

@@ -46,16 +46,10 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
         console.print("passed" if result["passed"] else "FAILED")
         return
     if command == "stability":
-        t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
-        for col in ("force (N)", "runs", "failed", "success (no fall)"):
-            t.add_column(col)
-        for row in result["success"]:
-            ok = row.get("success")
-            t.add_row(f"{row['force_n']:g}", str(row["runs"]), str(row.get("failed", 0)),
-                      "—" if ok is None else f"{ok:.2f}")
-        console.print(t)
-        for note in result.get("notes", []):
-            console.print(escape(note))
+        _print_stability(result)
+        return
+    if command == "report":
+        console.print(f"wrote {escape(result['html'])} and {escape(result['md'])}")
         return
     if command == "transfer":
         print_transfer(result)
@@ -103,3 +97,54 @@ def print_transfer(result: dict[str, Any]) -> None:
             cells.append(f"{c['forward_m']:.2f} m, {c['speed_m_s']:.3f} m/s, {fall}")
         t.add_row(gait, *cells)
     console.print(t)
+
+
+def _num(v: Any, spec: str = ".2f") -> str:
+    return "—" if v is None else format(v, spec)
+
+
+def _interval(pair: Any) -> str:
+    if not pair or pair[0] is None or pair[1] is None:
+        return "—"
+    return f"{pair[0]:.2f}–{pair[1]:.2f}"
+
+
+#: Rows of the indicator ranking printed by ``stability`` (all of it is in summary.json).
+RANKING_ROWS = 10
+
+
+def _print_stability(result: dict[str, Any]) -> None:
+    """Success per force with intervals, the success-level table and the indicator ranking."""
+    t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
+    for col in ("force (N)", "runs", "failed", "steps walked", "95 %", "no fall", "95 %"):
+        t.add_column(col)
+    for row in result["success"]:
+        t.add_row(f"{row['force_n']:g}", str(row["runs"]), str(row.get("failed", 0)),
+                  _num(row.get("steps_fraction", row.get("success"))),
+                  _interval(row.get("steps_fraction_ci")),
+                  _num(row.get("no_fall", row.get("success"))), _interval(row.get("no_fall_ci")))
+    console.print(t)
+    detail = result.get("success_levels_detail")
+    if detail:
+        t = Table(title="success levels (steps walked; Table 5.1): largest force, N")
+        t.add_column("level")
+        for d in detail:
+            t.add_column(f"{d['level']:g}")
+        t.add_row("force", *[("≥" if d["censored"] else "") + _num(d["force_n"], "g")
+                             for d in detail])
+        t.add_row("95 %", *[f"{_num(d['force_ci'][0], 'g')}–{_num(d['force_ci'][1], 'g')}"
+                            for d in detail])
+        console.print(t)
+    ranking = result.get("indicator_quality") or []
+    if ranking:
+        t = Table(title="indicator ranking (AUC of per-run spread, runs that fall vs not, "
+                        "same force; then Spearman ρ of spread with force)")
+        for col in ("rank", "indicator", "component", "section", "AUC", "pairs", "ρ"):
+            t.add_column(col)
+        for r in ranking[:RANKING_ROWS]:
+            t.add_row(str(r["rank"]), escape(r["indicator"]), escape(str(r["component"])),
+                      f"{r['section']:g}", _num(r["auc_within_force"]),
+                      str(r["pairs_within_force"]), _num(r["spearman_rho"]))
+        console.print(t)
+    for note in result.get("notes", []):
+        console.print(escape(note))

@@ -50,9 +50,16 @@ def check_command(command: str, cfg: Any) -> None:
     dt = 0.001
     if hasattr(cfg, "backend"):
         dt = _backend_settings(reg, cfg).timestep
-    if command == "compare":
+    if getattr(cfg, "backends", None) is not None:  # compare, search, transfer
         _backends(reg, cfg)
+    if not hasattr(cfg, "robot"):  # robot init / check: their own loading
+        if getattr(cfg, "out", None) is not None:
+            _out_folder(cfg)
+        return
     robot = _named(cfg, "robot", lambda: load_robot(reg.robot_path(cfg.robot)))
+    for key in ("gaits", "initial_gaits"):  # transfer, search: gait names or .toml paths
+        for name in getattr(cfg, key, None) or []:
+            _named(cfg, key, lambda n=name: resolve_gait(robot, n))
     if command in ("walk", "stability", "compare", "cpg-plot"):
         gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
         if command == "cpg-plot":

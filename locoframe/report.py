@@ -264,20 +264,22 @@ def _spread_plot(name: str, df: pd.DataFrame) -> Any:
         ax.set_visible(False)
     for ax, comp in zip(axes.flat, comps, strict=False):
         d = df[df["component"] == comp]
+        span = float(np.ptp(d["force_n"])) or 1.0
         for i, (section, g) in enumerate(d.groupby("section", sort=True)):
             g = g.sort_values("force_n")
-            y = g["std"].to_numpy(dtype=float)
-            err = np.vstack([y - g["std_lo"].to_numpy(dtype=float),
-                             g["std_hi"].to_numpy(dtype=float) - y])
-            ax.errorbar(g["force_n"] + 0.01 * (i - 2.5), y, yerr=np.where(np.isfinite(err),
-                        np.clip(err, 0, None), 0), fmt="o-", ms=2.5, lw=0.8, capsize=2,
-                        label=f"{section:g}")
+            x = g["force_n"].to_numpy(dtype=float) + 0.006 * span * (i - 2.5)
+            (line,) = ax.plot(x, g["std"].to_numpy(dtype=float), ".-", ms=4, lw=0.8,
+                              label=f"{section:g}")
+            ax.vlines(x, g["std_lo"].to_numpy(dtype=float), g["std_hi"].to_numpy(dtype=float),
+                      color=line.get_color(), lw=0.6, alpha=0.7)
         ax.set_title(f"{name}.{comp}", fontsize=9)
         ax.set_xlabel("force (N)", fontsize=8)
         ax.set_ylabel("std", fontsize=8)
         ax.tick_params(labelsize=7)
     axes.flat[0].legend(title="section", fontsize=6, title_fontsize=6)
-    fig.tight_layout()
+    # tight_layout would draw the figure once more: about half the report's time
+    fig.subplots_adjust(left=0.08 if ncol > 1 else 0.2, right=0.98, bottom=0.5 / (2.6 * nrow),
+                        top=1 - 0.3 / (2.6 * nrow), wspace=0.35, hspace=0.55)
     return fig
 
 

@@ -6,6 +6,8 @@ Targets are clipped to the joint limits and rate-limited to the servo's velocity
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from locoframe.robot import Robot
@@ -24,7 +26,10 @@ class TargetFilter:
     """Role targets -> joint targets: sign, joint limits, rate limit (velocity_limit · dt).
 
     Per step it is seven in-place ufunc calls on preallocated arrays (the same values as the
-    two ``np.clip`` of the formula, without their wrapper or any allocation).
+    two ``np.clip`` of the formula, without their wrapper or any allocation) and one dot
+    product: a NaN or ±Inf role target is not clipped into a valid joint target (the limits
+    would turn Inf into a joint limit) but makes that joint's target NaN, from then on, which
+    the backend refuses (docs/engines.md §1).
     """
 
     def __init__(self, robot: Robot, dt: float, q_start: np.ndarray):
@@ -39,6 +44,8 @@ class TargetFilter:
         """Joint targets (n,) for role targets (n,); the array is the filter's own state."""
         d, q = self._d, self._q
         np.multiply(self._sign, role_targets, out=d)
+        if not d.dot(d) < math.inf:  # NaN or ±Inf (or beyond 1e154): those joints go NaN
+            np.copyto(q, math.nan, where=~np.isfinite(d))
         np.maximum(d, self._lo, out=d)
         np.minimum(d, self._hi, out=d)  # want = clip(sign * role, lo, hi)
         np.subtract(d, q, out=d)

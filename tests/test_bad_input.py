@@ -292,6 +292,17 @@ CASES = [
      [F.format("backends"), "'mujoco' listed twice"]),
     ("compare no backend", ["compare", "--backends", ","], None,
      [F.format("backends"), "at least 1 item"]),
+    ("search unknown backend", ["search", "--out", "{tmp}/o", "--backends", "mujoco,bulet"],
+     None, [F.format("backends"), "unknown backend 'bulet'"]),
+    ("search unknown initial gait", ["search", "--out", "{tmp}/o", "--initial-gaits",
+                                     "starter,strter"], None,
+     [F.format("initial_gaits"), "unknown gait 'strter'", "Did you mean 'starter'?"]),
+    ("transfer unknown gait", ["transfer", "--gaits", "starter,nope"], None,
+     [F.format("gaits"), "unknown gait 'nope'"]),
+    ("transfer backend twice", ["transfer", "--gaits", "starter", "--backends", "dart,dart"],
+     None, [F.format("backends"), "'dart' listed twice"]),
+    ("transfer duration nan", ["transfer", "--gaits", "starter", "--duration", "nan"], None,
+     [F.format("duration"), "finite"]),
     # keys the command does not use
     ("stand: walk key", ["stand", "--config", "{cfg}"], "push = 3.0\n",
      ["file {cfg}", F.format("push"), "unknown key",
@@ -365,7 +376,9 @@ def test_bad_input_is_one_line_exit_2_nothing_run(name, argv, config, needles, a
 @pytest.mark.parametrize("argv", [
     ["plugins"], ["stand"], ["walk"], ["check"], ["cpg-plot", "--out", "{tmp}/o"],
     ["search", "--out", "{tmp}/o"], ["stability", "--out", "{tmp}/o", "--forces", "0,0.5,1"],
-    ["compare"], ["compare", "--backends", ",".join(BACKENDS)],
+    ["compare"], ["compare", "--backends", ",".join(BACKENDS)], ["transfer", "--gaits", "starter"],
+    ["search", "--out", "{tmp}/o", "--backends", ",".join(BACKENDS), "--initial-gaits",
+     "starter,{a}/good.toml"],
     ["walk", "--controller", "cpg", "--feedback-gains", "0.1,0.2", "--out", "{tmp}/o",
      "--duration", "6", "--form", "phase"],
     ["cpg-plot", "--out", "{tmp}/o", "--kick", "l_knee,2,0.5", "--gait", "{a}/good.toml"],
@@ -385,11 +398,20 @@ def test_good_input_gets_through(argv, assets, tmp_path, capsys, no_simulation) 
 def test_each_command_model_takes_exactly_its_options() -> None:
     """Every option of a subcommand is a key of its model (else it could not be passed), and
     every model key but the engine's tables is an option (else the model allows unused keys)."""
+    def dests(parser: argparse.ArgumentParser) -> set[str]:  # nested subcommands: the union
+        out = set()
+        for a in parser._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                out |= {a.dest}.union(*(dests(p) for p in a.choices.values()))
+            elif a.dest not in ("help", "config"):
+                out.add(a.dest)
+        return out
+
     parser = cli._parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     assert set(sub.choices) == set(cli.COMMAND_CONFIGS)
     for command, p in sub.choices.items():
-        options = {a.dest for a in p._actions if a.dest not in ("help", "config")}
+        options = dests(p)
         keys = {f.alias or n for n, f in cli.COMMAND_CONFIGS[command].model_fields.items()}
         assert options <= keys, (command, options - keys)
         assert keys - options <= {"backend_settings", "controller_params"}, (command,
@@ -407,9 +429,27 @@ def test_parse_forces(text, levels) -> None:
 
 @pytest.mark.parametrize(("text", "needle"), [
     ("", "no force levels"), ("  ", "no force levels"), ("1,,2", "'' in '1,,2'"),
-    ("1;2", "'1;2' in '1;2'"), ("0:1:0.5", "'0:1:0.5'"),
+    ("1;2", "'1;2' in '1;2'"),
 ])
 def test_parse_forces_rejects(text, needle) -> None:
     with pytest.raises(argparse.ArgumentTypeError) as info:
         cli.parse_forces(text)
     assert needle in str(info.value)
+
+
+def test_compare_backend_not_installed(monkeypatch, capsys, no_simulation) -> None:
+    """A known engine whose plugin is missing names the package to install."""
+    reg = get_registry()
+    classes = reg.classes
+
+    def without_dart(kind: str) -> dict:
+        found = classes(kind)
+        return {k: v for k, v in found.items() if k != "dart"} if kind == "backends" else found
+
+    monkeypatch.setattr(reg, "classes", without_dart)
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["compare", "--backends", "mujoco,dart"])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and no_simulation == []
+    assert err.count("\n") == 1 and err.startswith("locoframe: error: field 'backends': ")
+    assert "backend 'dart' is not available" in err and "locoframe-dart" in err

@@ -82,3 +82,12 @@ def test_a_search_over_several_engines_scores_the_worst(tmp_path) -> None:
     for r in rows:
         per_particle.setdefault(r["particle"], []).append(r["fitness"])
     assert pso.g_fit == max(min(v) for v in per_particle.values())
+
+
+def test_cma_es_search_resumes_identically(tmp_path) -> None:
+    """The CMA-ES plugin behind the same search: an interrupted run resumes to the same best."""
+    straight = run_search(tmp_path / "a", iterations=3, optimizer="cma", **TINY)
+    run_search(tmp_path / "b", iterations=1, optimizer="cma", **TINY)
+    resumed = run_search(tmp_path / "b", iterations=3, optimizer="cma", **TINY)
+    np.testing.assert_array_equal(resumed.g_best, straight.g_best)
+    assert resumed.g_fit == straight.g_fit and resumed.name == "cma"

@@ -150,16 +150,18 @@ def _bootstrap_std(df: pd.DataFrame, point: pd.DataFrame, confidence: float, n_b
 
 
 def per_run_spread(samples: pd.DataFrame, records: Iterable[dict[str, Any]], *,
-                   frequency_hz: float,
+                   frequency_hz: float, steps_per_run: int,
                    exclude_steps: float = EXCLUDE_STEPS_BEFORE_FALL) -> pd.DataFrame:
-    """Per (run, indicator, component, section) of the valid runs: ``force_n``, ``fell``,
-    ``std`` (ddof = 1, over the run's cycles; NaN below 2 samples) and ``n``, leaving out a
-    falling run's samples of its last ``exclude_steps`` steps before the fall."""
+    """Per (run, indicator, component, section) of the valid runs: ``force_n``, ``fell``
+    (fell before its last step: ``steps_walked < steps_per_run``), ``std`` (ddof = 1, over the
+    run's cycles; NaN below 2 samples) and ``n``, leaving out a falling run's samples of its
+    last ``exclude_steps`` steps before the fall."""
     meta = pd.DataFrame([
-        {"run": r["force_index"] * RUN_CODE + r["run"], "fell": bool(r["fell"]),
+        {"run": r["force_index"] * RUN_CODE + r["run"],
+         "fell": r["steps_walked"] < steps_per_run,
          "cutoff": (r["fall_time_s"] - exclude_steps * 0.5 / frequency_hz
                     if r["fell"] and r.get("fall_time_s") is not None else math.inf)}
-        for r in records if not r.get("failed") and r.get("fell") is not None])
+        for r in records if not r.get("failed") and r.get("steps_walked") is not None])
     keys = ["run", "force_n", *SPREAD_KEYS]
     if meta.empty or samples.empty:
         return pd.DataFrame(columns=[*keys, "fell", "std", "n"])
@@ -170,44 +172,77 @@ def per_run_spread(samples: pd.DataFrame, records: Iterable[dict[str, Any]], *,
     return g.agg(std="std", n="count").reset_index()
 
 
+def _grouped_auc(pr: pd.DataFrame, by: list[str]) -> pd.DataFrame:
+    """Per group of ``by``: Mann–Whitney U (sum of positives' average ranks minus its
+    minimum) and pairs, from one grouped rank; summed per (indicator, component, section)."""
+    keys = list(SPREAD_KEYS)
+    d = pr.assign(rk=pr.groupby(by, observed=True)["std"].rank(method="average"))
+    d = d.assign(rpos=d["rk"].where(d["fell"], 0.0), pos=d["fell"].astype(float))
+    g = d.groupby(by, observed=True).agg(n=("std", "size"), pos=("pos", "sum"),
+                                         rpos=("rpos", "sum")).reset_index()
+    g["u"] = g["rpos"] - g["pos"] * (g["pos"] + 1) / 2
+    g["pairs"] = g["pos"] * (g["n"] - g["pos"])
+    t = g.groupby(keys, observed=True)[["u", "pairs"]].sum()
+    t["auc"] = (t["u"] / t["pairs"]).where(t["pairs"] > 0)
+    return t
+
+
+def _grouped_spearman(spread: pd.DataFrame) -> pd.Series:
+    """Spearman's ρ of std against force per (indicator, component, section), over the force
+    levels with a finite std (NaN below 3 levels or for a constant side)."""
+    keys = list(SPREAD_KEYS)
+    d = spread[np.isfinite(spread["std"].to_numpy(dtype=float))]
+    g = d.groupby(keys, observed=True)
+    d = d.assign(x=g["force_n"].rank(method="average"), y=g["std"].rank(method="average"))
+    d = d.assign(xx=d["x"] ** 2, yy=d["y"] ** 2, xy=d["x"] * d["y"])
+    m = d.groupby(keys, observed=True).agg(n=("x", "size"), x=("x", "mean"), y=("y", "mean"),
+                                           xx=("xx", "mean"), yy=("yy", "mean"),
+                                           xy=("xy", "mean"))
+    vx, vy = m["xx"] - m["x"] ** 2, m["yy"] - m["y"] ** 2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rho = (m["xy"] - m["x"] * m["y"]) / np.sqrt(vx * vy)
+    ok = (m["n"] >= 3) & (vx > 1e-12) & (vy > 1e-12)
+    return rho.where(ok).clip(-1, 1)
+
+
 def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
-                      spread: pd.DataFrame, *, frequency_hz: float,
+                      spread: pd.DataFrame, *, frequency_hz: float, steps_per_run: int,
                       exclude_steps: float = EXCLUDE_STEPS_BEFORE_FALL) -> pd.DataFrame:
     """One row per (indicator, component, section), ranked (module docstring): ``rank,
     indicator, component, section, spearman_rho, levels, std_first, std_last, spread_ratio,
     auc_within_force, pairs_within_force, auc_pooled, runs_fell, runs_kept``."""
-    per_run = per_run_spread(samples, records, frequency_hz=frequency_hz,
-                             exclude_steps=exclude_steps)
-    by_key = {k: g for k, g in per_run.groupby(list(SPREAD_KEYS), sort=False)}
-    rows = []
-    for key, g in spread.groupby(list(SPREAD_KEYS), sort=True):
-        g = g.sort_values("force_n")
-        ok = g[np.isfinite(g["std"].to_numpy(dtype=float))]
-        first = float(ok["std"].iloc[0]) if len(ok) else math.nan
-        last = float(ok["std"].iloc[-1]) if len(ok) else math.nan
-        row = {"indicator": key[0], "component": key[1], "section": float(key[2]),
-               "spearman_rho": spearman(ok["force_n"], ok["std"]), "levels": len(ok),
-               "std_first": first, "std_last": last,
-               "spread_ratio": last / first if first > 0 else math.nan}
-        pr = by_key.get(key)
-        if pr is not None:
-            pr = pr[np.isfinite(pr["std"].to_numpy(dtype=float))]
-        if pr is None or pr.empty:
-            row.update(auc_within_force=math.nan, pairs_within_force=0,
-                       auc_pooled=math.nan, runs_fell=0, runs_kept=0)
-        else:
-            within, pairs = stratified_auc(pr["std"], pr["fell"], pr["force_n"])
-            row.update(auc_within_force=within, pairs_within_force=pairs,
-                       auc_pooled=auc(pr["std"][pr["fell"]], pr["std"][~pr["fell"]]),
-                       runs_fell=int(pr["fell"].sum()), runs_kept=len(pr))
-        rows.append(row)
-    cols = ["rank", *SPREAD_KEYS, "spearman_rho", "levels", "std_first", "std_last",
+    keys = list(SPREAD_KEYS)
+    cols = ["rank", *keys, "spearman_rho", "levels", "std_first", "std_last",
             "spread_ratio", "auc_within_force", "pairs_within_force", "auc_pooled",
             "runs_fell", "runs_kept"]
-    if not rows:
+    if spread.empty:
         return pd.DataFrame(columns=cols)
-    q = pd.DataFrame(rows)
-    q = q.sort_values(["auc_within_force", "spearman_rho", *SPREAD_KEYS],
+    finite = spread[np.isfinite(spread["std"].to_numpy(dtype=float))].sort_values("force_n")
+    fg = finite.groupby(keys, observed=True)["std"]
+    q = pd.DataFrame(index=spread.groupby(keys, observed=True).size().index)
+    q["spearman_rho"] = _grouped_spearman(spread)
+    q["levels"] = fg.size()
+    q["std_first"], q["std_last"] = fg.first(), fg.last()
+    q["levels"] = q["levels"].fillna(0).astype(int)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q["spread_ratio"] = (q["std_last"] / q["std_first"]).where(q["std_first"] > 0)
+    pr = per_run_spread(samples, records, frequency_hz=frequency_hz,
+                        steps_per_run=steps_per_run, exclude_steps=exclude_steps)
+    pr = pr[np.isfinite(pr["std"].to_numpy(dtype=float))]
+    if pr.empty:
+        q["auc_within_force"], q["pairs_within_force"] = np.nan, 0
+        q["auc_pooled"], q["runs_fell"], q["runs_kept"] = np.nan, 0, 0
+    else:
+        within, pooled = _grouped_auc(pr, [*keys, "force_n"]), _grouped_auc(pr, keys)
+        q["auc_within_force"] = within["auc"]
+        q["pairs_within_force"] = within["pairs"].reindex(q.index).fillna(0).astype(int)
+        q["auc_pooled"] = pooled["auc"]
+        counts = pr.groupby(keys, observed=True)["fell"].agg(["sum", "size"])
+        q["runs_fell"] = counts["sum"].reindex(q.index).fillna(0).astype(int)
+        q["runs_kept"] = counts["size"].reindex(q.index).fillna(0).astype(int)
+    q = q.reset_index()
+    q["section"] = q["section"].astype(float)
+    q = q.sort_values(["auc_within_force", "spearman_rho", *keys],
                       ascending=[False, False, True, True, True], na_position="last",
                       kind="stable").reset_index(drop=True)
     q.insert(0, "rank", np.arange(1, len(q) + 1))

@@ -10,7 +10,9 @@ Per force level there are two measures, each with a 95 % interval (docs/stabilit
   percentile bootstrap over runs, widened where it is narrower than the bounds every sample
   implies (``E[fraction] >= P(complete)`` and ``E[fraction] <= P(fraction > 0)``, each with its
   Wilson bound), so that a level where every run completed does not get the point [1, 1].
-* ``no_fall``: the fraction of runs without a fall; Wilson score interval.
+* ``no_fall``: the fraction of runs that walked all their steps without a fall; Wilson score
+  interval. As in the thesis, a run ends at its last step: a fall in the run's short tail after
+  it (the sampler's last cycle may end there) is not a fall here; ``late_falls`` counts them.
 
 Failed runs (the engine diverged, the job raised) are neither: they are counted apart.
 
@@ -117,21 +119,25 @@ def steps_walked(*, fell: bool | None, fall_time_s: float | None, start_s: float
 def success_table(records: Iterable[dict[str, Any]], forces: Sequence[float], *,
                   steps_per_run: int, confidence: float = 0.95, n_boot: int = N_BOOT,
                   seed: int = 0) -> pd.DataFrame:
-    """One row per force: ``force_n, runs, failed, falls, no_fall, no_fall_lo, no_fall_hi,
-    steps_fraction, steps_fraction_lo, steps_fraction_hi``. ``records`` need ``force_n``,
-    ``failed``, ``fell`` and ``steps_walked``; the bootstrap is seeded by (seed, force index)."""
+    """One row per force: ``force_n, runs, failed, falls, late_falls, no_fall, no_fall_lo,
+    no_fall_hi, steps_fraction, steps_fraction_lo, steps_fraction_hi``. ``falls``: runs that
+    fell before their last step; ``late_falls``: runs that fell after it. ``records`` need
+    ``force_n``, ``failed``, ``fell`` and ``steps_walked``; the bootstrap is seeded by (seed,
+    force index)."""
     records = list(records)
     rows = []
     for k, f in enumerate(forces):
         at = [r for r in records if r["force_n"] == f]
-        valid = [r for r in at if not r.get("failed") and r.get("fell") is not None]
+        valid = [r for r in at if not r.get("failed") and r.get("steps_walked") is not None]
         n = len(valid)
-        falls = sum(bool(r["fell"]) for r in valid)
+        falls = sum(r["steps_walked"] < steps_per_run for r in valid)
+        late = sum(bool(r["fell"]) for r in valid) - falls
         fractions = [min(1.0, r["steps_walked"] / steps_per_run) for r in valid]
         nf_lo, nf_hi = wilson_interval(n - falls, n, confidence)
         sf_lo, sf_hi = fraction_interval(fractions, confidence, n_boot=n_boot,
                                          rng=np.random.default_rng([seed, k]))
         rows.append({"force_n": f, "runs": n, "failed": len(at) - n, "falls": falls,
+                     "late_falls": late,
                      "no_fall": (n - falls) / n if n else math.nan,
                      "no_fall_lo": nf_lo, "no_fall_hi": nf_hi,
                      "steps_fraction": float(np.mean(fractions)) if n else math.nan,

@@ -12,8 +12,18 @@ from locoframe.controllers.sine_gait import HIP_ROLL_PHASE, SineGait
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
 
-REQUIRED_ROLES = ("torso_pitch", *(f"{s}_{j}" for s in "lr" for j in
-                                   ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")))
+REQUIRED_ROLES = tuple(f"{s}_{j}" for s in "lr" for j in
+                       ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"))
+#: Driven when the robot has it (pitched forward by the gait's torso_pitch_rad); a robot
+#: without a torso pitch joint keeps its torso as it stands.
+OPTIONAL_ROLES = ("torso_pitch",)
+#: Keys of a robot spec's ``[gait]`` table that set the fixed values of a searched gait.
+GAIT_DEFAULT_KEYS = ("torso_pitch_rad", "hip_pitch_offset_rad")
+
+
+def robot_gait_defaults(robot: Robot) -> dict[str, float]:
+    """The fixed gait values a robot's spec sets (``[gait]``), for ``SineGait.from_vector``."""
+    return {k: float(v) for k, v in robot.spec.gait.items() if k in GAIT_DEFAULT_KEYS}
 
 
 def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
@@ -30,7 +40,8 @@ def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
     for role, (a, phi, c) in gait.role_sines().items():
         i = robot.role_index[role]
         amp[i], phase[i], offset[i] = a, phi, c
-    offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
+    if "torso_pitch" in robot.role_index:
+        offset[robot.role_index["torso_pitch"]] = gait.torso_pitch_rad
     return amp, phase, offset
 
 

@@ -12,7 +12,9 @@ One sine per joint, alpha_i = A_i sin(omega t + phi_i) + c_i, with the thesis' s
 * the lateral hip phase is fixed so that the left leg takes stance first and its offset is 0;
   the thesis prints pi/2 (text) or -pi (Table 2.1) for its own joint convention; in the role
   convention, left stance first means the hip roll starts at its minimum: phase -pi/2;
-* the frontal hip offset is 0; knee and frontal ankle have amplitude, phase and offset;
+* the frontal hip offset is 0 (the thesis' HOAP-2; other robots may set it, within
+  ±:data:`HIP_PITCH_OFFSET_MAX`: a robot whose standing posture bends the hips needs it);
+  knee and frontal ankle have amplitude, phase and offset;
 * the torso is pitched forward by a fixed angle (20 degrees);
 * a start-up period ramps every joint linearly from the standing posture to the sines' values
   at t = 0 (bounded by one period).
@@ -43,6 +45,8 @@ BOUNDS: dict[str, tuple[float, float]] = {
     "ankle_pitch.phase": (-math.pi, math.pi),
     "ankle_pitch.offset": (-30 * DEG, 30 * DEG),
 }
+#: Largest |hip_pitch.offset| a gait may set (not searched: a robot's spec gives it), rad.
+HIP_PITCH_OFFSET_MAX = 30 * DEG
 #: Order of the search vector (PSO): BOUNDS' keys, then the start-up fraction of a period.
 SEARCH_KEYS = (*BOUNDS, "startup_fraction")
 
@@ -59,7 +63,8 @@ class Sine(BaseModel):
 
 
 class HipPitchSine(Sine):
-    """The frontal hip: amplitude and phase; the offset is fixed (0, may be left out)."""
+    """The frontal hip: amplitude and phase; the offset is 0 unless given (a gait
+    parameter, |offset| <= HIP_PITCH_OFFSET_MAX)."""
 
     offset: float = 0.0
 
@@ -93,7 +98,10 @@ class SineGait(BaseModel):
             if not lo - 1e-12 <= value <= hi + 1e-12:
                 raise ValueError(f"{key} = {value!r} is outside Table 2.1's range "
                                  f"[{lo:.6g}, {hi:.6g}]")
-        for key in ("hip_roll.phase", "hip_roll.offset", "hip_pitch.offset"):
+        if abs(self.hip_pitch.offset) > HIP_PITCH_OFFSET_MAX + 1e-12:
+            raise ValueError(f"hip_pitch.offset = {self.hip_pitch.offset!r} is outside "
+                             f"[-{HIP_PITCH_OFFSET_MAX:.6g}, {HIP_PITCH_OFFSET_MAX:.6g}]")
+        for key in ("hip_roll.phase", "hip_roll.offset"):
             joint, attr = key.split(".")
             if getattr(getattr(self, joint), attr) != 0.0:
                 raise ValueError(f"{key} is fixed by the thesis (0 in the file; the hip roll "
@@ -128,12 +136,16 @@ class SineGait(BaseModel):
 
     @classmethod
     def from_vector(cls, x: list[float], *, frequency_hz: float, name: str = "candidate",
-                    torso_pitch_rad: float = 20 * DEG) -> SineGait:
-        """Inverse of :meth:`to_vector` (values kept at full precision)."""
+                    torso_pitch_rad: float = 20 * DEG,
+                    hip_pitch_offset_rad: float = 0.0) -> SineGait:
+        """Inverse of :meth:`to_vector` (values kept at full precision); the fixed values
+        (torso pitch, hip-pitch offset) are the robot's (``[gait]`` in its spec)."""
         joints: dict[str, dict[str, float]] = {}
         for key, value in zip(BOUNDS, x, strict=False):
             joint, attr = key.split(".")
             joints.setdefault(joint, {})[attr] = float(value)
+        if hip_pitch_offset_rad:
+            joints["hip_pitch"]["offset"] = float(hip_pitch_offset_rad)
         return cls(name=name, frequency_hz=frequency_hz, torso_pitch_rad=torso_pitch_rad,
                    startup_s=float(x[len(BOUNDS)]) / frequency_hz, **joints)
 

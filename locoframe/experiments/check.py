@@ -4,9 +4,12 @@ Each scenario is one :func:`~locoframe.experiments.episode.run_episode`: a scrip
 (:mod:`locoframe.controllers.scripted`), a perturbation, and an observer that computes the
 residuals of every step. Scenarios (each starts from the standing posture, settled):
 
-* ``static``: standing still, servos holding;
-* ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, 0.5 Hz;
-* ``push``: the sway with a constant horizontal push of (5, 3, 0) N (5.83 N) on the torso COM.
+* ``static``: standing still, servos holding; measured once the motion has decayed (the root
+  speed below :func:`decay_speed` for :data:`DECAY_HOLD_S`, at most :data:`STATIC_SETTLE_S`);
+* ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, 0.5 Hz (angles, so
+  the sway is relative to the leg length);
+* ``push``: the sway with a constant horizontal push of :data:`PUSH_FRACTION` M g in the
+  direction (5, 3, 0) on the torso COM (the HOAP-2: (5, 3, 0) N, 5.83 N).
 
 Per sample (every step of the measured window, excluding F_z < 0.2 M g) the residuals of
 I1 (force balance), I2 (CoP = ZMP with push terms), I4 (static CoP = ground CoM) and I5 (CMP
@@ -32,13 +35,33 @@ from locoframe.physics import Residuals, residuals
 from locoframe.robot import Robot
 
 SETTLE_S = 2.0
-#: Standing, the robot rocks fore and aft on its ankle servos (about 2 Hz, damping ratio about
-#: 0.015: the explicit servo damping is bounded by the light swing foot), so the static scenario
-#: waits until that has decayed before it calls the posture static.
-STATIC_SETTLE_S = 12.0
+#: Standing, the robot rocks fore and aft on its ankle servos (HOAP-2: about 2 Hz, damping ratio
+#: about 0.015: the explicit servo damping is bounded by the light swing foot), so the static
+#: scenario waits until that has decayed before it calls the posture static: until the root
+#: speed has stayed below decay_speed() for DECAY_HOLD_S, and at most STATIC_SETTLE_S.
+STATIC_SETTLE_S = 30.0
+STATIC_MIN_SETTLE_S = 2.0
+DECAY_HOLD_S = 1.0
+#: Root speed under which the standing robot is still, m/s, for the HOAP-2 (leg length 0.295 m);
+#: scaled by sqrt(h / 0.295) (pendulum speed at the same angle) for other robots.
+DECAY_SPEED_HOAP2 = 1.5e-4
+HOAP2_HEIGHT_M = 0.2955
 WINDOW_S = 2.0
-PUSH_N = 5.0
+#: The push as a fraction of the robot's weight, along (1, 0.6, 0): the HOAP-2's 5 N (x).
+PUSH_FRACTION = 5.0 / (7.15989 * GRAVITY)
+PUSH_N = 5.0  # the HOAP-2's push (x component), N
 SWAY_HZ = 0.5
+
+
+def decay_speed(robot: Robot) -> float:
+    """Root speed (m/s) below which the standing robot counts as still."""
+    return DECAY_SPEED_HOAP2 * math.sqrt(robot.standing_base_height() / HOAP2_HEIGHT_M)
+
+
+def push_force(robot: Robot) -> tuple[float, float, float]:
+    """The push scenario's force (3,), N: PUSH_FRACTION M g along (1, 0.6, 0)."""
+    fx = PUSH_FRACTION * robot.mass * GRAVITY
+    return (fx, 0.6 * fx, 0.0)
 
 
 @dataclass(frozen=True)
@@ -75,40 +98,73 @@ TOLERANCES: tuple[Tolerance, ...] = (
 class ResidualObserver:
     """Observer: the identity residuals of every step with F_z >= 0.2 M g."""
 
-    def __init__(self, robot: Robot):
+    def __init__(self, robot: Robot, *, wait_for_decay: bool = False):
         self.min_fz = 0.2 * robot.mass * GRAVITY
         self.samples: list[Residuals] = []
+        self.finished = False
+        self._waiting = wait_for_decay
+        self._still_from: float | None = None
+        self._speed = decay_speed(robot)
+        self._stop_at: float | None = None
+        self.settled_s: float | None = None if wait_for_decay else 0.0
 
     def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
-        """Every step is measured."""
-        backend.prepare_snapshot()
+        """Every step is measured (once the motion has decayed, if waiting for that)."""
+        if not self._waiting:
+            backend.prepare_snapshot()
 
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Residuals of the step just taken (if the robot stands on the ground)."""
+        if self._waiting:
+            v = backend.base_velocity()[0]
+            if float(v @ v) < self._speed**2 and t >= STATIC_MIN_SETTLE_S:
+                self._still_from = t if self._still_from is None else self._still_from
+            else:
+                self._still_from = None
+            if ((self._still_from is not None and t - self._still_from >= DECAY_HOLD_S)
+                    or t >= STATIC_SETTLE_S):
+                self._waiting = False
+                self.settled_s = t + backend.dt
+                self._stop_at = t + WINDOW_S
+            return
+        if self._stop_at is not None and t >= self._stop_at:
+            self.finished = True
+            return
         snap = backend.snapshot()
         if snap.contacts.force[:, 2].sum() >= self.min_fz:
             self.samples.append(residuals(snap))
 
 
 def scenario_parts(robot: Robot, scenario: str) -> tuple[float, Controller, list[Perturbation]]:
-    """Settle time, controller and perturbations of one scenario."""
+    """Settle time, controller and perturbations of one scenario (static: the settle happens
+    in the episode, until the motion has decayed)."""
     if scenario == "static":
-        return STATIC_SETTLE_S, HoldPosture(), []
+        return 0.0, HoldPosture(), []
     sway = Sway({"frequency_hz": SWAY_HZ})
     if scenario == "sway":
         return SETTLE_S, sway, []
-    return SETTLE_S, sway, [ConstantPush({"force_n": (PUSH_N, 0.6 * PUSH_N, 0.0)})]
+    return SETTLE_S, sway, [ConstantPush({"force_n": push_force(robot)})]
 
 
 def run_scenario(backend: Backend, robot: Robot, scenario: str) -> list[Residuals]:
     """Residuals (one per measured step) of one scenario; raises if the engine diverged."""
+    return _run_scenario(backend, robot, scenario)[0]
+
+
+def _run_scenario(backend: Backend, robot: Robot, scenario: str
+                  ) -> tuple[list[Residuals], float | None]:
     settle, controller, perturbations = scenario_parts(robot, scenario)
-    observer = ResidualObserver(robot)
-    res = run_episode(backend, robot, controller, duration_s=WINDOW_S, seed=0, settle_s=settle,
-                      perturbations=perturbations, observers=[observer])
+    static = scenario == "static"
+    observer = ResidualObserver(robot, wait_for_decay=static)
+    duration = STATIC_SETTLE_S + WINDOW_S + 0.01 if static else WINDOW_S
+    res = run_episode(backend, robot, controller, duration_s=duration, seed=0,
+                      settle_s=settle, perturbations=perturbations, observers=[observer])
     if res.diverged:
         raise SimulationDivergedError(f"check, scenario {scenario!r}: {res.diverged}")
-    return observer.samples
+    if res.fell:
+        raise SimulationDivergedError(f"check, scenario {scenario!r}: the robot fell at "
+                                      f"t = {res.fall_time_s:.3f} s")
+    return observer.samples, observer.settled_s
 
 
 def _stat(values: np.ndarray, statistic: str) -> float:
@@ -131,11 +187,13 @@ def run_check(backend: Backend, robot: Robot) -> dict:
     """All scenarios and checks: ``{"checks": {name: {...}}, "passed": bool}``; an engine that
     diverged gives ``"failed": true`` with the reason instead."""
     try:
-        samples = {s: run_scenario(backend, robot, s) for s in ("static", "sway", "push")}
+        runs = {s: _run_scenario(backend, robot, s) for s in ("static", "sway", "push")}
+        samples = {s: r[0] for s, r in runs.items()}
     except SimulationDivergedError as exc:
         return {"backend": backend.name, "robot": robot.name, "engine": backend.describe(),
                 "failed": True, "error": str(exc), "passed": False}
     checks = {t.name: evaluate(t, samples[t.scenario]) for t in TOLERANCES}
     return {"backend": backend.name, "robot": robot.name,
-            "engine": backend.describe(),
+            "engine": backend.describe(), "static_settle_s": runs["static"][1],
+            "push_n": list(push_force(robot)),
             "checks": checks, "passed": all(c["passed"] for c in checks.values())}

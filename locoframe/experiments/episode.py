@@ -145,6 +145,8 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
             step()
             for o in observers:
                 o.on_step(t, backend, controller)
+            if observers and any(getattr(o, "finished", False) for o in observers):
+                break  # an observer has all it needs (e.g. check's static window)
             pos, quat = base_pose()
             if fallen(pos, quat):
                 fell_at = t + dt

@@ -24,13 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from locoframe.controllers.sine import SineController
+from locoframe.controllers.sine import SineController, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
 from locoframe.execution.store import read_json, write_atomic
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
-from locoframe.optimize.pso import PSO, PSOSettings
+from locoframe.registry import get_registry
 from locoframe.session import Session
 
 
@@ -48,7 +48,7 @@ def evaluate(session: Session, job: tuple[list[float], float, float, int]) -> di
     """Walk one candidate for the horizon (a job of the execution layer): fitness and figures."""
     x, frequency, horizon, seed = job
     backend, robot = session.backend, session.robot
-    gait = SineGait.from_vector(x, frequency_hz=frequency)
+    gait = SineGait.from_vector(x, frequency_hz=frequency, **robot_gait_defaults(robot))
     controller = SineController({"gait": gait})
     # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
     res = run_open_loop(backend, robot, controller, duration_s=horizon, seed=seed,
@@ -84,10 +84,11 @@ class SearchRun:
                  frequency: float = 1.0, particles: int = 40, iterations: int = 100,
                  horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
                  settings: dict[str, Any] | None = None, backends: list[str] | None = None,
-                 initial: list[list[float]] | None = None):
+                 initial: list[list[float]] | None = None, optimizer: str = "pso"):
         """``backends``: score each candidate on several engines, fitness = the minimum over
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
-        ``initial``: start vectors for the first particles (e.g. known gaits)."""
+        ``initial``: start vectors for the first particles (e.g. known gaits).
+        ``optimizer``: a registered optimiser (``pso``, the thesis', or ``cma``)."""
         self.out, self.iterations = Path(out), iterations
         self.frequency, self.horizon_s, self.seed = frequency, horizon_s, seed
         rng = np.random.default_rng(seed)
@@ -95,8 +96,8 @@ class SearchRun:
         start = seeded_particles(rng, particles // 3, lo, hi)
         if initial:
             start = np.vstack([np.clip(np.array(initial, float), lo, hi), start])[:particles]
-        self.pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles),
-                       periodic=periodic, initial=start)
+        self.pso = get_registry().get("optimizers", optimizer).create(
+            lo, hi, rng, population=particles, periodic=periodic, initial=start)
         self.backends = list(backends) if backends else [backend]
         multi = backends is not None
         self.workers = {b: WorkerSpec(b, robot, (settings or {}).get(b, {}) if multi
@@ -105,9 +106,13 @@ class SearchRun:
                   "particles": particles, "horizon_s": horizon_s, "seed": seed,
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
                   "keys": list(SEARCH_KEYS), "iterations": iterations,
+                  **({"optimizer": optimizer} if optimizer != "pso" else {}),
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}
         self._suffix = multi
+        from locoframe.robot import load_robot
+
+        self._gait_defaults = robot_gait_defaults(load_robot(get_registry().robot_path(robot)))
         self.store = RunStore(self.out, config, ignore=("iterations",))  # more: fine
 
     def __enter__(self) -> SearchRun:
@@ -149,12 +154,13 @@ class SearchRun:
         """All of this iteration's evaluations are in: move the swarm, save state and best."""
         it = self.pso.iteration
         fit = [min(self.store.record(self._rid(it, i, b))["fitness"] for b in self.backends)
-               for i in range(self.pso.x.shape[0])]
+               for i in range(self.pso.population)]
         self.pso.tell(np.array(fit, dtype=float))
         write_atomic(self.out / "state.json", json.dumps(self.pso.state()))
         best = SineGait.from_vector(self.pso.g_best.tolist(), frequency_hz=self.frequency,
-                                    name=f"search-{self.frequency:g}hz")
-        write_gait(self.out / "best.toml", best, f"PSO best, fitness {self.pso.g_fit:.4f}")
+                                    name=f"search-{self.frequency:g}hz", **self._gait_defaults)
+        write_gait(self.out / "best.toml", best,
+                   f"{self.pso.name} best, fitness {self.pso.g_fit:.4f}")
 
 
 def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool = False
@@ -177,8 +183,9 @@ def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool =
 
 
 def run_search(out: Path, *, workers: int | None = None, executor: str | Executor = "processes",
-               address: str | None = None, quiet: bool = False, **config: Any) -> PSO:
-    """Run (or resume) one search, writing results under ``out`` as it goes; returns the swarm.
+               address: str | None = None, quiet: bool = False, **config: Any) -> Any:
+    """Run (or resume) one search, writing results under ``out`` as it goes; returns the
+    optimiser (``g_best``, ``g_fit``, ``iteration``).
 
     ``config``: the :class:`SearchRun` keywords. Resuming needs the same configuration
     (``iterations`` may grow).

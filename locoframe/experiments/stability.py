@@ -215,7 +215,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
         samples.to_parquet(out / "samples.parquet", index=False)
         spread = spread_table(samples, confidence=confidence, seed=spec["seed"])
         spread.to_parquet(out / "spread.parquet", index=False)
-        quality = indicator_quality(samples, records, spread, frequency_hz=frequency)
+        quality = indicator_quality(samples, records, spread, frequency_hz=frequency,
+                                    steps_per_run=2 * cycles)
         quality.to_csv(out / "indicator_quality.csv", index=False)
         if not quality["auc_within_force"].notna().any():
             notes.append("no force level has both runs that fell and runs that did not (with "
@@ -232,7 +233,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
                      "success_levels use the first dip below each level (docs/stability.md §2)")
     manifest = _read_manifest(out)
     rows = [{"force_n": r["force_n"], "runs": r["runs"], "failed": r["failed"],
-             "falls": r["falls"], "steps_fraction": r["steps_fraction"],
+             "falls": r["falls"], "late_falls": r["late_falls"],
+             "steps_fraction": r["steps_fraction"],
              "steps_fraction_ci": [r["steps_fraction_lo"], r["steps_fraction_hi"]],
              "no_fall": r["no_fall"], "no_fall_ci": [r["no_fall_lo"], r["no_fall_hi"]],
              "success": r["no_fall"]} for r in success.to_dict(orient="records")]

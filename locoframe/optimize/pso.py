@@ -59,6 +59,19 @@ class PSO:
         self.g_fit = -np.inf
         self.iteration = 0
 
+    @classmethod
+    def create(cls, lower: np.ndarray, upper: np.ndarray, rng: np.random.Generator, *,
+               population: int, periodic: np.ndarray | None = None,
+               initial: np.ndarray | None = None) -> PSO:
+        """The optimiser-plugin constructor (the search's common signature)."""
+        return cls(lower, upper, rng, settings=PSOSettings(particles=population),
+                   periodic=periodic, initial=initial)
+
+    @property
+    def population(self) -> int:
+        """Candidates per iteration."""
+        return self.s.particles
+
     def inertia(self) -> float:
         """w_t = inertia0 · decay^t."""
         return self.s.inertia0 * self.s.inertia_decay**self.iteration

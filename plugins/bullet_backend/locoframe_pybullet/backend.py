@@ -25,7 +25,13 @@ from typing import Any
 import numpy as np
 
 from locoframe.backend import Contacts
-from locoframe.backend_core import BackendCore, PreStep, rotation_inertia
+from locoframe.backend_core import (
+    MAX_ROOT_SPEED,
+    MAX_TARGET2,
+    BackendCore,
+    PreStep,
+    rotation_inertia,
+)
 from locoframe.errors import ModelLoadError
 from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
@@ -66,6 +72,8 @@ class PybulletBackend(BackendCore):
     def __init__(self, settings: PybulletSettings | dict[str, Any] | None = None):
         super().__init__(settings)
         self._client: int | None = None
+        cap = self.settings.max_joint_velocity  # Bullet clamps every coordinate speed to it
+        self._velocity_cap = cap if cap >= MAX_ROOT_SPEED else None
 
     # -- loading -------------------------------------------------------------------------
     def load(self, robot: Robot) -> None:
@@ -146,8 +154,12 @@ class PybulletBackend(BackendCore):
         self._target[:] = q_target
 
     def _engine_step(self) -> None:
-        """Servo torques from the state at the step's start, one ``stepSimulation``."""
+        """Servo torques from the state at the step's start, one ``stepSimulation``; NaN, Inf
+        or absurd targets are refused first (the law would turn Inf into ±tau_max)."""
         c, rid = self._client, self._rid
+        target = self._target
+        if not target.dot(target) < MAX_TARGET2:
+            raise self._bad_targets(target)
         q, qd = self._joint_state()
         tau = servo_torque(self._target, q, qd, self._kp, self._kd, self._tau_max)
         p.setJointMotorControlArray(rid, self._jidx, p.TORQUE_CONTROL, forces=tau.tolist(),

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from locoframe.backend import Contacts
-from locoframe.backend_core import BackendCore, PreStep
+from locoframe.backend_core import MAX_TARGET2, BackendCore, PreStep
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import quat_to_matrix
@@ -135,7 +135,11 @@ class DartBackend(BackendCore):
         self._targets[:] = q_target
 
     def _engine_step(self) -> None:
-        """One world step with the servo torques of the state at its start."""
+        """One world step with the servo torques of the state at its start; NaN, Inf or absurd
+        targets are refused first (DART would zero the NaN accelerations, the law clip Inf)."""
+        target = self._targets
+        if not target.dot(target) < MAX_TARGET2:
+            raise self._bad_targets(target)
         q, v = self._q, self._v
         tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self._kp, self._kd,
                            self._tau_max)

@@ -20,7 +20,7 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from locoframe.backend import GRAVITY, BackendSettings, Contacts
-from locoframe.backend_core import BackendCore, PreStep, rotation_inertia
+from locoframe.backend_core import MAX_TARGET, BackendCore, PreStep, rotation_inertia
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import cross
@@ -186,8 +186,10 @@ class MujocoBackend(BackendCore):
         return self._qvel, self._qpos[2]
 
     def _engine_fault(self) -> str | None:
-        """MuJoCo zeroes a bad control and resets the whole state after a bad position,
-        velocity or acceleration, setting the time back to 0 (docs/engines.md §2)."""
+        """MuJoCo resets the whole state after a bad position, velocity or acceleration,
+        setting the time back to 0, and computes a step whose control is NaN, Inf or beyond
+        mjMAXVAL = 1e10 with every control at 0 (BADCTRL; docs/engines.md §2). The bad
+        control raises here, as the bad servo target it is (``MAX_TARGET``)."""
         d = self.data
         reset = d.time < (self._k - 0.5) * self.dt or (
             self._k == 1 and any(w.number for w in self._resets))
@@ -195,7 +197,11 @@ class MujocoBackend(BackendCore):
             return ("MuJoCo reset the state after a NaN/Inf or huge position, velocity or "
                     "acceleration")
         if self._badctrl.number:
-            return "MuJoCo zeroed a NaN/Inf or huge control"
+            i = self._badctrl.lastinfo
+            joint = self.robot.joint_names[i] if 0 <= i < len(self.robot.joint_names) else i
+            raise self._diverged(
+                f"a servo target was NaN, Inf or beyond {MAX_TARGET:g} rad ({joint}; MuJoCo "
+                "warned BADCTRL)", "MuJoCo computed the step with every control at 0")
         return None
 
     def _engine_forces(self, pending: list[tuple[int, np.ndarray, np.ndarray | None]]

@@ -10,10 +10,11 @@ step loop as ``xfrc_applied = (force, 0)``, the same row the control carries.
 
 Divergence. ``mujoco.rollout`` stops stepping at the first MuJoCo warning (it copies the last
 state into the remaining rows) and knows nothing of locoframe's divergence rule
-(``locoframe.backend_core``: velocity, position and root-height limits, MuJoCo's automatic
-resets). So the returned states are screened, vectorised and with a safety margin, for
-anything that could make ``step()`` raise: any warning, a time that did not advance, a
-non-finite value, or a state near a limit. A chunk that fails the screen is replayed from its
+(``locoframe.backend_core``: velocity, root-speed and root-height limits, MuJoCo's automatic
+resets and bad controls). So the returned states are screened, vectorised and with a safety
+margin, for anything that could make ``step()`` raise: any warning, a time that did not
+advance, a non-finite value, or a state past the step loop's own screen (generalised velocity
+``MAX_ROOT_SPEED``, root height ``MIN_ROOT_Z``). A chunk that fails the screen is replayed from its
 start with the backend's own ``set_targets``/``apply_force``/``step``, which raises exactly the
 error (message, step) the step loop raises. Only states that pass the screen are trusted.
 
@@ -31,7 +32,7 @@ import numpy as np
 from mujoco import rollout as mj_rollout
 
 from locoframe.backend import ExternalForces
-from locoframe.backend_core import MAX_SPEED, MIN_ROOT_Z
+from locoframe.backend_core import MAX_ROOT_SPEED, MIN_ROOT_Z
 from locoframe.errors import LocoframeError, SimulationDivergedError
 
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -125,7 +126,9 @@ class _Runner:
             return False
         qvel = state[:, self.qvel0:self.qvel0 + self.model.nv]
         vv = np.einsum("ij,ij->i", qvel, qvel)
-        return bool((vv < MAX_SPEED**2 * (1 - _MARGIN)).all()
+        # the step loop's per-step screen (below it only the engine's warnings could fail a
+        # step, and there were none); past it the replay applies the whole rule
+        return bool((vv < MAX_ROOT_SPEED**2 * (1 - _MARGIN)).all()
                     and (qpos[:, 2] > MIN_ROOT_Z + _MARGIN).all())
 
     def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: list[int],

@@ -1,0 +1,58 @@
+"""``locoframe robot check R``: stand and the physics check on every installed engine.
+
+For each backend: ``stand`` (3 s; it must not fall, and the normal force must carry the weight
+within 1 %) and ``check`` (every identity of docs/physics.md §2). A backend that cannot load
+the robot (e.g. an MJCF model on an engine without an MJCF reader) is reported with the reason.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from locoframe.errors import LocoframeError
+from locoframe.experiments.check import run_check
+from locoframe.experiments.stand import run_stand
+from locoframe.registry import get_registry
+from locoframe.session import Session
+
+STAND_S = 3.0
+WEIGHT_RTOL = 0.01
+
+
+def check_robot(robot: str, backends: list[str] | None = None) -> dict[str, Any]:
+    """``{"robot", "engines": {backend: {"stand", "check", "passed", "failures"}}, "passed"}``."""
+    names = backends or sorted(get_registry().classes("backends"))
+    out: dict[str, Any] = {"robot": robot, "engines": {}}
+    for name in names:
+        row: dict[str, Any] = {"failures": []}
+        try:
+            with Session(name, robot) as s:
+                stand = run_stand(s.backend, s.robot, duration_s=STAND_S)
+                check = run_check(s.backend, s.robot)
+                row["engine"] = s.backend.describe()
+        except LocoframeError as exc:
+            row.update(passed=False, error=str(exc), failures=[f"load: {exc}"])
+            out["engines"][name] = row
+            continue
+        row["stand"] = {k: stand.get(k) for k in ("fell", "base_height_m", "normal_force_n",
+                                                  "weight_n", "cop_m", "gcom_m", "failed",
+                                                  "error") if k in stand}
+        if stand.get("failed") or stand.get("fell"):
+            row["failures"].append("stand: fell" if not stand.get("failed")
+                                   else f"stand: {stand.get('error')}")
+        elif abs(stand["normal_force_n"] - stand["weight_n"]) > WEIGHT_RTOL * stand["weight_n"]:
+            row["failures"].append(f"stand: normal force {stand['normal_force_n']:.3f} N vs "
+                                   f"weight {stand['weight_n']:.3f} N")
+        row["check"] = {"passed": check["passed"]}
+        if check.get("failed"):
+            row["failures"].append(f"check: {check.get('error')}")
+        for cname, c in check.get("checks", {}).items():
+            row["check"][cname] = c["value"]
+            if not c["passed"]:
+                sense = ">" if c["must_exceed"] else "<="
+                row["failures"].append(f"check {cname}: {c['statistic']} {c['value']:.3g} "
+                                       f"(needs {sense} {c['bound']:g}, {c['samples']} samples)")
+        row["passed"] = not row["failures"]
+        out["engines"][name] = row
+    out["passed"] = all(r["passed"] for r in out["engines"].values())
+    return out
