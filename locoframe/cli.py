@@ -18,7 +18,7 @@ from pathlib import Path
 from decimal import Decimal, InvalidOperation
 from typing import Annotated, Any, Literal, NoReturn, TextIO
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr
 
 from locoframe.config import load_toml, validate
 from locoframe.errors import ConfigError, LocoframeError
@@ -41,19 +41,9 @@ def _distinct(levels: list[float]) -> list[float]:
     return levels
 
 
-def _force_text(value: Any) -> Any:
-    """A ``--config`` file's ``forces`` may be the flag's text too (``"0:5:0.1"``)."""
-    if isinstance(value, str):
-        try:
-            return parse_forces(value)
-        except argparse.ArgumentTypeError as exc:
-            raise ValueError(str(exc)) from None
-    return value
-
-
 #: Push force levels, N: at least one, each finite and >= 0, no repeats.
 ForceLevels = Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1),
-                        BeforeValidator(_force_text), AfterValidator(_distinct)]
+                        AfterValidator(_distinct)]
 
 
 class CommandConfig(BaseModel):

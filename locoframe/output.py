@@ -126,13 +126,15 @@ def _print_stability(result: dict[str, Any]) -> None:
     console.print(t)
     detail = result.get("success_levels_detail")
     if detail:
+        below = f"<{min(result['forces']):g}"  # None: not reached even at the smallest force
         t = Table(title="success levels (steps walked; Table 5.1): largest force, N")
         t.add_column("level")
         for d in detail:
             t.add_column(f"{d['level']:g}")
-        t.add_row("force", *[("≥" if d["censored"] else "") + _num(d["force_n"], "g")
+        t.add_row("force", *[below if d["force_n"] is None else
+                             ("≥" if d["censored"] else "") + f"{d['force_n']:g}"
                              for d in detail])
-        t.add_row("95 %", *[f"{_num(d['force_ci'][0], 'g')}–{_num(d['force_ci'][1], 'g')}"
+        t.add_row("95 %", *["–".join(below if v is None else f"{v:g}" for v in d["force_ci"])
                             for d in detail])
         console.print(t)
     ranking = result.get("indicator_quality") or []

@@ -145,11 +145,19 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
              "the level at all (differs where the curve is not monotone).")
     both = zip(summary.get("success_levels_detail", []),
                summary.get("success_levels_no_fall_detail", []), strict=False)
+    below = f"< {min(summary.get('forces') or [0]):g}"  # not reached at the smallest force
+
+    def force(d: dict[str, Any]) -> str:
+        if d["force_n"] is None:
+            return below
+        return ("≥ " if d["censored"] else "") + _fmt(d["force_n"])
+
+    def interval(d: dict[str, Any]) -> str:
+        return "[" + ", ".join(below if v is None else _fmt(v) for v in d["force_ci"]) + "]"
+
     lev.table(["level", "steps: force (N)", "95 %", "anywhere", "no fall: force (N)", "95 %"],
-              [[_fmt(a["level"]), ("≥ " if a["censored"] else "") + _fmt(a["force_n"]),
-                _ci(a["force_ci"]), _fmt(a["last_at_or_above"]),
-                ("≥ " if b["censored"] else "") + _fmt(b["force_n"]), _ci(b["force_ci"])]
-               for a, b in both])
+              [[_fmt(a["level"]), force(a), interval(a), _fmt(a["last_at_or_above"]),
+                force(b), interval(b)] for a, b in both])
 
     ranking = _Section("Indicator ranking (§5.4.1)")
     ranking.text("Per indicator component and section: Spearman's ρ of the spread (std) with "

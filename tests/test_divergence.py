@@ -43,6 +43,7 @@ class InjectTarget(Controller):
     """Holds the standing posture; from ``FAULT_S`` on, one role target is ``value``."""
 
     name = "inject-target"
+    open_loop = True  # never reads the observation (MuJoCo: also through mujoco.rollout)
 
     def __init__(self, value: float):
         super().__init__()
@@ -146,16 +147,45 @@ def test_absurd_timestep_is_a_failed_run(backend_name, hoap2) -> None:
     assert math.isnan(res.forward_m) and math.isnan(res.lateral_m)
 
 
-def test_healthy_run_is_not_flagged(hoap2) -> None:
-    """The screen does not fire on a settled stand (each engine)."""
-    for name in BACKENDS:
-        backend = engine(name)
-        backend.load(hoap2)
-        try:
-            res = run_episode(backend, hoap2, HoldStill(), duration_s=0.5, seed=0, settle_s=0.2)
-        finally:
-            backend.close()
-        assert res.diverged is None and not res.fell, (name, res)
+@pytest.mark.parametrize("backend_name", BACKENDS)
+def test_a_batch_goes_on_after_failed_runs(backend_name, hoap2) -> None:
+    """Runs after failed ones on the same backend are healthy and exactly as on a fresh one."""
+    def healthy(backend: Backend):
+        res = run_episode(backend, hoap2, HoldStill(), duration_s=0.5, seed=0, settle_s=0.2)
+        assert res.diverged is None and not res.fell, res
+        return res.forward_m, res.lateral_m, backend.joint_state()[0].tolist()
+
+    backend = engine(backend_name)
+    backend.load(hoap2)
+    try:
+        first = healthy(backend)
+        for make_controller, make_perturbations, _ in CASES.values():
+            res = run_episode(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
+                              settle_s=SETTLE_S, perturbations=make_perturbations())
+            assert res.diverged
+        assert healthy(backend) == first
+    finally:
+        backend.close()
+
+
+@pytest.mark.skipif("mujoco" not in BACKENDS, reason="the MuJoCo backend is not installed")
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_open_loop_rollout_reports_the_same_failure(case, hoap2) -> None:
+    """Through mujoco.rollout (``run_open_loop``) the failed run is the step loop's."""
+    from locoframe.experiments.open_loop import run_open_loop
+
+    make_controller, make_perturbations, _ = CASES[case]
+    backend = engine("mujoco")
+    backend.load(hoap2)
+    try:
+        a = run_episode(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
+                        settle_s=SETTLE_S, perturbations=make_perturbations())
+        b = run_open_loop(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
+                          settle_s=SETTLE_S, perturbations=make_perturbations())
+    finally:
+        backend.close()
+    assert b is not None and a.diverged and b.diverged == a.diverged
+    assert (b.fall_time_s, b.steps, b.fell) == (a.fall_time_s, a.steps, a.fell)
 
 
 @pytest.mark.parametrize("backend_name", BACKENDS)

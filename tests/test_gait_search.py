@@ -91,3 +91,16 @@ def test_cma_es_search_resumes_identically(tmp_path) -> None:
     resumed = run_search(tmp_path / "b", iterations=3, optimizer="cma", **TINY)
     np.testing.assert_array_equal(resumed.g_best, straight.g_best)
     assert resumed.g_fit == straight.g_fit and resumed.name == "cma"
+
+
+def test_convergence_is_logged_and_plotted(tmp_path) -> None:
+    """One row per iteration: best so far = the running max of the iteration bests, and each
+    iteration's mean <= its best (Fig. 2.3's two curves)."""
+    run_search(tmp_path, iterations=3, **TINY)
+    rows = [line.split(",") for line in
+            (tmp_path / "convergence.csv").read_text().splitlines()[1:]]
+    assert [int(r[0]) for r in rows] == [0, 1, 2]
+    best, it_best, mean = ([float(r[i]) for r in rows] for i in (1, 2, 3))
+    assert best == list(np.maximum.accumulate(it_best))
+    assert all(m <= b for m, b in zip(mean, it_best, strict=True))
+    assert (tmp_path / "convergence.png").stat().st_size > 1000

@@ -31,7 +31,9 @@ class Observer(Protocol):
     """Called around every physics step (e.g. indicator sampling).
 
     ``before_step`` runs after the controller has set the targets for time ``t`` and before the
-    physics step (the place to ``prepare_snapshot``); ``on_step`` runs after it.
+    physics step (the place to ``prepare_snapshot``); ``on_step`` runs after it. An observer
+    may also define ``on_targets(t, q_target)``: the servo targets (nj,) sent for time ``t``,
+    joint convention (after the target filter; the array is reused, copy what you keep).
     """
 
     def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
@@ -130,6 +132,7 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
     # bound methods looked up once: the loop is a handful of plain calls (docs/timing.md §3)
     ctrl_step, set_targets, step, base_pose = (controller.step, backend.set_targets,
                                                backend.step, backend.base_pose)
+    target_observers = [o for o in observers if hasattr(o, "on_targets")]
     n = round(duration_s / dt)
     fell_at, diverged, k = None, None, 0
     wall, cpu = time.perf_counter(), time.process_time()
@@ -137,7 +140,10 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
         for k in range(n):
             t = k * dt
             obs.advance(t)
-            set_targets(targets(ctrl_step(t, obs)))
+            q_target = targets(ctrl_step(t, obs))
+            set_targets(q_target)
+            for o in target_observers:
+                o.on_targets(t, q_target)
             for p in perturbations:
                 p.apply(t, backend)
             for o in observers:

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from locoframe.analysis.search_plots import plot_convergence
 from locoframe.controllers.sine import SineController, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
@@ -157,10 +158,27 @@ class SearchRun:
                for i in range(self.pso.population)]
         self.pso.tell(np.array(fit, dtype=float))
         write_atomic(self.out / "state.json", json.dumps(self.pso.state()))
+        self._log_convergence(it, float(np.max(fit)), float(np.mean(fit)))
         best = SineGait.from_vector(self.pso.g_best.tolist(), frequency_hz=self.frequency,
                                     name=f"search-{self.frequency:g}hz", **self._gait_defaults)
         write_gait(self.out / "best.toml", best,
                    f"{self.pso.name} best, fitness {self.pso.g_fit:.4f}")
+
+
+    def _log_convergence(self, iteration: int, best: float, mean: float) -> None:
+        """One row of ``convergence.csv`` (best so far, best and mean of the iteration) and
+        ``convergence.png`` (thesis Fig. 2.3) redrawn from it."""
+        path = self.out / "convergence.csv"
+        rows = path.read_text().splitlines()[1:] if path.exists() else []
+        rows = [r for r in rows if int(r.split(",")[0]) < iteration]  # a redone iteration
+        rows.append(f"{iteration},{self.pso.g_fit!r},{best!r},{mean!r}")
+        write_atomic(path, "iteration,best_so_far,iteration_best,iteration_mean\n"
+                     + "".join(f"{r}\n" for r in rows))
+        cols = list(zip(*(r.split(",") for r in rows), strict=True))
+        plot_convergence([int(v) for v in cols[0]], [float(v) for v in cols[1]],
+                         [float(v) for v in cols[3]], self.out / "convergence.png",
+                         title=f"{self.pso.name}, {'+'.join(self.backends)}, "
+                               f"{self.frequency:g} Hz")
 
 
 def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool = False

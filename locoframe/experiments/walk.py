@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from locoframe.analysis.sampler import PoincareSampler
+from locoframe.analysis.search_plots import TrajectoryRecorder
 from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.experiments.episode import Observer, run_episode
@@ -36,6 +37,10 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
     return out
 
 
+#: The roles whose trajectories ``walk --out`` plots (thesis Figs. 2.4–2.7: the left leg).
+LEG_ROLES = ("l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll")
+
+
 def walk(session: Session, *, controller: str, gait: str | None, duration_s: float, seed: int,
          controller_params: dict[str, Any] | None = None, out: Path | None = None,
          indicators: list[str] | None = None, sample_after_s: float = 5.0,
@@ -44,11 +49,12 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
     robot, backend = session.robot, session.backend
     gait_name, sine = resolve_gait(robot, gait)
     ctrl = make_controller(controller, robot, sine, controller_params)
-    observers, sampler = [], None
+    observers, sampler, joints = [], None, None
     if out is not None:
         sampler = PoincareSampler(robot, backend, make_indicators(indicators),
                                   start_s=sample_after_s, max_cycles=max_cycles)
-        observers.append(sampler)
+        joints = TrajectoryRecorder(robot, [r for r in LEG_ROLES if r in robot.role_index])
+        observers += [sampler, joints]
     summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=duration_s, seed=seed,
                        observers=observers, perturbations=perturbations or []) | {
                            "engine": backend.describe()}
@@ -60,6 +66,10 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                   "perturbations": [{"name": p.name, **p.params.model_dump()}
                                     for p in perturbations or []]}
         record = write_run(out, summary, config, sampler)
+        if joints is not None and joints.roles and joints.t:
+            (out / "plots").mkdir(parents=True, exist_ok=True)
+            joints.plot(out / "plots" / "joints.png",
+                        title=f"{gait_name} on {backend.name}: commanded vs measured")
         summary["samples"] = record["samples"]
         summary["out"] = str(out)
     return summary
