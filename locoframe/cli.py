@@ -14,8 +14,8 @@ import json
 import os
 import sys
 from collections.abc import Iterator
-from pathlib import Path
 from decimal import Decimal, InvalidOperation
+from pathlib import Path
 from typing import Annotated, Any, Literal, NoReturn, TextIO
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr
@@ -117,6 +117,9 @@ class StabilityConfig(_ControlledConfig):
     push_direction: Literal["horizontal", "perpendicular"] = Field(
         "horizontal", description="pushes in the ground plane, or perpendicular to the torso's "
         "up axis (the thesis' wording)")
+    feedback_grid: tuple[list[Annotated[float, Field(ge=0)]],
+                         list[Annotated[float, Field(ge=0)]]] | None = Field(
+        None, description="(γ_l values, γ_f values): one sweep per pair plus open loop")
 
 
 class ReportConfig(CommandConfig):
@@ -271,6 +274,9 @@ def _parser() -> argparse.ArgumentParser:
                            "stop included (0:5:0.1, the thesis' grid)")
     stab.add_argument("--push-direction", choices=("horizontal", "perpendicular"),
                       help="horizontal (default) or perpendicular to the torso's up axis")
+    stab.add_argument("--feedback-grid", type=_gain_grid,
+                      help="γl,γf axes, each a number or start:stop:step: one sweep per pair "
+                           "and open loop, same seeds (thesis §5.5; --controller cpg)")
     stab.add_argument("--runs", type=int, help="runs per force level (default 10)")
     stab.add_argument("--controller", help="controller name (default sine)")
     stab.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
@@ -430,6 +436,12 @@ def _force_range(item: str, text: str) -> list[float]:
     return [float(start + i * step) for i in range(count)]
 
 
+def _gain_grid(text: str) -> tuple[list[float], list[float]]:
+    from locoframe.experiments.gain_grid import parse_gain_grid
+
+    return parse_gain_grid(text)
+
+
 def _pair(text: str) -> tuple[float, float]:
     try:
         a, b = (float(t) for t in text.split(","))
@@ -547,6 +559,19 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                   "best_gait": str(Path(cfg.out) / "best.toml")}
         if not cfg.json_output:
             print_summary(args.command, result)
+    elif args.command == "stability" and cfg.feedback_grid is not None:
+        from locoframe.experiments.gain_grid import run_gain_grid
+
+        result = run_gain_grid(
+            Path(cfg.out), gains_l=cfg.feedback_grid[0], gains_f=cfg.feedback_grid[1],
+            forces=cfg.forces, runs=cfg.runs, backend=cfg.backend, robot=cfg.robot,
+            controller=cfg.controller, gait=cfg.gait,
+            controller_params=_controller_params(cfg), settings=cfg.backend_settings,
+            indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
+            seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
+            progress=not cfg.json_output, push_direction=cfg.push_direction)
+        if not cfg.json_output:
+            print_summary("stability-grid", result)
     elif args.command == "stability":
         from locoframe.experiments.stability import run_stability
 
@@ -556,7 +581,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
-            progress=not cfg.json_output, push_direction=cfg.push_direction)
+            progress=not cfg.json_output, push_direction=cfg.push_direction, report=True)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "report":

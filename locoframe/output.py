@@ -51,6 +51,9 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     if command == "report":
         console.print(f"wrote {escape(result['html'])} and {escape(result['md'])}")
         return
+    if command == "stability-grid":
+        _print_grid(result)
+        return
     if command == "transfer":
         print_transfer(result)
         return
@@ -150,3 +153,19 @@ def _print_stability(result: dict[str, Any]) -> None:
         console.print(t)
     for note in result.get("notes", []):
         console.print(escape(note))
+
+
+def _print_grid(result: dict[str, Any]) -> None:
+    """Per (γ_l, γ_f): the success-level forces and the paired tests against open loop."""
+    levels = [f"{x:g}" for x in result["levels"]]
+    base = ", ".join(_num(result["open_loop"]["success_levels"][k], "g") for k in levels)
+    t = Table(title=f"feedback gain grid in {escape(result['out'])}: success-level force, N "
+                    f"(open loop: {base})")
+    for col in ("γ_l", "γ_f", *[f"F@{k}" for k in levels], "McNemar p", "Δ steps", "95 %"):
+        t.add_column(col)
+    for p in result["pairs"]:
+        t.add_row(f"{p['gamma_l']:g}", f"{p['gamma_f']:g}",
+                  *[_num(p["success_levels"][k], "g") for k in levels],
+                  _num(p["mcnemar_p"], ".3g"),
+                  _num(p["steps_diff"], "+.3f"), _interval(p["steps_diff_ci"]))
+    console.print(t)

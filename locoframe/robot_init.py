@@ -19,7 +19,9 @@ Every rule is in ``docs/robots.md``; in short:
   the robot free, :mod:`locoframe.model.dynamics`), kp = min(kp_max, 0.3 I / dt²),
   kd = min(kd_max, 0.6 I / dt), dt = 1 ms, with kp_max = 14.5 M g h and kd_max = kp_max · 0.01 s
   (M the mass, h the standing height of the torso origin: the HOAP-2's 300 and 3 scaled by its
-  gravity stiffness M g h);
+  gravity stiffness M g h); then, since coupled joints make the explicit servo's stability a
+  matter of the eigenvalues of M⁻¹K rather than its diagonal, all kd (kp) are scaled down
+  together until dt·λmax(M⁻¹Kd) <= 1 (dt²·λmax(M⁻¹Kp) <= 0.5);
 * torque and velocity limits: the model's (``effort``, ``velocity``; MJCF ``actuatorfrcrange``
   or actuator ranges), else 0.43 M g h and 5 rad/s (the HOAP-2's 9 N·m and 5 rad/s, scaled);
 * standing posture: the zero pose, with both ankle pitches turned so that the ground COM lies
@@ -45,16 +47,19 @@ import numpy as np
 from locoframe.backend import GRAVITY
 from locoframe.errors import ConfigError
 from locoframe.model import read_model
-from locoframe.model.dynamics import free_joint_inertia
+from locoframe.model.dynamics import free_joint_inertia, mass_matrix
 from locoframe.model.tree import RobotModel
 from locoframe.urdf import Joint
 
 DT = 1e-3
-SOLE_BAND_M = 0.002  # footprint: geometry points this close to the lowest point, m
+SOLE_BAND_M = 5e-4  # footprint: geometry points this close to the lowest point, m
 SENSOR_INSET = 0.75  # sensors at this fraction of the sole's half-length and half-width
 KP_PER_MGH = 300 / (7.15989 * GRAVITY * 0.295)  # the HOAP-2's kp cap over its M g h
 TAU_PER_MGH = 9.0 / (7.15989 * GRAVITY * 0.295)  # the HOAP-2's torque limit over its M g h
 DEFAULT_VELOCITY = 5.0  # rad/s
+#: Bounds on the spectral radius of the explicit servo: dt·λmax(M⁻¹Kd), dt²·λmax(M⁻¹Kp).
+KD_SPECTRAL = 1.0
+KP_SPECTRAL = 0.5
 BODY_AXES = {"roll": 0, "pitch": 1, "yaw": 2}
 LEG_ORDER = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 
@@ -113,7 +118,7 @@ def _find_feet(model: RobotModel, q: dict[str, float], draft_notes: list[str]
     first_chain = {j.name for j in _chain(model, first)}
     side1 = poses[first][0][1]
     best = None
-    for name, z in sorted(low.items(), key=lambda kv: kv[1]):
+    for name, _z in sorted(low.items(), key=lambda kv: kv[1]):
         chain = _chain(model, name)
         if not chain or chain[-1].name in first_chain or name == first:
             continue
@@ -285,11 +290,25 @@ def draft(model_path: str | Path, name: str | None = None) -> Draft:
     mass = model.total_mass
     mgh = mass * GRAVITY * height
     kp_max, tau_default = KP_PER_MGH * mgh, TAU_PER_MGH * mgh
+    kps = np.minimum(kp_max, 0.3 * inertia / DT**2)
+    kds = np.minimum(kp_max * 0.01, 0.6 * inertia / DT)
+    # coupled joints: the explicit servo's stability is set by the eigenvalues of M^-1 K, not
+    # by its diagonal; scale all gains down until dt lambda(M^-1 Kd) <= KD_SPECTRAL and
+    # dt^2 lambda(M^-1 Kp) <= KP_SPECTRAL
+    a = np.linalg.inv(mass_matrix(model, names, q))[6:, 6:]
+    rho_d = float(np.max(np.linalg.eigvals(a @ np.diag(kds)).real)) * DT
+    rho_p = float(np.max(np.linalg.eigvals(a @ np.diag(kps)).real)) * DT**2
+    if rho_d > KD_SPECTRAL:
+        kds *= KD_SPECTRAL / rho_d
+        notes.append(f"servo damping scaled by {KD_SPECTRAL / rho_d:.3f} (coupled joints: "
+                     f"dt λmax(M⁻¹Kd) was {rho_d:.3f})")
+    if rho_p > KP_SPECTRAL:
+        kps *= KP_SPECTRAL / rho_p
+        notes.append(f"servo stiffness scaled by {KP_SPECTRAL / rho_p:.3f} (coupled joints: "
+                     f"dt² λmax(M⁻¹Kp) was {rho_p:.3f})")
     role_out: dict[str, dict[str, Any]] = {}
     no_effort = []
-    for (role, (j, sign)), i_eff in zip(roles.items(), inertia, strict=True):
-        kp = min(kp_max, 0.3 * i_eff / DT**2)
-        kd = min(kp_max * 0.01, 0.6 * i_eff / DT)
+    for (role, (j, sign)), kp, kd in zip(roles.items(), kps, kds, strict=True):
         tau = j.effort if math.isfinite(j.effort) else tau_default
         if not math.isfinite(j.effort):
             no_effort.append(j.name)

@@ -184,3 +184,34 @@ def success_levels(forces: Sequence[float], measure: Sequence[float],
 def level_key(level: float) -> str:
     """``"0.99"``, ``"0.9"``: a level as a summary.json key."""
     return f"{level:g}"
+
+
+def mcnemar_exact(b: int, c: int) -> float:
+    """Exact two-sided McNemar p-value for b and c discordant pairs: 2 P(X <= min(b, c)),
+    X ~ Binomial(b + c, 1/2), at most 1 (1 without discordant pairs)."""
+    n = b + c
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(min(b, c) + 1)) / 2.0**n
+    return min(1.0, 2.0 * tail)
+
+
+def paired_bootstrap_diff(a: Sequence[float], b: Sequence[float], strata: Sequence[Any],
+                          confidence: float = 0.95, *, n_boot: int = N_BOOT,
+                          rng: np.random.Generator | int | None = 0
+                          ) -> tuple[float, tuple[float, float]]:
+    """Mean of b − a over pairs, and its percentile bootstrap interval resampling pairs within
+    each stratum (the force level), so every resample keeps the design's runs per force."""
+    d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+    s = np.asarray(list(strata))
+    if d.size == 0:
+        return math.nan, (math.nan, math.nan)
+    gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    total = np.zeros(n_boot)
+    for key in np.unique(s):
+        ds = d[s == key]
+        total += ds[gen.integers(0, ds.size, size=(n_boot, ds.size))].sum(axis=1)
+    means = total / d.size
+    alpha = 1 - confidence
+    lo, hi = np.quantile(means, [alpha / 2, 1 - alpha / 2])
+    return float(d.mean()), (float(lo), float(hi))

@@ -9,7 +9,8 @@ both ways, with intervals: the thesis' mean fraction of the steps walked (a step
 cycle after the start-up; Table 5.1) and the fraction of runs without a fall
 (:mod:`locoframe.analysis.success`); indicator quality is in
 :mod:`locoframe.analysis.indicator_quality`. ``summary.json`` is documented in
-docs/stability.md §1; a sweep ends by writing ``report.html`` (:mod:`locoframe.report`).
+docs/stability.md §1; ``locoframe stability`` ends by writing ``report.html``
+(:mod:`locoframe.report`).
 
 Pushes are horizontal by default (``push_direction="horizontal"``); ``"perpendicular"`` is the
 thesis' wording, perpendicular to the torso's up axis (:mod:`locoframe.perturbations.push`).
@@ -104,12 +105,13 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
-                  push_direction: str = "horizontal", report: bool = True
+                  push_direction: str = "horizontal", report: bool = False
                   ) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
-    axis; module docstring). ``report``: also write ``report.html`` and ``report.md``.
+    axis; module docstring). ``report``: also write ``report.html`` and ``report.md``
+    (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
     """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",

@@ -11,6 +11,7 @@ point in any direction for boxes and meshes exactly and for round shapes to with
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -147,10 +148,9 @@ def mesh_vertices(path: Path) -> np.ndarray:
     mesh = _mesh(path)
     v = np.asarray(mesh.vertices, dtype=float)
     if len(v) > 64:
-        try:
+        # degenerate (flat) meshes have no hull: keep every vertex
+        with contextlib.suppress(Exception):
             v = np.asarray(mesh.convex_hull.vertices, dtype=float)
-        except Exception:  # degenerate (flat) meshes have no hull: keep every vertex
-            pass
     return v
 
 

@@ -18,8 +18,9 @@ import pytest
 from locoframe.errors import ModelLoadError
 from locoframe.model import engine_model_path, read_model
 from locoframe.robot import load_robot
+
 sys.path.insert(0, str(Path(__file__).parent))
-from lf_test_models import (  # noqa: E402
+from lf_test_models import (
     FOOT_DROP,
     LEG,
     biped_mjcf,

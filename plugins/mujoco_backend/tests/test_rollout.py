@@ -87,12 +87,20 @@ def test_fall_is_bit_identical(backend, robot) -> None:
     assert a.fell and a.diverged is None and a.steps < 3000
 
 
-@pytest.mark.parametrize("chunk_s", [0.3, 1.665, 1.664, 0.001, 10.0])
-def test_fall_in_any_place_of_a_chunk(backend, robot, chunk_s: float) -> None:
-    """Mid-chunk, at a chunk's last and first step, one step per chunk, one chunk in all."""
-    a, _ = _compare(backend, robot, push={"force_n": 60.0, "start_s": 0.5}, duration_s=3.0,
-                    seed=1, chunk_s=chunk_s)
-    assert a.fall_time_s == pytest.approx(1.665)  # the fall step is 1664, the 1665th
+@pytest.mark.parametrize("place", ["mid", "last", "first", "one-step", "one-chunk"])
+def test_fall_in_any_place_of_a_chunk(backend, robot, place: str) -> None:
+    """Mid-chunk, at a chunk's last and first step, one step per chunk, one chunk in all: the
+    chunk length is chosen from where the step loop's run falls."""
+    kw = {"duration_s": 3.0, "seed": 1, "perturbations": ()}
+    push = {"force_n": 60.0, "start_s": 0.5}
+    ref = run_episode(backend, robot, _sine(robot), **{**kw, "perturbations": (RandomPush(push),)})
+    assert ref.fell and ref.diverged is None
+    fall_steps = round(ref.fall_time_s / backend.dt)  # the fall is at the end of this step
+    chunk_steps = {"mid": fall_steps // 3 + 7, "last": fall_steps, "first": fall_steps - 1,
+                   "one-step": 1, "one-chunk": 10_000}[place]
+    a, _ = _compare(backend, robot, push=push, duration_s=3.0, seed=1,
+                    chunk_s=chunk_steps * backend.dt)
+    assert a.fall_time_s == ref.fall_time_s
 
 
 def test_fall_mid_chunk_keeps_only_pushes_before_it(backend, robot) -> None:

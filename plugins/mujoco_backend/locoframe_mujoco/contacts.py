@@ -1,0 +1,103 @@
+"""Decoding MuJoCo's contacts with the floor into locoframe's terms (docs/engines.md §2).
+
+Forces are those on the robot, world frame. The pyramidal cone is decoded vectorised
+(mju_decodePyramid): normal = Σ edge forces, tangential_j = μ_j (f_2j − f_2j+1); other cones
+fall back to ``mj_contactForce``. Only active contacts (with a constraint row) count.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from locoframe.backend import Contacts
+
+
+class ContactReader:
+    """The floor contacts of one model/data pair (body indices exclude MuJoCo's world body)."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, floor: int):
+        self.model, self.data, self.floor = model, data, floor
+        self._geom_body = model.geom_bodyid - 1
+        self._geom_body_list = self._geom_body.tolist()
+        self._pyramidal = model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+        self._edges = np.arange(4)
+        self._f6 = np.zeros(6)
+
+    def all(self) -> Contacts:
+        """Every robot–floor contact: body, position, normal (into the robot), force."""
+        d, floor = self.data, self.floor
+        n = d.ncon
+        if n == 0:
+            return Contacts.empty()
+        con = d.contact
+        geom = con.geom[:n]
+        adr = con.efc_address[:n]
+        keep = (adr >= 0) & ((geom[:, 0] == floor) | (geom[:, 1] == floor))
+        if not keep.any():
+            return Contacts.empty()
+        idx = np.flatnonzero(keep)
+        local = self._local_forces(idx, adr[idx], con.dim[idx], con.friction[idx])
+        frame = con.frame[idx].reshape(-1, 3, 3)
+        force = np.einsum("kji,kj->ki", frame, local)  # frame.T @ f: force on geom2
+        normal = frame[:, 0].copy()
+        robot_is_1 = geom[idx, 1] == floor  # flip to the force on the robot
+        force[robot_is_1] *= -1.0
+        normal[robot_is_1] *= -1.0
+        robot_geom = np.where(robot_is_1, geom[idx, 0], geom[idx, 1])
+        return Contacts(self._geom_body[robot_geom], con.pos[idx].copy(), normal, force)
+
+    def bodies(self) -> frozenset[int]:
+        """Bodies touching the floor, without decoding forces."""
+        d = self.data
+        n = d.ncon
+        if n == 0:
+            return frozenset()
+        geom = d.contact.geom[:n]
+        active = d.contact.efc_address[:n] >= 0
+        g1, g2 = geom[active, 0], geom[active, 1]
+        robot = np.concatenate([g1[g2 == self.floor], g2[g1 == self.floor]])
+        return frozenset(self._geom_body[robot].tolist())
+
+    def on(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N.
+
+        The normal force is the contact frame's first component: the sum of the pyramid's edge
+        forces (pyramidal cone), else ``mj_contactForce``; nothing is rotated.
+        """
+        d = self.data
+        n = d.ncon
+        if n == 0:
+            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        con = d.contact
+        floor, geom_body, wanted = self.floor, self._geom_body_list, set(bodies)
+        rows, owners = [], []
+        # a few contacts: a plain loop over Python ints beats numpy's set operations here
+        for i, ((g1, g2), adr) in enumerate(zip(con.geom[:n].tolist(),
+                                                 con.efc_address[:n].tolist(), strict=True)):
+            b = geom_body[g2] if g1 == floor else geom_body[g1] if g2 == floor else -1
+            if adr >= 0 and b in wanted:
+                rows.append(i)
+                owners.append(b)
+        if not rows:
+            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        idx = np.array(rows)
+        adr = con.efc_address[idx]
+        if self._pyramidal and np.all(con.dim[idx] == 3):
+            fn = d.efc_force[adr[:, None] + self._edges].sum(axis=1)
+        else:
+            fn = self._local_forces(idx, adr, con.dim[idx], con.friction[idx])[:, 0]
+        return np.array(owners), con.pos[idx], fn
+
+    def _local_forces(self, idx: np.ndarray, adr: np.ndarray, dim: np.ndarray,
+                      mu: np.ndarray) -> np.ndarray:
+        """Contact-frame forces (k, 3): normal, tangential 1, tangential 2."""
+        if self._pyramidal and np.all(dim == 3):
+            pf = self.data.efc_force[adr[:, None] + self._edges]  # (k, 4) pyramid edges
+            return np.column_stack([pf.sum(axis=1), (pf[:, 0] - pf[:, 1]) * mu[:, 0],
+                                    (pf[:, 2] - pf[:, 3]) * mu[:, 1]])
+        out = np.empty((len(idx), 3))
+        for row, i in enumerate(idx):
+            mujoco.mj_contactForce(self.model, self.data, int(i), self._f6)
+            out[row] = self._f6[:3]
+        return out

@@ -1,0 +1,202 @@
+"""Issue 12 parts 1-3, 6, 7: the force grid option, the push direction, and one small real
+sweep (MuJoCo) that writes summary.json with its documented keys, success.csv with intervals,
+the indicator ranking and a self-contained report.html."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import re
+from types import SimpleNamespace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from locoframe.cli import main, parse_forces
+from locoframe.cli import run as cli_run
+from locoframe.errors import ConfigError
+from locoframe.perturbations.push import RandomPush
+from locoframe.registry import get_registry
+from locoframe.report import write_report
+
+needs_mujoco = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
+                                  reason="the default backend (MuJoCo) is not installed")
+
+
+# -- --forces --------------------------------------------------------------------------------
+def test_force_grid_ranges_are_inclusive_and_exact() -> None:
+    grid = parse_forces("0:5:0.1")
+    assert len(grid) == 51 and grid[0] == 0.0 and grid[-1] == 5.0
+    assert grid[3] == 0.3 and grid[29] == 2.9  # decimal steps: no 0.30000000000000004
+    assert parse_forces("0:3:1.5") == [0.0, 1.5, 3.0]
+    assert parse_forces("0:1:0.3") == [0.0, 0.3, 0.6, 0.9]  # stop not reached: not added
+    assert parse_forces("0.5, 1:2:0.5") == [0.5, 1.0, 1.5, 2.0]
+    assert parse_forces("0,0.5,1") == [0.0, 0.5, 1.0]
+
+
+@pytest.mark.parametrize(("forces", "needle"), [
+    ("", "no force levels"), ("1:0:0.5", "stop is below start"), ("0:1:0", "step must be > 0"),
+    ("-1:1:1", ">= 0"), ("-1", "greater than or equal to 0"), ("nan", "finite"),
+    ("inf", "finite"), ("0:inf:1", "finite"), ("0,0", "distinct"), ("0:1:0.5,1", "distinct"),
+    ("0:1", "three parts"), ("a:b:c", "not numbers"), ("0:1000:0.1", "at most 1000"),
+])
+def test_bad_force_grids_exit_2_with_one_line(forces, needle, capsys, tmp_path) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["stability", "--out", str(tmp_path / "s"), f"--forces={forces}"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+# -- push direction --------------------------------------------------------------------------
+class _Backend:
+    """Just what RandomPush uses: a torso link with a given rotation, forces recorded."""
+
+    def __init__(self, rot: np.ndarray):
+        self.rot, self.forces = rot, []
+
+    def body_index(self, name: str) -> int:
+        return 0
+
+    def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros(3), self.rot
+
+    def apply_force(self, body: int, force: np.ndarray) -> None:
+        self.forces.append(np.array(force))
+
+
+def _pushes(direction: str, rot: np.ndarray) -> list[np.ndarray]:
+    backend = _Backend(rot)
+    push = RandomPush({"force_n": 2.0, "start_s": 0.0, "direction": direction})
+    push.reset(np.random.default_rng(7), backend,
+               SimpleNamespace(spec=SimpleNamespace(torso_link="torso")))
+    for t in np.arange(0.0, 20.0, 0.01):
+        push.apply(float(t), backend)
+    return [np.array(e["force_n"]) for e in push.log()]
+
+
+def test_perpendicular_pushes_are_perpendicular_to_the_torso_up_axis() -> None:
+    c, s = math.cos(0.3), math.sin(0.3)
+    tilted = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])  # rolled by 0.3 rad
+    perp = _pushes("perpendicular", tilted)
+    horiz = _pushes("horizontal", tilted)
+    assert len(perp) == len(horiz) > 5
+    for p, h in zip(perp, horiz, strict=True):
+        assert np.linalg.norm(p) == pytest.approx(2.0)
+        assert p @ tilted[:, 2] == pytest.approx(0.0, abs=1e-12)  # ⟂ the torso's up axis
+        assert h[2] == 0.0  # the same angle a: h = 2 (cos a, sin a, 0), p = 2 (cos a, sin a
+        np.testing.assert_allclose(p, [h[0], h[1] * c, h[1] * s], atol=1e-12)  # c, sin a s)
+    # an upright torso: the two modes push alike (same random numbers)
+    upright = _pushes("perpendicular", np.eye(3))
+    np.testing.assert_allclose(upright, horiz, atol=1e-12)
+
+
+# -- one small real sweep ----------------------------------------------------------------------
+SUMMARY_KEYS = {"backend", "robot", "gait", "controller", "runs_per_level", "forces", "success",
+                "success_levels", "indicator_quality"}
+ROW_KEYS = {"force_n", "runs", "steps_fraction", "steps_fraction_ci", "no_fall", "no_fall_ci"}
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep")
+    status = cli_run(["stability", "--out", str(out), "--forces", "0:3:1.5", "--runs", "4",
+                      "--cycles", "2", "--sample-after", "1", "--workers", "2",
+                      "--indicators", "cop,com,torso_acc,gyro", "--json"])
+    assert status == 0
+    return out
+
+
+@needs_mujoco
+def test_small_sweep_writes_the_documented_summary(sweep) -> None:
+    for name in ("success.csv", "samples.parquet", "spread.parquet", "indicator_quality.csv",
+                 "summary.json", "report.html", "report.md", "report_files/success.png"):
+        assert (sweep / name).is_file(), name
+    s = json.loads((sweep / "summary.json").read_text())
+    assert set(s) >= SUMMARY_KEYS
+    assert (s["backend"], s["robot"], s["gait"], s["controller"]) == (
+        "mujoco", "hoap2", "starter", "sine")
+    assert s["runs_per_level"] == 4 and s["forces"] == [0.0, 1.5, 3.0]
+    assert s["push_direction"] == "horizontal" and s["steps_per_run"] == 4
+    assert set(s["success_levels"]) == {"0.99", "0.95", "0.9", "0.8", "0.5", "0.25"}
+    for row in s["success"]:
+        assert set(row) >= ROW_KEYS and row["runs"] == 4
+        for key in ("steps_fraction", "no_fall"):
+            lo, hi = row[f"{key}_ci"]
+            assert 0 <= lo <= row[key] <= hi <= 1
+    assert s["success"][0]["no_fall"] == 1.0  # no push: the starter gait does not fall
+    for key in ("steps_fraction", "no_fall"):  # success does not rise with force here
+        curve = [row[key] for row in s["success"]]
+        assert all(b <= a for a, b in itertools.pairwise(curve)), (key, curve)
+    q = s["indicator_quality"]
+    assert len(q) == len({(r["indicator"], r["component"], r["section"]) for r in q}) > 10
+    assert [r["rank"] for r in q] == list(range(1, len(q) + 1))
+    assert {"spearman_rho", "auc_within_force", "pairs_within_force"} <= set(q[0])
+    success = pd.read_csv(sweep / "success.csv")
+    assert {"no_fall_lo", "no_fall_hi", "steps_fraction_lo", "steps_fraction_hi"} <= set(success)
+    spread = pd.read_parquet(sweep / "spread.parquet")
+    assert {"force_n", "std", "std_lo", "std_hi", "n", "runs"} <= set(spread)
+    records = [json.loads(p.read_text()) for p in sorted((sweep / "runs").glob("*.json"))]
+    assert all(0 <= r["steps_walked"] <= 4 and "pushes" in r for r in records)
+    assert any(r["pushes"] > 0 and r["push_s"] > 0 for r in records if r["force_n"] > 0)
+
+
+@needs_mujoco
+def test_report_is_self_contained_and_rewritten_by_the_command(sweep) -> None:
+    html = (sweep / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 5  # success curve + one per indicator
+    assert not re.search(r"""(src|href)=["']?(https?:|//|[^"'>]*\.png)""", html)
+    assert "Table 5.1" in html and "Indicator ranking" in html and "Pushes" in html
+    md = (sweep / "report.md").read_text()
+    assert "report_files/success.png" in md
+    (sweep / "report.html").unlink()
+    assert cli_run(["report", str(sweep), "--json"]) == 0
+    assert (sweep / "report.html").is_file()
+
+
+def test_report_of_a_folder_without_a_sweep_is_an_error(tmp_path) -> None:
+    with pytest.raises(ConfigError, match=r"summary\.json"):
+        write_report(tmp_path)
+
+
+# -- the feedback gain grid (part 4, small) ----------------------------------------------------
+def test_gain_grid_parse() -> None:
+    from locoframe.experiments.gain_grid import parse_gain_grid
+
+    gl, gf = parse_gain_grid("0.001:0.01:0.0025,0.001:0.02:0.0025")
+    assert gl == [0.001, 0.0035, 0.006, 0.0085] and len(gf) == 8 and gf[-1] == 0.0185
+    assert parse_gain_grid("0,0.01") == ([0.0], [0.01])
+    for bad in ("0.01", "0:1:0,0", "-1,0", "a,0", "0,nan"):
+        with pytest.raises(Exception, match="in|expected"):
+            parse_gain_grid(bad)
+
+
+def test_mcnemar_and_paired_bootstrap_closed_forms() -> None:
+    from locoframe.analysis.success import mcnemar_exact, paired_bootstrap_diff
+
+    assert mcnemar_exact(0, 5) == pytest.approx(2 / 32)  # 2 P(X <= 0), X ~ Bin(5, 1/2)
+    assert mcnemar_exact(1, 9) == pytest.approx(2 * 11 / 1024)
+    assert mcnemar_exact(4, 4) == 1.0 and mcnemar_exact(0, 0) == 1.0
+    a, b = [1.0, 0.5, 0.25, 1.0], [1.0, 1.0, 0.5, 1.0]
+    diff, (lo, hi) = paired_bootstrap_diff(a, b, [0, 0, 1, 1])
+    assert diff == pytest.approx(0.1875) and 0 <= lo <= diff <= hi <= 0.5
+    assert paired_bootstrap_diff(a, a, [0, 0, 1, 1]) == (0.0, (0.0, 0.0))
+
+
+@needs_mujoco
+def test_a_small_gain_grid_runs_paired_sweeps(tmp_path) -> None:
+    from locoframe.experiments.gain_grid import run_gain_grid
+
+    g = run_gain_grid(tmp_path, gains_l=[0.0], gains_f=[0.01], forces=[2.0], runs=2,
+                      cycles=1, start_s=1.0, indicators=["com"], executor="serial")
+    assert [(p["gamma_l"], p["gamma_f"]) for p in g["pairs"]] == [(0.0, 0.01)]
+    pair = g["pairs"][0]
+    assert pair["paired_runs"] == 2 and 0 <= pair["mcnemar_p"] <= 1
+    assert set(pair["success_levels"]) == {"0.99", "0.95", "0.9"}
+    open_loop = json.loads((tmp_path / "open_loop" / "runs" / "f000-r00000.json").read_text())
+    fb = json.loads((tmp_path / "gl0_gf0.01" / "runs" / "f000-r00000.json").read_text())
+    assert open_loop["seed"] == fb["seed"]  # the same seeds, so the same pushes
+    html = (tmp_path / "report.html").read_text()
+    assert "gain grid" in html and html.count("data:image/png;base64,") == 3
