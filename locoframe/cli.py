@@ -30,6 +30,7 @@ from locoframe.output import print_comparison, print_plugins, print_summary
 from locoframe.perturbations.push import RandomPush
 from locoframe.preflight import MAX_CYCLES, MAX_RUN_S, check_command
 from locoframe.quiet import flush_c_stdio
+from locoframe.render.config import VideoFile, VideoSize, render_options
 from locoframe.session import Session
 
 
@@ -102,6 +103,19 @@ class WalkConfig(_ControlledConfig):
     feedback_gains: tuple[float, float] | None = None
     integrator: str | None = None
     form: str | None = None
+    video: VideoFile | None = Field(None, description="render the run to this .mp4 or .gif")
+    side_by_side: list[str] | None = Field(None, min_length=2, description="walk on each of "
+                                           "these engines; one pane each in --video")
+    video_size: VideoSize = Field((320, 240), description="pane size, pixels")
+    fps: float = Field(30.0, gt=0, le=1000, description="video frames per simulated second")
+
+
+class RenderConfig(CommandConfig):
+    """``render``."""
+
+    runs: list[str] = Field(min_length=1, description="run folders of walk --out")
+    video: VideoFile
+    video_size: VideoSize = Field((320, 240), description="pane size, pixels")
 
 
 class StabilityConfig(_ControlledConfig):
@@ -205,6 +219,7 @@ class RobotCommandConfig(CommandConfig):
 
 COMMAND_CONFIGS["robot"] = RobotCommandConfig
 COMMAND_CONFIGS["report"] = ReportConfig
+COMMAND_CONFIGS["render"] = RenderConfig
 
 
 class _Parser(argparse.ArgumentParser):
@@ -241,6 +256,17 @@ def _parser() -> argparse.ArgumentParser:
     walk.add_argument("--feedback-gains", type=_pair, help="γl,γf (cpg controller)")
     walk.add_argument("--integrator", help="euler or rk4 (cpg controller)")
     walk.add_argument("--form", help="phase or cartesian (cpg controller)")
+    walk.add_argument("--video", help="render the run to this .mp4 or .gif, after the run")
+    walk.add_argument("--side-by-side", type=_names,
+                      help="walk on each of these engines (comma-separated) and show them "
+                           "side by side in --video")
+    walk.add_argument("--video-size", help="video pane size WxH, pixels (default 320x240)")
+    walk.add_argument("--fps", type=float, help="video frames per simulated second (default 30)")
+    ren = sub.add_parser("render", parents=[common],
+                         help="video of runs recorded with walk --out; several side by side")
+    ren.add_argument("runs", nargs="+", help="run folders (walk --out) or their poses.npz")
+    ren.add_argument("--video", required=True, help="the .mp4 or .gif to write")
+    ren.add_argument("--video-size", help="pane size WxH, pixels (default 320x240)")
     plot = sub.add_parser("cpg-plot", parents=[common],
                           help="CPG outputs against the sine targets, and phase locking")
     plot.add_argument("--out", required=True, help="folder for the PNGs")
@@ -599,6 +625,23 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                               workers=cfg.workers, address=cfg.address)
         if not cfg.json_output:
             print_summary(args.command, result)
+    elif args.command == "render":
+        from locoframe.render.runs import render_runs
+
+        result = render_runs(cfg.runs, Path(cfg.video), options=render_options(cfg))
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "walk" and cfg.side_by_side:
+        from locoframe.render.runs import walk_side_by_side
+
+        result = walk_side_by_side(
+            cfg.side_by_side, robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
+            duration_s=cfg.duration, seed=cfg.seed, video=cfg.video, out=cfg.out,
+            controller_params=_controller_params(cfg), settings={cfg.backend: cfg.backend_settings},
+            perturbations=[RandomPush({"force_n": cfg.push})] if cfg.push > 0 else [],
+            fps=cfg.fps, options=render_options(cfg))
+        if not cfg.json_output:
+            print_summary(args.command, {k: v for k, v in result.items() if k != "runs"})
     elif args.command == "compare":
         from locoframe.experiments.compare import run_compare
 
@@ -619,7 +662,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                     controller_params=_controller_params(cfg),
                     out=Path(cfg.out) if cfg.out else None, indicators=cfg.indicators,
                     sample_after_s=cfg.sample_after, max_cycles=cfg.max_cycles,
-                    perturbations=pushes)
+                    perturbations=pushes, video=Path(cfg.video) if cfg.video else None,
+                    fps=cfg.fps, video_options=render_options(cfg))
             else:
                 result = run_check(session.backend, session.robot)
         finally:

@@ -280,6 +280,10 @@ def _spread_plot(name: str, df: pd.DataFrame) -> Any:
                               label=f"{section:g}")
             ax.vlines(x, g["std_lo"].to_numpy(dtype=float), g["std_hi"].to_numpy(dtype=float),
                       color=line.get_color(), lw=0.6, alpha=0.7)
+        if not np.isfinite(d["std"].to_numpy(dtype=float)).any():
+            ax.text(0.5, 0.5, "no std (fewer than 2 finite samples;\ngait-frame x, y need "
+                    "mid-stance records around them)", ha="center", va="center", fontsize=7,
+                    transform=ax.transAxes)
         ax.set_title(f"{name}.{comp}", fontsize=9)
         ax.set_xlabel("force (N)", fontsize=8)
         ax.set_ylabel("std", fontsize=8)

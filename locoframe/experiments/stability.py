@@ -15,8 +15,9 @@ docs/stability.md §1; ``locoframe stability`` ends by writing ``report.html``
 Pushes are horizontal by default (``push_direction="horizontal"``); ``"perpendicular"`` is the
 thesis' wording, perpendicular to the torso's up axis (:mod:`locoframe.perturbations.push`).
 The default stays horizontal so that existing sweep folders resume as the same experiment and
-the README's figures keep their meaning; while walking the HOAP-2's torso tilts by a few
-degrees, so the two differ by a small vertical component (sin of the tilt) of the push.
+the README's figures keep their meaning. The two differ: the starter gait walks with the torso
+pitched forward by 0.24 rad (14°, measured), so a perpendicular push along the torso's forward
+axis is tilted 14° out of the ground plane (docs/stability.md §4).
 
 Runs are identified by (force index, run index) and seeded by ``SeedSequence([seed, k, r])``,
 so results do not depend on the executor, the number of workers or the order in which runs

@@ -44,8 +44,13 @@ LEG_ROLES = ("l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_ro
 def walk(session: Session, *, controller: str, gait: str | None, duration_s: float, seed: int,
          controller_params: dict[str, Any] | None = None, out: Path | None = None,
          indicators: list[str] | None = None, sample_after_s: float = 5.0,
-         max_cycles: int | None = None, perturbations: list | None = None) -> dict:
-    """The ``walk`` summary; with ``out``, indicators sampled and written there too."""
+         max_cycles: int | None = None, perturbations: list | None = None,
+         video: Path | None = None, fps: float | None = None,
+         video_options: Any = None) -> dict:
+    """The ``walk`` summary; with ``out``, indicators sampled and written there too, and the
+    frames recorded for replay (``poses.npz``, :mod:`locoframe.render`); with ``video``, the
+    run rendered to that file (.mp4 or .gif) after it, ``video_options`` a
+    :class:`~locoframe.render.RenderOptions`."""
     robot, backend = session.robot, session.backend
     gait_name, sine = resolve_gait(robot, gait)
     ctrl = make_controller(controller, robot, sine, controller_params)
@@ -55,9 +60,22 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                                   start_s=sample_after_s, max_cycles=max_cycles)
         joints = TrajectoryRecorder(robot, [r for r in LEG_ROLES if r in robot.role_index])
         observers += [sampler, joints]
+    recorder = None
+    if out is not None or video is not None:  # frames for replay, at a fixed rate
+        from locoframe.render.recording import DEFAULT_FPS, PoseRecorder
+
+        recorder = PoseRecorder(robot, backend, fps=fps or DEFAULT_FPS)
+        observers.append(recorder)
     summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=duration_s, seed=seed,
                        observers=observers, perturbations=perturbations or []) | {
                            "engine": backend.describe()}
+    recording = None
+    if recorder is not None:
+        from locoframe.render.runs import finish_recording
+
+        finished = finish_recording(recorder, summary, out=out)
+        summary.update(finished["keys"])
+        recording = finished["recording"]
     if sampler is not None:
         config = {"backend": backend.describe(), "robot": robot.name,
                   "robot_spec": str(robot.spec_path), "controller": ctrl.describe(),
@@ -72,4 +90,10 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                         title=f"{gait_name} on {backend.name}: commanded vs measured")
         summary["samples"] = record["samples"]
         summary["out"] = str(out)
+    if video is not None and recording is not None:  # after the run, from its recording
+        from locoframe.render.runs import video_keys
+        from locoframe.render.video import render_recordings
+
+        summary.update(video_keys(render_recordings([recording], video,
+                                                    options=video_options)))
     return summary

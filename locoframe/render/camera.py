@@ -29,11 +29,11 @@ class CameraSpec:
     standing root height (``None``: the defaults below), angles in degrees; azimuth 0 looks at
     the robot's front, 90 at its left side (initial heading)."""
 
-    azimuth_deg: float = 70.0
-    elevation_deg: float = 18.0
-    distance: float | None = None  # m; default 4.2 x the standing root height
+    azimuth_deg: float = 65.0
+    elevation_deg: float = 24.0
+    distance: float | None = None  # m; default 3.6 x the standing root height
     fov_deg: float = 45.0
-    target_height: float | None = None  # m; default 0.8 x the standing root height
+    target_height: float | None = None  # m; default 0.75 x the standing root height
     smooth_s: float = 0.6  # width of the moving average of the followed path, s
     grid_m: float = 0.1  # minor grid spacing; every 10th line is a major line
 
@@ -95,8 +95,8 @@ class Camera:
     def __init__(self, spec: CameraSpec, width: int, height: int, *, heading: float,
                  scale: float):
         self.spec, self.width, self.height = spec, width, height
-        self.distance = spec.distance if spec.distance is not None else 4.2 * scale
-        self.target_z = spec.target_height if spec.target_height is not None else 0.8 * scale
+        self.distance = spec.distance if spec.distance is not None else 3.6 * scale
+        self.target_z = spec.target_height if spec.target_height is not None else 0.75 * scale
         az = heading + math.radians(spec.azimuth_deg)
         el = math.radians(spec.elevation_deg)
         self.offset = self.distance * np.array([math.cos(el) * math.cos(az),
@@ -127,7 +127,8 @@ class Camera:
         return px, front
 
     def _ground_rays(self) -> None:
-        """Per pixel: where its ray meets z = 0 relative to the eye, and the sky elsewhere."""
+        """Per pixel: where its ray meets z = 0 relative to the eye (float32), how far the
+        ground moves per pixel along x and along y (for anti-aliased lines), fog, and the sky."""
         w, h = self.width, self.height
         tan = math.tan(math.radians(self.spec.fov_deg) / 2)
         u = ((np.arange(w) + 0.5) / w * 2 - 1) * tan * w / h
@@ -138,29 +139,62 @@ class Camera:
         d = (uu[..., None] * rot[:, 0] + vv[..., None] * rot[:, 1] - rot[:, 2])
         dz = d[..., 2]
         eye_z = self.offset[2] + self.target_z
-        t = np.where(dz < -1e-9, -eye_z / np.where(dz < -1e-9, dz, -1.0), np.inf)
-        self._ground = np.isfinite(t) & (t * np.linalg.norm(d, axis=-1) < 30 * self.distance)
-        t = np.where(self._ground, t, 0.0)
-        self._gx, self._gy = t * d[..., 0], t * d[..., 1]
+        down = dz < -1e-9
+        t = np.where(down, -eye_z / np.where(down, dz, -1.0), 0.0)
         rng = t * np.linalg.norm(d, axis=-1)
-        self._footprint = np.maximum(rng * 2 * tan / h, 1e-6)  # one pixel, m on the ground
-        self._fog = np.clip((rng / self.distance - 3.0) / 20.0, 0.0, 1.0)[..., None]
-        up = np.clip(vv / tan * 0.5 + 0.5, 0, 1)[..., None]
-        self._sky = (SKY_HORIZON * (1 - up) + SKY_TOP * up)
+        self._ground = down & (rng < 30 * self.distance)
+        t = np.where(self._ground, t, 0.0)
+        gx, gy = t * d[..., 0], t * d[..., 1]
+        self._gx, self._gy = gx.astype(np.float32), gy.astype(np.float32)
 
-    def ground(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Background (h, w, 3) float RGB with the grid; ground x, y (h, w) under each pixel."""
-        gx, gy = self._gx + self.eye[0], self._gy + self.eye[1]
-        img = np.broadcast_to(GROUND, gx.shape + (3,)).copy()
+        def per_pixel(g: np.ndarray) -> np.ndarray:  # |change of g| to the next pixel, m
+            du = np.abs(np.diff(g, axis=1, append=g[:, -1:]))
+            dv = np.abs(np.diff(g, axis=0, append=g[-1:, :]))
+            return np.maximum(np.maximum(du, dv), 1e-6).astype(np.float32)
+
+        self._fpx, self._fpy = per_pixel(gx), per_pixel(gy)
+        self._fog = np.clip((rng / self.distance - 3.0) / 20.0, 0.0, 1.0).astype(np.float32)
+        self._fog[~self._ground] = 1.0
+        up = np.clip(vv / tan * 0.5 + 0.5, 0, 1)[..., None]
+        self._sky = np.ascontiguousarray((SKY_HORIZON * (1 - up) + SKY_TOP * up).astype(np.float32))
+
+    def _lines(self, g: np.ndarray, fp: np.ndarray, spacing: float, width: float) -> np.ndarray:
+        """Coverage (h, w) in [0, 1] of grid lines every ``spacing`` m across ``g``, about
+        ``width`` pixels wide, faded out where they would be closer than a few pixels."""
+        x = g * np.float32(1.0 / spacing) + np.float32(0.5)
+        x -= np.floor(x)
+        x -= np.float32(0.5)
+        np.abs(x, out=x)  # distance to the nearest line, in spacings
+        x *= np.float32(spacing)
+        x /= fp  # ... in pixels
+        np.subtract(np.float32(width), x, out=x)
+        np.clip(x, 0.0, 1.0, out=x)
+        x *= np.clip(np.float32(1.5) - fp / np.float32(0.2 * spacing), 0.0, 1.0)
+        return x
+
+    def ground(self, shade: np.ndarray | None = None, robot: np.ndarray | None = None,
+               mask: np.ndarray | None = None) -> np.ndarray:
+        """The frame (h, w, 3) uint8: sky, ground with its grid darkened by ``shade`` (h, w)
+        where given, and the ``robot`` picture (h, w, 3) over it where ``mask`` (h, w)."""
+        gx, gy = self.ground_xy()
         s = self.spec.grid_m
-        fp = self._footprint
-        for spacing, colour, width in ((s, GRID_MINOR, 1.0), (10 * s, GRID_MAJOR, 1.5)):
-            cover = np.zeros_like(gx)
-            for g in (gx, gy):
-                dist = np.abs((g / spacing + 0.5) % 1.0 - 0.5) * spacing
-                cover = np.maximum(cover, np.clip(width - dist / fp, 0.0, 1.0))
-            cover *= np.clip(1.5 - fp / (0.25 * spacing), 0.0, 1.0)  # fade lines below a pixel
-            img += cover[..., None] * (colour - img)
-        img = img * (1 - self._fog) + SKY_HORIZON * self._fog
-        out = np.where(self._ground[..., None], img, self._sky)
-        return out, gx, gy
+        minor = np.maximum(self._lines(gx, self._fpx, s, 1.0), self._lines(gy, self._fpy, s, 1.0))
+        major = np.maximum(self._lines(gx, self._fpx, 10 * s, 1.6),
+                           self._lines(gy, self._fpy, 10 * s, 1.6))
+        out = np.empty((self.height, self.width, 3), np.uint8)
+        fog = self._fog
+        for c in range(3):  # planar: contiguous (h, w) operations, one channel at a time
+            a = minor * np.float32(GRID_MINOR[c] - GROUND[c])
+            a += np.float32(GROUND[c])
+            a += major * (np.float32(GRID_MAJOR[c]) - a)
+            if shade is not None:
+                a *= shade
+            a += fog * (self._sky[..., c] - a)
+            if robot is not None:
+                np.copyto(a, robot[..., c], where=mask)
+            out[..., c] = a
+        return out
+
+    def ground_xy(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ground x, y (h, w) under each pixel (zero where a pixel sees the sky)."""
+        return self._gx + np.float32(self.eye[0]), self._gy + np.float32(self.eye[1])

@@ -34,7 +34,7 @@ from locoframe.robot import Robot, load_robot
 from locoframe.rotations import yaw
 
 #: Push arrow length per newton of push, in units of the robot's standing root height.
-PUSH_M_PER_N = 0.08
+PUSH_M_PER_N = 0.2
 #: Default pane size, pixels (even numbers: H.264 in yuv420p needs them).
 DEFAULT_SIZE = (320, 240)
 VIDEO_SUFFIXES = (".mp4", ".gif")
@@ -103,11 +103,8 @@ class PaneRenderer:
         cam.move(self.path[i])
         self.scene.pose(rec.q[i], rec.base_pos[i], rec.base_quat[i])
         rgb, mask = self.scene.image(opt.width, opt.height, cam.view_list, cam.proj_list)
-        img, gx, gy = cam.ground()
-        if opt.shadows:
-            img *= self._shadow(gx, gy, i)[..., None]
-        img = np.where(mask[..., None], rgb.astype(float), img)
-        out = np.clip(img, 0, 255).astype(np.uint8)
+        shade = self._shadow(*cam.ground_xy(), i) if opt.shadows else None
+        out = cam.ground(shade, rgb, mask)
         if opt.overlays or opt.text:
             out = self._overlay(out, i)
         self.seconds += time.perf_counter() - t0
@@ -115,8 +112,9 @@ class PaneRenderer:
         return out
 
     def _shadow(self, gx: np.ndarray, gy: np.ndarray, i: int) -> np.ndarray:
-        """Soft shadows (h, w) in (0, 1]: under each sole and under the root link."""
-        shade = np.ones_like(gx)
+        """Soft shadows (h, w) in (0, 1]: under each sole and under the root link, computed on
+        the pixel rectangle each one can reach."""
+        shade = np.ones_like(gx, dtype=np.float32)
         s = self.scale
         blobs = []
         for link, foot in self.feet:
@@ -129,15 +127,30 @@ class PaneRenderer:
         base = self.rec.base_pos[i]
         if np.isfinite(base).all():
             blobs.append((base[:2], np.array([1.0, 0.0]), np.array([0.35, 0.35]) * s, 0.18))
+        h, w = shade.shape
         for centre, ax, half, dark in blobs:
             r = 2.5 * float(half.max())
-            box = ((np.abs(gx - centre[0]) < r) & (np.abs(gy - centre[1]) < r))
-            if not box.any():
+            corners = np.array([[centre[0] + a, centre[1] + b, 0.0]
+                                for a in (-r, r) for b in (-r, r)])
+            px, front = self.camera.project(corners)
+            if not front.all():
                 continue
-            dx, dy = gx[box] - centre[0], gy[box] - centre[1]
-            u = (dx * ax[0] + dy * ax[1]) / half[0]
-            v = (-dx * ax[1] + dy * ax[0]) / half[1]
-            shade[box] *= 1.0 - dark * np.exp(-(u * u + v * v) ** 2 * 0.7)
+            x0, y0 = np.floor(px.min(axis=0)).astype(int)
+            x1, y1 = np.ceil(px.max(axis=0)).astype(int) + 1
+            x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+            if x0 >= x1 or y0 >= y1:
+                continue
+            dx = gx[y0:y1, x0:x1] - np.float32(centre[0])
+            dy = gy[y0:y1, x0:x1] - np.float32(centre[1])
+            u = (dx * np.float32(ax[0]) + dy * np.float32(ax[1])) * np.float32(1 / half[0])
+            v = (dy * np.float32(ax[0]) - dx * np.float32(ax[1])) * np.float32(1 / half[1])
+            e = u * u + v * v
+            e *= e
+            e *= np.float32(-0.7)
+            np.exp(e, out=e)
+            e *= np.float32(-dark)
+            e += np.float32(1.0)
+            shade[y0:y1, x0:x1] *= e
         return shade
 
     def _overlay(self, frame: np.ndarray, i: int) -> np.ndarray:
@@ -154,9 +167,8 @@ class PaneRenderer:
                 if front.all():
                     pts = [tuple(p) for p in px]
                     if len(pts) >= 3:
-                        draw.polygon(pts, fill=(*_SUPPORT, 60), outline=(*_SUPPORT, 230))
-                    else:
-                        draw.line(pts, fill=(*_SUPPORT, 230), width=2)
+                        draw.polygon(pts, fill=(*_SUPPORT, 70))
+                    draw.line([*pts, pts[0]], fill=(*_SUPPORT, 235), width=2)
             for point, colour, shape in ((rec.cop[i], _COP, "dot"), (rec.zmp[i], _ZMP, "ring"),
                                          (rec.cmp[i], _CMP, "diamond")):
                 if not np.isfinite(point).all():
@@ -186,6 +198,8 @@ class PaneRenderer:
                               fill=(*_PUSH, 255), font=self.small)
         if opt.text:
             self._text(draw, i)
+            legend, at = self._legend()
+            img.paste(legend, at, legend)
         return np.asarray(img)
 
     def _arrow(self, draw: Any, tail: np.ndarray, head: np.ndarray, width: int) -> None:
@@ -210,22 +224,36 @@ class PaneRenderer:
         pad = max(3, opt.height // 60)
         draw.text((pad, pad), f"t {t:5.2f} s   x {forward:+.3f} m", fill=(*_TEXT, 255),
                   font=self.font)
-        if self.label:
-            box = draw.textbbox((0, 0), self.label, font=self.font)
-            draw.text((opt.width - pad - (box[2] - box[0]), pad), self.label,
-                      fill=(*_TEXT, 255), font=self.font)
         fell = rec.fall_time_s
         if fell is not None and i == len(rec) - 1:
             draw.text((pad, pad + opt.height // 14), f"fell at {fell:.2f} s",
                       fill=(200, 20, 20, 255), font=self.font)
-        if opt.overlays and rec.meta.get("overlays", True):
-            x, y = pad, opt.height - pad - opt.height // 24
-            r = max(2.5, opt.height / 90)
-            for name, colour in (("CoP", _COP), ("ZMP", _ZMP), ("CMP", _CMP),
-                                 ("support", _SUPPORT)):
-                draw.ellipse((x, y + 1, x + 2 * r, y + 1 + 2 * r), fill=(*colour, 255))
-                draw.text((x + 2 * r + 2, y - 2), name, fill=(*_TEXT, 255), font=self.small)
-                x += 2 * r + 6 + draw.textlength(name, font=self.small)
+
+    def _legend(self) -> tuple[Any, tuple[int, int]]:
+        """The pane's static text (the engine's name, the legend) as one RGBA image covering
+        the pane, drawn once."""
+        if getattr(self, "_legend_img", None) is None:
+            from PIL import Image, ImageDraw
+
+            opt = self.opt
+            layer = Image.new("RGBA", (opt.width, opt.height), (0, 0, 0, 0))
+            draw = ImageDraw.Draw(layer)
+            pad = max(3, opt.height // 60)
+            if self.label:
+                box = draw.textbbox((0, 0), self.label, font=self.font)
+                draw.text((opt.width - pad - (box[2] - box[0]), pad), self.label,
+                          fill=(*_TEXT, 255), font=self.font)
+            if opt.overlays and self.rec.meta.get("overlays", True):
+                x, y = pad, opt.height - pad - opt.height // 24
+                r = max(2.5, opt.height / 90)
+                for name, colour in (("CoP", _COP), ("ZMP", _ZMP), ("CMP", _CMP),
+                                     ("support", _SUPPORT)):
+                    draw.ellipse((x, y + 1, x + 2 * r, y + 1 + 2 * r), fill=(*colour, 255))
+                    draw.text((x + 2 * r + 2, y - 2), name, fill=(*_TEXT, 255), font=self.small)
+                    x += 2 * r + 6 + draw.textlength(name, font=self.small)
+            box = layer.getbbox() or (0, 0, 1, 1)
+            self._legend_img, self._legend_at = layer.crop(box), (box[0], box[1])
+        return self._legend_img, self._legend_at
 
 
 class Scenes:
