@@ -11,7 +11,7 @@ $(BIN)/python:
 	$(BIN)/python -m pip install -q --upgrade pip
 
 setup: $(BIN)/python
-	$(BIN)/pip install -q -e ".[test,ray]" $(foreach b,$(BACKENDS),-e $(b))
+	$(BIN)/pip install -q -e ".[test,ray,gym,video]" $(foreach b,$(BACKENDS),-e $(b))
 
 # The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
 # engine, side by side.

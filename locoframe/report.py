@@ -164,7 +164,7 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
                  "force; AUC of the per-run spread separating runs that fall from runs that do "
                  "not, over pairs at the same force (0.5 = chance; the last step before a fall "
                  "left out); spread ratio = std at the largest force / at the smallest. Ranked "
-                 "by the AUC, then ρ.")
+                 "by the AUC, then its number of pairs, then ρ.")
     q = summary.get("indicator_quality", [])
     ranking.table(["rank", "indicator", "component", "section", "AUC (within force)", "pairs",
                    "AUC (pooled)", "ρ", "levels", "spread ratio"],
@@ -187,7 +187,7 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
     push = _Section("Pushes")
     push.text(f"Direction: {summary.get('push_direction')}. Per run: the number of pushes "
               "started and the time being pushed, until the run's end (a fall or the last "
-              "cycle).")
+              "cycle); at 0 N the same schedule runs with zero force.")
     push.table(["force (N)", "runs", "pushes per run", "pushed s per run"],
                [[_fmt(p["force_n"]), p["runs"], _fmt(p["pushes_per_run"]),
                  _fmt(p["push_s_per_run"])] for p in summary.get("pushes", [])])

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from locoframe.errors import ModelLoadError
+from locoframe.errors import ConfigError
 from locoframe.experiments.episode import IDENTITY_QUAT
 from locoframe.experiments.walk import walk
 from locoframe.registry import get_registry
@@ -72,9 +72,9 @@ def test_diverging_engine_is_a_failed_run_not_a_number() -> None:
     assert w["forward_m"] is None and w["distance_m"] is None
 
 
-@pytest.mark.parametrize("backend", BACKENDS)
-def test_model_the_engine_cannot_load_names_file_and_reason(tmp_path, hoap2, backend) -> None:
-    """A URDF that locoframe parses but whose mesh file is missing."""
+def test_a_missing_mesh_is_one_error_naming_files_before_any_engine(tmp_path, hoap2) -> None:
+    """A URDF whose collision mesh is missing: locoframe's own model reader refuses it when the
+    robot is loaded, naming the spec, the URDF and the mesh, before any engine sees it."""
     dst = tmp_path / "robot"
     shutil.copytree(hoap2.directory, dst)
     urdf = dst / "hoap2.urdf"
@@ -83,15 +83,10 @@ def test_model_the_engine_cannot_load_names_file_and_reason(tmp_path, hoap2, bac
         '<link name="head">\n    <collision><geometry><mesh filename="missing_head.stl"/>'
         "</geometry></collision>", 1)
     urdf.write_text(text)
-    robot = load_robot(dst / "robot.toml")
-    engine = get_registry().get("backends", backend)()
-    try:
-        engine.load(robot)
-    except ModelLoadError as exc:
-        assert str(urdf) in str(exc)
-    else:  # an engine that tolerates a missing mesh must still load the rest correctly
-        engine.close()
-        pytest.skip(f"{backend} loads a URDF with a missing mesh (ignores it)")
+    with pytest.raises(ConfigError) as err:
+        load_robot(dst / "robot.toml")
+    msg = str(err.value)
+    assert str(dst / "robot.toml") in msg and str(urdf) in msg and "missing_head.stl" in msg
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

@@ -4,6 +4,7 @@ the indicator ranking and a self-contained report.html."""
 
 from __future__ import annotations
 
+import argparse
 import itertools
 import json
 import math
@@ -168,8 +169,9 @@ def test_gain_grid_parse() -> None:
     gl, gf = parse_gain_grid("0.001:0.01:0.0025,0.001:0.02:0.0025")
     assert gl == [0.001, 0.0035, 0.006, 0.0085] and len(gf) == 8 and gf[-1] == 0.0185
     assert parse_gain_grid("0,0.01") == ([0.0], [0.01])
-    for bad in ("0.01", "0:1:0,0", "-1,0", "a,0", "0,nan"):
-        with pytest.raises(Exception, match="in|expected"):
+    for bad, needle in (("0.01", "two items"), ("0:1:0,0", "step must be > 0"),
+                        ("-1,0", ">= 0"), ("a,0", "not numbers"), ("0,nan", "finite")):
+        with pytest.raises(argparse.ArgumentTypeError, match=re.escape(needle)):
             parse_gain_grid(bad)
 
 

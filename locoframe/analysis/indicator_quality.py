@@ -16,7 +16,8 @@ For every indicator component at every Poincaré section (docs/stability.md §3)
   1 means every run that fell had a larger spread than every run at its force that did not.
 
 The ranking orders the rows by ``auc_within_force`` (higher first; rows without one — no
-falls, or no run pair — last), then by ρ.
+falls, or no run pair — last), equal AUCs by the number of pairs behind them (more first: an
+AUC of 1 over 25 pairs before one over 2), then by ρ.
 """
 
 from __future__ import annotations
@@ -242,8 +243,8 @@ def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
         q["runs_kept"] = counts["size"].reindex(q.index).fillna(0).astype(int)
     q = q.reset_index()
     q["section"] = q["section"].astype(float)
-    q = q.sort_values(["auc_within_force", "spearman_rho", *keys],
-                      ascending=[False, False, True, True, True], na_position="last",
+    q = q.sort_values(["auc_within_force", "pairs_within_force", "spearman_rho", *keys],
+                      ascending=[False, False, False, True, True, True], na_position="last",
                       kind="stable").reset_index(drop=True)
     q.insert(0, "rank", np.arange(1, len(q) + 1))
     return q[cols]

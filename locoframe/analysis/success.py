@@ -7,9 +7,9 @@ Per force level there are two measures, each with a 95 % interval (docs/stabilit
   run of ``cycles`` cycles has ``2 * cycles`` steps (thesis: 20). A run that did not fall walked
   them all; a run that fell at controller time ``t`` walked ``floor(2 f (t - start_s))`` of
   them (``f``: the gait frequency), clipped to [0, 2 cycles] (:func:`steps_walked`). Interval:
-  percentile bootstrap over runs, widened where it is narrower than the bounds every sample
-  implies (``E[fraction] >= P(complete)`` and ``E[fraction] <= P(fraction > 0)``, each with its
-  Wilson bound), so that a level where every run completed does not get the point [1, 1].
+  percentile bootstrap over runs; where every run has the same fraction 1 (or 0) there is
+  nothing to resample and the bootstrap would give the point [1, 1]: then the Wilson bound of
+  that count is used (``E[fraction] >= P(complete)``, ``E[fraction] <= P(fraction > 0)``).
 * ``no_fall``: the fraction of runs that walked all their steps without a fall; Wilson score
   interval. As in the thesis, a run ends at its last step: a fall in the run's short tail after
   it (the sampler's last cycle may end there) is not a fall here; ``late_falls`` counts them.
@@ -85,16 +85,18 @@ def bootstrap_mean_interval(values: Sequence[float], confidence: float = 0.95, *
 def fraction_interval(fractions: Sequence[float], confidence: float = 0.95, *,
                       n_boot: int = N_BOOT, rng: np.random.Generator | int | None = 0
                       ) -> tuple[float, float]:
-    """Interval of the mean of per-run fractions in [0, 1]: the bootstrap interval, widened to
-    the Wilson bounds of P(fraction = 1) (a lower bound of the mean) and P(fraction > 0) (an
-    upper bound) where those are wider. Widening only adds coverage."""
+    """Interval of the mean of per-run fractions in [0, 1]: the percentile bootstrap; if every
+    run completed (every fraction 1), the Wilson lower bound of n/n complete runs (the mean is at
+    least the share of complete runs) and 1; if no run walked a step, 0 and the Wilson upper
+    bound of 0/n (the mean is at most the share of runs with a step)."""
     f = np.asarray(fractions, dtype=float)
     if f.size == 0:
         return math.nan, math.nan
-    lo, hi = bootstrap_mean_interval(f, confidence, n_boot=n_boot, rng=rng)
-    complete_lo = wilson_interval(int((f >= 1).sum()), f.size, confidence)[0]
-    nonzero_hi = wilson_interval(int((f > 0).sum()), f.size, confidence)[1]
-    return min(lo, complete_lo), max(hi, nonzero_hi)
+    if (f >= 1).all():
+        return wilson_interval(f.size, f.size, confidence)[0], 1.0
+    if (f <= 0).all():
+        return 0.0, wilson_interval(0, f.size, confidence)[1]
+    return bootstrap_mean_interval(f, confidence, n_boot=n_boot, rng=rng)
 
 
 def steps_walked(*, fell: bool | None, fall_time_s: float | None, start_s: float,

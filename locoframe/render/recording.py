@@ -121,9 +121,7 @@ class PoseRecorder:
         self.dt = backend.dt
         self.fps = fps
         self._every = 1.0 / fps
-        self._indicators = [CoPContacts(), ZMP(), CMP()]
-        for ind in self._indicators:
-            ind.reset(robot, backend.body_names)
+        self._indicators = point_indicators(robot, backend.body_names)
         self._f_min = LOAD_FRACTION * robot.mass * GRAVITY
         self._rows: list[dict[str, Any]] = []
         self._next_k = 0
@@ -154,52 +152,73 @@ class PoseRecorder:
                                "q": backend.joint_state()[0].copy()})
 
     def _from_snapshot(self, t: float, backend: Backend) -> dict[str, Any]:
-        snap = backend.snapshot()
-        cop, zmp, cmp = (ind.measure(snap, self.robot, {}) for ind in self._indicators)
-        c = snap.contacts
-        fn = (c.force * c.normal).sum(axis=1) if len(c.body) else np.zeros(0)
-        e = snap.external
-        force = e.force.sum(axis=0) if len(e.body) else np.zeros(3)
-        point = e.point[0] if len(e.body) else np.zeros(3)
-        return {"t": t, "base_pos": snap.base_pos.copy(), "base_quat": snap.base_quat.copy(),
-                "q": np.array(snap.q), "link_pos": snap.link_pos, "link_rot": snap.link_rot,
-                "com": com(snap), "cop": np.asarray(cop, float), "zmp": np.asarray(zmp, float),
-                "cmp": np.asarray(cmp, float),
-                "hull": support_polygon(c.position, fn, self._f_min),
-                "push_force": force, "push_point": np.array(point, float)}
+        return frame_row(t, backend.snapshot(), self.robot, self._indicators, self._f_min)
 
     def recording(self, *, fall_time_s: float | None = None,
                   meta: dict[str, Any] | None = None) -> Recording:
         """The frames so far as a :class:`Recording`."""
-        rows, n = self._rows, len(self.backend.body_names)
-        f, nj = len(rows), len(self.robot.joint_names)
-        nan3 = np.full(3, np.nan)
-        nan2 = np.full(2, np.nan)
+        return recording_from_rows(self._rows, self.robot, self.backend, fps=self.fps,
+                                   overlays=self.overlays, fall_time_s=fall_time_s, meta=meta)
 
-        def stack(key: str, empty: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
-            if not rows:
-                return np.zeros((0, *shape))
-            values = [r.get(key) for r in rows]
-            return np.array([empty if v is None else v for v in values],
-                            dtype=float).reshape(f, *shape)
 
-        hulls = [r.get("hull", np.zeros((0, 2))) for r in rows]
-        starts = np.concatenate([[0], np.cumsum([len(h) for h in hulls])]).astype(np.int64)
-        info = {"backend": self.backend.name, "engine": self.backend.describe(),
-                "robot": self.robot.name, "robot_spec": str(self.robot.spec_path),
-                "fps": self.fps, "dt": self.dt, "overlays": self.overlays,
-                "body_names": list(self.backend.body_names),
-                "joint_names": list(self.robot.joint_names),
-                "feet": [self.robot.foot(s).link for s in ("left", "right")],
-                "torso_link": self.robot.spec.torso_link, **(meta or {})}
-        return Recording(
-            meta=info, t=np.array([r["t"] for r in rows], float),
-            base_pos=stack("base_pos", nan3, (3,)), base_quat=stack("base_quat", np.zeros(4), (4,)),
-            q=stack("q", np.zeros(nj), (nj,)),
-            link_pos=stack("link_pos", np.full((n, 3), np.nan), (n, 3)),
-            link_rot=stack("link_rot", np.full((n, 3, 3), np.nan), (n, 3, 3)),
-            com=stack("com", nan3, (3,)), cop=stack("cop", nan2, (2,)),
-            zmp=stack("zmp", nan2, (2,)), cmp=stack("cmp", nan2, (2,)),
-            hull_xy=(np.concatenate(hulls).reshape(-1, 2) if hulls else np.zeros((0, 2))),
-            hull_start=starts, push_force=stack("push_force", np.zeros(3), (3,)),
-            push_point=stack("push_point", np.zeros(3), (3,)), fall_time_s=fall_time_s)
+def point_indicators(robot: Robot, body_names: tuple[str, ...]) -> list[Any]:
+    """The CoP, ZMP and CMP indicators (:mod:`locoframe.indicators.points`), reset."""
+    out = [CoPContacts(), ZMP(), CMP()]
+    for ind in out:
+        ind.reset(robot, body_names)
+    return out
+
+
+def frame_row(t: float, snap: Any, robot: Robot, indicators: list[Any], f_min: float
+              ) -> dict[str, Any]:
+    """One frame from a snapshot: poses, CoM, CoP, ZMP, CMP, support polygon (contacts with
+    a normal force above ``f_min``, N), the external force."""
+    cop, zmp, cmp = (ind.measure(snap, robot, {}) for ind in indicators)
+    c = snap.contacts
+    fn = (c.force * c.normal).sum(axis=1) if len(c.body) else np.zeros(0)
+    e = snap.external
+    force = e.force.sum(axis=0) if len(e.body) else np.zeros(3)
+    point = e.point[0] if len(e.body) else np.zeros(3)
+    return {"t": t, "base_pos": snap.base_pos.copy(), "base_quat": snap.base_quat.copy(),
+            "q": np.array(snap.q), "link_pos": snap.link_pos, "link_rot": snap.link_rot,
+            "com": com(snap), "cop": np.asarray(cop, float), "zmp": np.asarray(zmp, float),
+            "cmp": np.asarray(cmp, float), "hull": support_polygon(c.position, fn, f_min),
+            "push_force": force, "push_point": np.array(point, float)}
+
+
+def recording_from_rows(rows: list[dict[str, Any]], robot: Robot, backend: Backend, *,
+                        fps: float, overlays: bool, fall_time_s: float | None = None,
+                        meta: dict[str, Any] | None = None) -> Recording:
+    """A :class:`Recording` of frame rows (:func:`frame_row`, or poses only)."""
+    n = len(backend.body_names)
+    f, nj = len(rows), len(robot.joint_names)
+    nan3 = np.full(3, np.nan)
+    nan2 = np.full(2, np.nan)
+
+    def stack(key: str, empty: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+        if not rows:
+            return np.zeros((0, *shape))
+        values = [r.get(key) for r in rows]
+        return np.array([empty if v is None else v for v in values],
+                        dtype=float).reshape(f, *shape)
+
+    hulls = [r.get("hull", np.zeros((0, 2))) for r in rows]
+    starts = np.concatenate([[0], np.cumsum([len(h) for h in hulls])]).astype(np.int64)
+    info = {"backend": backend.name, "engine": backend.describe(),
+            "robot": robot.name, "robot_spec": str(robot.spec_path),
+            "fps": fps, "dt": backend.dt, "overlays": overlays,
+            "body_names": list(backend.body_names),
+            "joint_names": list(robot.joint_names),
+            "feet": [robot.foot(s).link for s in ("left", "right")],
+            "torso_link": robot.spec.torso_link, **(meta or {})}
+    return Recording(
+        meta=info, t=np.array([r["t"] for r in rows], float),
+        base_pos=stack("base_pos", nan3, (3,)), base_quat=stack("base_quat", np.zeros(4), (4,)),
+        q=stack("q", np.zeros(nj), (nj,)),
+        link_pos=stack("link_pos", np.full((n, 3), np.nan), (n, 3)),
+        link_rot=stack("link_rot", np.full((n, 3, 3), np.nan), (n, 3, 3)),
+        com=stack("com", nan3, (3,)), cop=stack("cop", nan2, (2,)),
+        zmp=stack("zmp", nan2, (2,)), cmp=stack("cmp", nan2, (2,)),
+        hull_xy=(np.concatenate(hulls).reshape(-1, 2) if hulls else np.zeros((0, 2))),
+        hull_start=starts, push_force=stack("push_force", np.zeros(3), (3,)),
+        push_point=stack("push_point", np.zeros(3), (3,)), fall_time_s=fall_time_s)

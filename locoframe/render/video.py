@@ -305,7 +305,13 @@ def side_by_side(panes: Sequence[PaneRenderer], stride: int = 1) -> Iterator[np.
             frame = pane.frame(j)
             cache[k] = frame
             row.append(frame)
-        yield row[0] if len(row) == 1 else np.concatenate(row, axis=1)
+        if len(row) == 1:
+            yield row[0]
+            continue
+        frame = np.concatenate(row, axis=1)
+        for k in range(1, len(row)):  # a thin line between panes
+            frame[:, k * row[0].shape[1]] = 90
+        yield frame
 
 
 def write_video(path: str | Path, frames: Iterable[np.ndarray], fps: float) -> int:
@@ -400,3 +406,43 @@ def render_frame(recording: Recording, i: int = -1, *,
         return pane.frame(i % len(recording))
     finally:
         scenes.close()
+
+
+class LiveRenderer:
+    """Frames of a running simulation, one at a time (a Gymnasium env's ``render()``): the
+    camera follows the root with an exponential filter of ``options.camera.smooth_s``."""
+
+    def __init__(self, robot: Robot, options: RenderOptions | None = None, *,
+                 label: str = "", fps: float = 30.0):
+        self.robot, self.options, self.label, self.fps = robot, options or RenderOptions(), \
+            label, fps
+        self._scenes = Scenes()
+        self.scene = self._scenes.get(robot)
+        self._pane: PaneRenderer | None = None
+        self._xy: np.ndarray | None = None
+
+    def reset(self, first: Recording) -> None:
+        """A new episode starting from the (one-frame) recording ``first``."""
+        self._pane = PaneRenderer(first, self.robot, self.scene, self.options, label=self.label)
+        self._xy = None
+
+    def frame(self, rec: Recording, dt: float) -> np.ndarray:
+        """The picture of the one-frame recording ``rec``, ``dt`` s after the previous one."""
+        if self._pane is None:
+            self.reset(rec)
+        pane = self._pane
+        pane.rec = rec
+        xy = rec.base_pos[0, :2]
+        if not np.isfinite(xy).all():
+            xy = self._xy if self._xy is not None else np.zeros(2)
+        if self._xy is None:
+            self._xy = xy.copy()
+        else:
+            a = min(1.0, dt / max(self.options.camera.smooth_s / 2, 1e-9))
+            self._xy = self._xy + a * (xy - self._xy)
+        pane.path = self._xy[None, :]
+        return pane.frame(0)
+
+    def close(self) -> None:
+        """Release the renderer's PyBullet client."""
+        self._scenes.close()

@@ -85,6 +85,8 @@ def test_fraction_interval_does_not_collapse_when_every_run_completes() -> None:
     assert lo == pytest.approx(wilson_interval(10, 10)[0]) and hi == 1.0
     lo, hi = fraction_interval([0.0] * 10)
     assert lo == 0.0 and hi == pytest.approx(wilson_interval(0, 10)[1])
+    mixed = [1.0] * 6 + [0.5, 0.25, 0.0, 0.75]
+    assert fraction_interval(mixed, rng=2) == bootstrap_mean_interval(mixed, rng=2)
 
 
 def test_steps_walked_counts_half_cycles_after_the_start_up() -> None:

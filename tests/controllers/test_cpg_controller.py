@@ -227,9 +227,12 @@ def test_plot_cpg_writes_the_figures(tmp_path: Path, hoap2, gait) -> None:
 #: (strict: a fix shows up as XPASS).
 ENGINE_LIMITS = {
     ("dart", "same_targets_same_walk"): (
-        "DART amplifies target differences of 2e-10 rad (cpg rk4 / phase Euler against sine) "
-        "into 20 s distances -28.5 % / +86.7 % (starter gait, seed 0); MuJoCo 1e-7, PyBullet "
-        "2e-9"),
+        "DART amplifies target differences of 2e-10 rad (cpg rk4 against sine) into a 20 s "
+        "distance of 0.293 m against 0.359 m (-18 %; starter gait, seed 0); MuJoCo and PyBullet "
+        "agree within 1 %"),
+    ("dart", "euler_bias_visible"): (
+        "the same amplification hides Euler's amplitude bias on DART: |euler - sine| = 0.0014 m "
+        "but |rk4 - sine| = 0.066 m over 20 s (starter gait, seed 0)"),
 }
 
 
@@ -354,9 +357,10 @@ def test_cpg_walks_as_the_sine_it_encodes(request, walks) -> None:
         assert res.forward_m == pytest.approx(sine.forward_m, rel=0.01), label
 
 
-def test_cpg_euler_walk_shows_its_amplitude_bias(walks) -> None:
+def test_cpg_euler_walk_shows_its_amplitude_bias(request, walks) -> None:
     """Cartesian Euler (the thesis' choice) has the O(Δt ω² / γ μ) amplitude bias (above), far
     above RK4's error: its walk departs from the sine's by more than RK4's does."""
+    _engine_limit(request, walks["backend"], "euler_bias_visible")
     sine = walks["sine"].forward_m
     euler, rk4 = walks["cpg euler"].forward_m, walks["cpg rk4"].forward_m
     assert abs(euler - sine) > abs(rk4 - sine)

@@ -1,0 +1,378 @@
+"""``locoframe/Walk-v0``: a biped walking on any engine, as a Gymnasium environment.
+
+One env step is ``control_dt`` of simulated time (default 0.02 s: 20 physics steps at the
+default 1 ms), each physics step exactly the body of the episode loop
+(:func:`locoframe.experiments.episode.run_episode`): controller (residual mode), target filter,
+pushes, step, fall check. With a zero residual the env walks the same walk as
+``locoframe walk`` with the same seed, step for step (tests/test_gym.py).
+
+Action (``Box(-1, 1, (n,), float32)``, n = the robot's roles in role order):
+
+* ``controller=None`` (default): joint position targets, role convention, normalised to the
+  joint ranges: ``target = mid + a * half_range`` per role, held for the env step (the target
+  filter still rate-limits them as on every run);
+* ``controller="sine"`` or ``"cpg"``: a residual on that gait's targets, evaluated every physics
+  step: ``target = gait(t) + residual_scale * a * half_range``.
+
+Observation (``Box``, float32, only what the robot's own sensors measure, read at the end of the
+env step; bounds in :data:`OBS_LIMITS`, values clipped to them): joint angles (n) and
+velocities (n), role order and convention; the eight foot load sensors (left front-left,
+front-right, back-left, back-right, then right), N; the torso IMU: orientation (4, wxyz), gyro
+(3, rad/s, torso frame), specific force (3, m/s², torso frame, velocity differenced over the env
+step). ``env.unwrapped.observation_names`` names every entry.
+
+Reward, per env step (weights in :class:`RewardWeights`):
+``forward * v_forward + alive - action * mean(a²) - fall * [fell this step]``, v_forward the
+root's displacement along the initial heading over the step divided by ``control_dt`` (m/s).
+``info["reward_terms"]`` has each term.
+
+Termination: the robot's fall criterion (:class:`~locoframe.experiments.episode.FallCheck`,
+checked after every physics step), or the engine diverging (``info["diverged"]``). Truncation:
+``duration_s`` of controller time.
+
+``info``: ``t`` (controller time, s), ``forward_m``, ``lateral_m`` (from the start),
+``pushes`` (the perturbations' log so far), ``reward_terms``; after ``reset`` also
+``episode_seed``. With ``indicator_every=N`` (N >= 1), every N-th env step also carries the
+stability indicators ``cop``, ``zmp``, ``cmp`` (ground points, m, world frame) and
+``support_margin`` (signed distance of each to the support polygon, m, positive inside),
+measured on the snapshot of that env step's last physics step (N = 5: 10 Hz at the default
+``control_dt``, about the rate ``walk --out`` samples at). The default, 0, reads no snapshot:
+one costs 0.5 to 1 ms, a quarter to a half of an env step's physics on MuJoCo
+(``benchmarks/bench_gym.py``).
+
+Seeding follows Gymnasium: ``reset(seed=s)`` seeds ``self.np_random``; each reset draws an
+episode seed from it, and the episode is :func:`run_episode`'s with that seed (controller and
+perturbation generators spawned from it the same way).
+
+``render_mode="rgb_array"``: :class:`~locoframe.render.video.LiveRenderer` (PyBullet's
+TinyRenderer, the same picture as ``walk --video``), ``render_size`` pixels.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from pydantic import BaseModel, ConfigDict
+
+from locoframe.analysis.support_polygon import signed_distances, support_polygon
+from locoframe.backend import GRAVITY
+from locoframe.backend_core import MAX_ROOT_SPEED, MAX_SPEED
+from locoframe.controller import Observation
+from locoframe.errors import ConfigError, SimulationDivergedError
+from locoframe.experiments.episode import FallCheck, hold, place_standing
+from locoframe.indicators.points import LOAD_FRACTION
+from locoframe.perturbation import Perturbation
+from locoframe.registry import get_registry
+from locoframe.render.recording import frame_row, point_indicators, recording_from_rows
+from locoframe.rotations import yaw
+from locoframe.sensors import RobotSensors
+from locoframe.servo import TargetFilter
+from locoframe.session import Session, make_controller, resolve_gait
+
+#: Observation bounds per block (low, high): beyond them a reading is clipped. Joint speeds
+#: and the gyro cannot pass them without the divergence rule ending the episode first
+#: (docs/engines.md §1).
+OBS_LIMITS = {"q": (-2 * math.pi, 2 * math.pi), "qd": (-MAX_SPEED, MAX_SPEED),
+              "foot_loads": (0.0, 1.0e4), "orientation": (-1.0, 1.0),
+              "gyro": (-MAX_ROOT_SPEED, MAX_ROOT_SPEED), "accel": (-1.0e4, 1.0e4)}
+
+
+class RewardWeights(BaseModel):
+    """The reward's weights (documented in the module docstring)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    forward: float = 10.0  # per m/s of forward root velocity
+    alive: float = 0.05  # per env step not fallen
+    action: float = 0.01  # per unit of mean squared action
+    fall: float = 1.0  # once, on the step the robot falls (or the engine diverges)
+
+
+def _perturbations(spec: Any) -> list[Perturbation]:
+    """``None``, a registered name, ``{"name": ..., **params}``, an instance, or a list."""
+    if spec is None:
+        return []
+    if isinstance(spec, (list, tuple)):
+        return [p for s in spec for p in _perturbations(s)]
+    if isinstance(spec, Perturbation):
+        return [spec]
+    reg = get_registry()
+    if isinstance(spec, str):
+        return [reg.get("perturbations", spec)()]
+    if isinstance(spec, dict) and "name" in spec:
+        params = {k: v for k, v in spec.items() if k != "name"}
+        return [reg.get("perturbations", spec["name"])(params)]
+    raise ConfigError(f"perturbation {spec!r}: expected a name, {{'name': ..., params}}, a "
+                      "Perturbation or a list of them", field="perturbation")
+
+
+class WalkEnv(gym.Env):
+    """The walking robot as a Gymnasium env (see the module docstring)."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(self, backend: str = "mujoco", robot: str = "hoap2", gait: str | None = None,
+                 controller: str | None = None, perturbation: Any = None, *,
+                 controller_params: dict[str, Any] | None = None,
+                 backend_settings: dict[str, Any] | None = None, control_dt: float = 0.02,
+                 duration_s: float = 20.0, settle_s: float = 0.5, residual_scale: float = 0.2,
+                 reward_weights: dict[str, float] | None = None, indicator_every: int = 0,
+                 render_mode: str | None = None, render_size: tuple[int, int] = (320, 240)):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode {render_mode!r}; allowed: None or 'rgb_array'",
+                              field="render_mode")
+        self.render_mode = render_mode
+        self.session = Session(backend, robot, backend_settings)
+        self.robot, self.backend = self.session.robot, self.session.backend
+        r, b = self.robot, self.backend
+        self.dt = b.dt
+        self.frame_skip = round(control_dt / self.dt)
+        if self.frame_skip < 1 or not math.isfinite(control_dt):
+            raise ConfigError(f"control_dt {control_dt!r} s is below the physics step "
+                              f"{self.dt!r} s", field="control_dt")
+        self.control_dt = self.frame_skip * self.dt
+        if not (duration_s > 0 and settle_s >= 0 and residual_scale >= 0):
+            raise ConfigError("duration_s must be > 0, settle_s and residual_scale >= 0 (got "
+                              f"{duration_s!r}, {settle_s!r}, {residual_scale!r})",
+                              field="duration_s")
+        self.n_steps = round(duration_s / self.dt)
+        self.settle_s, self.residual_scale = settle_s, residual_scale
+        self.weights = RewardWeights.model_validate(reward_weights or {})
+        if not (isinstance(indicator_every, int) and indicator_every >= 0):
+            raise ConfigError(f"indicator_every {indicator_every!r}: expected an integer >= 0 "
+                              "(env steps between indicator readings; 0: none)",
+                              field="indicator_every")
+        self.indicator_every = indicator_every
+        # controller (residual mode) and its gait
+        self.controller = None
+        self.gait_name = None
+        if controller is not None:
+            self.gait_name, sine = resolve_gait(r, gait)
+            self.controller = make_controller(controller, r, sine, controller_params)
+        elif gait is not None or controller_params:
+            raise ConfigError("gait and controller_params need a controller (the residual "
+                              "mode): controller='sine' or 'cpg'", field="controller")
+        self.perturbations = _perturbations(perturbation)
+        # action: role targets normalised to the joint ranges (role convention)
+        lo, hi = r.sign * r.joint_lower, r.sign * r.joint_upper
+        self._lo, self._hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        self._mid, self._half = (self._lo + self._hi) / 2, (self._hi - self._lo) / 2
+        nj = len(r.roles)
+        self.action_space = spaces.Box(-1.0, 1.0, (nj,), np.float32)
+        blocks = [("q", nj), ("qd", nj), ("foot_loads", 8), ("orientation", 4), ("gyro", 3),
+                  ("accel", 3)]
+        low = np.concatenate([np.full(k, OBS_LIMITS[name][0]) for name, k in blocks])
+        high = np.concatenate([np.full(k, OBS_LIMITS[name][1]) for name, k in blocks])
+        self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32),
+                                            dtype=np.float32)
+        self._obs_low64 = self.observation_space.low.astype(float)
+        self._obs_high64 = self.observation_space.high.astype(float)
+        self._obs_buf = np.empty(self.observation_space.shape)
+        self._sign = r.sign
+        sides = [f"{s}_{c}" for s in ("left", "right")
+                 for c in ("front_left", "front_right", "back_left", "back_right")]
+        self.observation_names = (
+            [f"q.{role}" for role in r.roles] + [f"qd.{role}" for role in r.roles]
+            + [f"load.{s}" for s in sides] + [f"imu.orientation.{c}" for c in "wxyz"]
+            + [f"imu.gyro.{c}" for c in "xyz"] + [f"imu.accel.{c}" for c in "xyz"])
+        self._indicators = point_indicators(r, b.body_names)
+        self._f_min = LOAD_FRACTION * r.mass * GRAVITY
+        self._fallen = FallCheck(r)
+        self._renderer = None
+        self._render_size = render_size
+        self._k = 0
+        self._done = True
+        self._row: dict[str, Any] | None = None
+        place_standing(b, r)  # a pose for render() before the first reset
+
+    # -- Gymnasium API ------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Stand, settle ``settle_s``, start the controller and perturbations."""
+        super().reset(seed=seed)
+        episode_seed = int(self.np_random.integers(2**63 - 1))
+        r, b = self.robot, self.backend
+        rng = np.random.default_rng(episode_seed)
+        ctrl_rng, *pert_rngs = rng.spawn(1 + len(self.perturbations))
+        self.diverged: str | None = None
+        try:
+            place_standing(b, r)
+            hold(b, r.standing_joints, self.settle_s)
+        except SimulationDivergedError as exc:  # nothing to walk from
+            raise ConfigError(f"the robot does not stand on {b.name}: {exc}") from exc
+        q_start = b.joint_state()[0]
+        if self.controller is not None:
+            self.controller.reset(r, ctrl_rng, dt=self.dt, q0=r.sign * q_start)
+        for p, g in zip(self.perturbations, pert_rngs, strict=True):
+            p.reset(g, b, r)
+        self._start, quat0 = b.base_pose()
+        self._start = self._start.copy()
+        heading = yaw(quat0)
+        self._cos, self._sin = math.cos(heading), math.sin(heading)
+        self._obs = Observation(RobotSensors(b, r))  # the controller's view
+        self._sensors = RobotSensors(b, r)  # the policy's view (its own IMU differencing)
+        self._targets = TargetFilter(r, self.dt, q_start)
+        self._buf = np.empty(len(r.roles))
+        self._k = 0
+        self._env_steps = 0
+        self._done = False
+        self._forward = self._lateral = 0.0
+        self._row = None
+        self._start_row = self._pose_row()
+        if self._renderer is not None:
+            self._renderer.reset(self._frame_recording(self._start_row))
+        return self._observation(), {"t": 0.0, "forward_m": 0.0, "lateral_m": 0.0,
+                                     "episode_seed": episode_seed}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """``control_dt`` of simulated time with this action."""
+        if self._done:
+            raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
+        a = np.array(action, dtype=float).reshape(self.action_space.shape)
+        np.minimum(np.maximum(a, -1.0, out=a), 1.0, out=a)  # np.clip without its wrapper
+        b, ctrl = self.backend, self.controller
+        ctrl_step = ctrl.step if ctrl is not None else None
+        obs, targets, perts = self._obs, self._targets, self.perturbations
+        set_targets, step, base_pose = b.set_targets, b.step, b.base_pose
+        fallen, dt = self._fallen, self.dt
+        residual = self.residual_scale * self._half * a if ctrl is not None else None
+        role = None if ctrl is not None else self._mid + self._half * a
+        self._env_steps += 1
+        every = self.indicator_every
+        measure = every > 0 and self._env_steps % every == 0
+        snap_at = self.frame_skip - 1 if (measure or self.render_mode) else -1
+        buf = self._buf
+        fell = False
+        k = self._k
+        try:
+            for i in range(self.frame_skip):  # the body of run_episode's loop
+                t = k * dt
+                obs.advance(t)
+                if ctrl_step is not None:
+                    set_targets(targets(np.add(ctrl_step(t, obs), residual, out=buf)))
+                else:
+                    set_targets(targets(role))
+                for p in perts:
+                    p.apply(t, b)
+                if i == snap_at:
+                    b.prepare_snapshot()
+                step()
+                k += 1
+                pos, quat = base_pose()
+                if fallen(pos, quat):
+                    fell = True
+                    break
+        except SimulationDivergedError as exc:
+            self.diverged = str(exc)
+        steps = k - self._k
+        self._k = k
+        self._row = None
+        diverged = self.diverged is not None
+        terminated = fell or diverged
+        truncated = not terminated and k >= self.n_steps
+        self._done = terminated or truncated
+        # reward
+        w = self.weights
+        if diverged:
+            v_forward = 0.0
+        else:
+            d = base_pose()[0][:2] - self._start[:2]
+            forward = self._cos * d[0] + self._sin * d[1]
+            self._lateral = -self._sin * d[0] + self._cos * d[1]
+            v_forward = (forward - self._forward) / (steps * dt) if steps else 0.0
+            self._forward = forward
+        terms = {"forward": w.forward * v_forward, "alive": 0.0 if terminated else w.alive,
+                 "action": -w.action * float(a.dot(a)) / len(a),
+                 "fall": -w.fall if terminated else 0.0}
+        reward = float(sum(terms.values()))
+        info: dict[str, Any] = {"t": k * dt, "forward_m": float(self._forward),
+                                "lateral_m": float(self._lateral), "reward_terms": terms,
+                                "pushes": (copy.deepcopy([e for p in perts for e in p.log()])
+                                           if perts else [])}
+        if diverged:
+            info["diverged"] = self.diverged
+        elif snap_at >= 0 and steps == self.frame_skip:
+            snap = b.snapshot()
+            if self.render_mode is not None:
+                self._row = frame_row((k - 1) * dt, snap, self.robot, self._indicators,
+                                      self._f_min)
+            if measure:
+                info.update(self._indicator_info(snap))
+        return (self._observation() if not diverged else self._last_obs.copy(), reward,
+                terminated, truncated, info)
+
+    def render(self) -> np.ndarray | None:
+        """The current state as an RGB image (h, w, 3) uint8 (``render_mode="rgb_array"``)."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode: pass render_mode='rgb_array'")
+            return None
+        if self._renderer is None:
+            from locoframe.render.video import LiveRenderer, RenderOptions
+
+            w, h = self._render_size
+            self._renderer = LiveRenderer(self.robot, RenderOptions(width=w, height=h),
+                                          label=self.backend.name)
+            start = getattr(self, "_start_row", None)
+            if start is not None:
+                self._renderer.reset(self._frame_recording(start))
+        row = self._row if self._row is not None else self._pose_row()
+        return self._renderer.frame(self._frame_recording(row), self.control_dt)
+
+    def close(self) -> None:
+        """Release the engine and the renderer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if getattr(self, "session", None) is not None:
+            self.session.close()
+            self.session = None
+
+    # -- helpers ------------------------------------------------------------------------
+    def _observation(self) -> np.ndarray:
+        """The sensors' readings into one preallocated vector, clipped to the space."""
+        s, out, n = self._sensors, self._obs_buf, len(self.robot.roles)
+        q, qd = self.backend.joint_state()
+        np.multiply(self._sign, q, out=out[:n])
+        np.multiply(self._sign, qd, out=out[n:2 * n])
+        out[2 * n:2 * n + 8] = s.foot_loads().reshape(8)
+        imu = s.imu()
+        out[2 * n + 8:2 * n + 12] = imu["orientation"]
+        out[2 * n + 12:2 * n + 15] = imu["gyro"]
+        out[2 * n + 15:] = imu["accel"]
+        np.minimum(np.maximum(out, self._obs_low64, out=out), self._obs_high64, out=out)
+        if not math.isfinite(float(out.sum())):  # a NaN reading (never seen): zero
+            out[~np.isfinite(out)] = 0.0
+        obs = out.astype(np.float32)
+        self._last_obs = obs
+        return obs.copy()
+
+    def _indicator_info(self, snap: Any) -> dict[str, Any]:
+        """CoP, ZMP, CMP (the indicators of :mod:`locoframe.indicators.points`) and their
+        signed distances to the support polygon."""
+        cop, zmp, cmp = (np.array(ind.measure(snap, self.robot, {}), float)
+                         for ind in self._indicators)
+        c = snap.contacts
+        fn = (c.force * c.normal).sum(axis=1) if len(c.body) else np.zeros(0)
+        hull = support_polygon(c.position, fn, self._f_min)
+        points = np.array([cop, zmp, cmp])
+        margins = np.full(3, np.nan)
+        finite = np.isfinite(points).all(axis=1)
+        if len(hull) and finite.any():
+            margins[finite] = signed_distances(points[finite], hull)
+        return {"cop": cop, "zmp": zmp, "cmp": cmp,
+                "support_margin": {"cop": float(margins[0]), "zmp": float(margins[1]),
+                                   "cmp": float(margins[2])}}
+
+    def _pose_row(self) -> dict[str, Any]:
+        pos, quat = self.backend.base_pose()
+        return {"t": self._k * self.dt, "base_pos": pos.copy(), "base_quat": quat.copy(),
+                "q": self.backend.joint_state()[0].copy()}
+
+    def _frame_recording(self, row: dict[str, Any]) -> Any:
+        return recording_from_rows([row], self.robot, self.backend, fps=1 / self.control_dt,
+                                   overlays="cop" in row)

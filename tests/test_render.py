@@ -1,0 +1,130 @@
+"""Video of any run: ``walk --video`` writes a playable MP4 on every installed engine (read back
+with imageio: frame count and size), a recorded run renders later (``render``, side by side,
+GIF), the renderer poses the robot where the engine had it, the overlays land where the camera
+puts them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from locoframe.experiments.episode import run_episode
+from locoframe.registry import get_registry
+from locoframe.render import PoseRecorder, RenderOptions, load_recording
+from locoframe.render.camera import Camera, CameraSpec
+from locoframe.session import Session, make_controller, resolve_gait
+
+pytest.importorskip("pybullet")  # the renderer (TinyRenderer)
+imageio = pytest.importorskip("imageio.v2")
+pytest.importorskip("imageio_ffmpeg")
+
+BACKENDS = sorted(get_registry().classes("backends"))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_walk_video_is_a_playable_mp4(backend: str, tmp_path: Path) -> None:
+    """``locoframe walk --duration 2 --video out.mp4`` (the command line's own entry, run in
+    this process to spare the tests an interpreter start per engine)."""
+    from locoframe.cli import run
+
+    video = tmp_path / "out.mp4"
+    assert run(["walk", "--backend", backend, "--duration", "2", "--video", str(video)]) == 0
+    reader = imageio.get_reader(str(video), format="FFMPEG")
+    try:
+        meta = reader.get_meta_data()
+        assert meta["codec"] == "h264" and meta["size"] == (320, 240)
+        assert meta["fps"] == pytest.approx(30.0)
+        assert reader.count_frames() == 60  # 2 s at 30 frames per s
+        frame = reader.get_data(30)
+    finally:
+        reader.close()
+    assert frame.shape == (240, 320, 3) and frame.std() > 10  # a picture, not a blank
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
+    """A 0.5 s walk on the first installed engine, recorded and saved like ``walk --out``."""
+    folder = tmp_path_factory.mktemp("run")
+    with Session(BACKENDS[0], "hoap2") as s:
+        _, sine = resolve_gait(s.robot, None)
+        recorder = PoseRecorder(s.robot, s.backend, fps=30)
+        run_episode(s.backend, s.robot, make_controller("sine", s.robot, sine),
+                    duration_s=0.5, seed=0, settle_s=0.2, observers=[recorder])
+        rec = recorder.recording()
+    rec.save(folder / "poses.npz")
+    return folder, rec
+
+
+def test_recording_round_trip(recorded) -> None:
+    folder, rec = recorded
+    back = load_recording(folder)
+    assert len(back) == len(rec) == 15  # frames at t = 0, 1/30, ..., < 0.5 s
+    frames = np.arange(len(back)) / 30  # each frame at the step nearest to it
+    assert np.abs(back.t - frames).max() <= rec.meta["dt"] / 2 + 1e-12
+    for key in ("base_pos", "q", "link_pos", "cop", "zmp", "cmp", "hull_xy", "hull_start"):
+        np.testing.assert_array_equal(getattr(back, key), getattr(rec, key))
+    assert back.meta["backend"] == BACKENDS[0] and back.meta["robot"] == "hoap2"
+    assert np.isfinite(back.cop).all() and len(back.hull(0)) >= 3  # standing on two feet
+
+
+def test_renderer_poses_the_robot_where_the_engine_had_it(recorded) -> None:
+    """The PyBullet scene posed from root pose and joint angles puts every recorded link frame
+    where the engine reported it."""
+    from locoframe.render.tiny import RobotScene
+    from locoframe.render.video import recording_robot
+
+    _, rec = recorded
+    robot = recording_robot(rec)
+    scene = RobotScene(robot)
+    try:
+        names = rec.meta["body_names"]
+        for i in (0, len(rec) - 1):
+            scene.pose(rec.q[i], rec.base_pos[i], rec.base_quat[i])
+            for b, name in enumerate(names):
+                pos, rot = scene.link_frame(name)
+                np.testing.assert_allclose(pos, rec.link_pos[i, b], atol=1e-5)
+                np.testing.assert_allclose(rot, rec.link_rot[i, b], atol=1e-5)
+    finally:
+        scene.close()
+
+
+def test_camera_projects_its_target_to_the_centre() -> None:
+    cam = Camera(CameraSpec(), 320, 240, heading=0.3, scale=0.3)
+    cam.move(np.array([1.0, -2.0]))
+    px, front = cam.project(cam.target)
+    assert front.all()
+    np.testing.assert_allclose(px[0], [160.0, 120.0], atol=1e-9)
+    _, behind = cam.project(cam.eye + (cam.eye - cam.target))
+    assert not behind.any()
+
+
+def test_render_command_side_by_side_gif(recorded, tmp_path: Path) -> None:
+    from locoframe.cli import run
+
+    folder, _ = recorded
+    gif = tmp_path / "both.gif"
+    assert run(["render", str(folder), str(folder / "poses.npz"), "--video", str(gif),
+                "--video-size", "160x120"]) == 0
+    reader = imageio.get_reader(str(gif))
+    try:
+        frames = [f for f in reader]
+    finally:
+        reader.close()
+    assert len(frames) == 8  # 15 frames at 30 per s, every 2nd (GIFs at most 25 per s)
+    assert frames[0].shape[:2] == (120, 320)  # two 160 x 120 panes
+
+
+def test_video_options_are_checked() -> None:
+    from locoframe.cli import run
+    from locoframe.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="even"):
+        RenderOptions(width=321)
+    with pytest.raises(ConfigError, match=r"video.*\.mp4"):
+        run(["walk", "--video", "a.avi"])
+    with pytest.raises(ConfigError, match="video_size"):
+        run(["walk", "--video", "a.mp4", "--video-size", "320x241"])
+    with pytest.raises(ConfigError, match="--video"):
+        run(["walk", "--side-by-side", ",".join(BACKENDS * 2)])
