@@ -196,7 +196,7 @@ class Backend(ABC):
         calls this every step); the conformance suite checks it against ``contacts()``.
         """
         c = self.contacts()
-        keep = np.isin(c.body, bodies)
+        keep = (c.body[:, None] == np.asarray(bodies)[None, :]).any(axis=1)  # not np.isin: slow
         return c.body[keep], c.position[keep], (c.force[keep] * c.normal[keep]).sum(axis=1)
 
     def engine_joint_torques(self) -> np.ndarray:
