@@ -25,6 +25,7 @@ test: setup
 bench: setup
 	$(BIN)/python benchmarks/bench_step_rate.py
 	$(BIN)/python benchmarks/bench_cpg.py
+	$(BIN)/python benchmarks/bench_gym.py
 
 lint: setup
 	$(BIN)/ruff check .

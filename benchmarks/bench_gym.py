@@ -1,7 +1,8 @@
 """Step rate of the Gymnasium env (``locoframe/Walk-v0``) against the walk loop, per installed
 backend, and the video renderer's cost per frame.
 
-    python benchmarks/bench_gym.py [--backends mujoco,pybullet,dart] [--seconds 4] [--repeats 3]
+    python benchmarks/bench_gym.py [--backends mujoco,pybullet,dart] [--seconds 2] [--repeats 5]
+                                   [--control-dt 0.02]
 
 Per backend, interleaved and repeated, physics steps per CPU second of this process (medians;
 the machine is shared and noisy, so only ratios measured side by side mean anything: each
@@ -13,7 +14,8 @@ the machine is shared and noisy, so only ratios measured side by side mean anyth
   ``walk``, step for step), the defaults: ``control_dt`` 0.02 s, no indicators in ``info``;
 * ``ind 5``, ``ind 1``: the same with the stability indicators in ``info`` every 5th
   (``indicator_every=5``) or every env step;
-* ``abs``: absolute joint targets (``controller=None``) holding the standing posture, defaults.
+* ``abs``: absolute joint targets (``controller=None``) holding the standing posture, defaults;
+* ``rec``: the walk loop recording the video's frames (``walk --video``, ``walk --out``).
 
 Target (issue 13): env / walk >= 0.8. ``render ms/frame``: one 320x240 frame (TinyRenderer,
 ground, shadows, overlays; CPU time) rendered from a recording of the walk.
@@ -35,11 +37,14 @@ from locoframe.render.video import PaneRenderer, Scenes
 from locoframe.session import make_controller, resolve_gait
 
 
-def walk_rate(env: WalkEnv, seconds: float) -> float:
-    """Physics steps per CPU second of run_episode (settling excluded), sine gait."""
+def walk_rate(env: WalkEnv, seconds: float, *, record: bool = False) -> float:
+    """Physics steps per CPU second of run_episode (settling excluded), sine gait; ``record``:
+    with the video's PoseRecorder (30 frames per s, overlays)."""
     _, gait = resolve_gait(env.robot, None)
     ctrl = make_controller("sine", env.robot, gait)
-    res = run_episode(env.backend, env.robot, ctrl, duration_s=seconds, seed=0, settle_s=0.1)
+    observers = [PoseRecorder(env.robot, env.backend)] if record else []
+    res = run_episode(env.backend, env.robot, ctrl, duration_s=seconds, seed=0, settle_s=0.1,
+                      observers=observers)
     return res.steps / res.cpu_time_s
 
 
@@ -91,15 +96,17 @@ def main() -> None:
     ap.add_argument("--backends", default=",".join(sorted(get_registry().classes("backends"))))
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per sample")
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--control-dt", type=float, default=0.02, help="env step, s (default 0.02)")
     args = ap.parse_args()
     kinds = {"env": {"controller": "sine"}, "ind 5": {"controller": "sine", "indicator_every": 5},
              "ind 1": {"controller": "sine", "indicator_every": 1}, "abs": {}}
-    print(f"{'backend':<9} {'walk':>7}" + "".join(f" {k:>7} {'/walk':>5}" for k in kinds)
+    print(f"{'backend':<9} {'walk':>7}" + "".join(f" {k:>7} {'/walk':>5}" for k in (*kinds, "rec"))
           + f" {'render ms/frame':>16}   (physics steps per CPU second)")
     for name in args.backends.split(","):
-        envs = {k: WalkEnv(name, settle_s=0.1, **kw) for k, kw in kinds.items()}
-        rates: dict[str, list[float]] = {k: [] for k in ("walk", *kinds)}
-        pairs = {k: [] for k in kinds}
+        envs = {k: WalkEnv(name, settle_s=0.1, control_dt=args.control_dt, **kw)
+                for k, kw in kinds.items()}
+        rates: dict[str, list[float]] = {k: [] for k in ("walk", *kinds, "rec")}
+        pairs: dict[str, list[float]] = {k: [] for k in (*kinds, "rec")}
         try:
             for _ in range(args.repeats):  # interleaved: the walk again before each env
                 for k, env in envs.items():
@@ -108,6 +115,11 @@ def main() -> None:
                     rates["walk"].append(w)
                     rates[k].append(e)
                     pairs[k].append(e / w)
+                w = walk_rate(envs["env"], args.seconds)
+                e = walk_rate(envs["env"], args.seconds, record=True)
+                rates["walk"].append(w)
+                rates["rec"].append(e)
+                pairs["rec"].append(e / w)
         finally:
             for env in envs.values():
                 env.close()
@@ -115,7 +127,8 @@ def main() -> None:
         ratio = {k: statistics.median(v) for k, v in pairs.items()}
         ms = render_ms(name, min(args.seconds, 2.0))
         print(f"{name:<9} {med['walk']:7.0f}"
-              + "".join(f" {med[k]:7.0f} {ratio[k]:5.2f}" for k in kinds) + f" {ms:16.1f}",
+              + "".join(f" {med[k]:7.0f} {ratio[k]:5.2f}" for k in (*kinds, "rec"))
+              + f" {ms:16.1f}",
               flush=True)
 
 

@@ -63,7 +63,8 @@ def test_recording_round_trip(recorded) -> None:
     assert len(back) == len(rec) == 15  # frames at t = 0, 1/30, ..., < 0.5 s
     frames = np.arange(len(back)) / 30  # each frame at the step nearest to it
     assert np.abs(back.t - frames).max() <= rec.meta["dt"] / 2 + 1e-12
-    for key in ("base_pos", "q", "link_pos", "cop", "zmp", "cmp", "hull_xy", "hull_start"):
+    for key in ("base_pos", "q", "link_pos", "cop", "zmp", "cmp", "support_xy",
+                "support_start"):
         np.testing.assert_array_equal(getattr(back, key), getattr(rec, key))
     assert back.meta["backend"] == BACKENDS[0] and back.meta["robot"] == "hoap2"
     assert np.isfinite(back.cop).all() and len(back.hull(0)) >= 3  # standing on two feet

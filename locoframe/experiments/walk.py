@@ -90,7 +90,7 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                         title=f"{gait_name} on {backend.name}: commanded vs measured")
         summary["samples"] = record["samples"]
         summary["out"] = str(out)
-    if video is not None and recording is not None:  # after the run, from its recording
+    if video is not None and recording is not None and len(recording):  # from the recording
         from locoframe.render.runs import video_keys
         from locoframe.render.video import render_recordings
 

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from locoframe.analysis.support_polygon import support_polygon
+from locoframe.analysis.support_polygon import convex_hull
 from locoframe.backend import GRAVITY, Backend
 from locoframe.controller import Controller
 from locoframe.errors import ConfigError
@@ -40,8 +40,10 @@ class Recording:
     """Frames of one run. Shapes: f frames, nj joints, n bodies; world frame, SI units.
 
     Point overlays (``com``, ``cop``, ``zmp``, ``cmp``) are NaN where undefined (in flight, or
-    recorded without overlays). The support polygon of frame i is
-    ``hull_xy[hull_start[i]:hull_start[i + 1]]`` (CCW, possibly empty). ``push_force`` is the
+    recorded without overlays). The loaded contact points of frame i (normal force above
+    :data:`~locoframe.indicators.points.LOAD_FRACTION` of the weight) are
+    ``support_xy[support_start[i]:support_start[i + 1]]``; their convex hull, the support
+    polygon, is :meth:`hull` (computed when drawn, not during the run). ``push_force`` is the
     sum of the external forces acting during the frame's step (zero: no push) and
     ``push_point`` the point of the first of them.
     """
@@ -57,8 +59,8 @@ class Recording:
     cop: np.ndarray  # (f, 2)
     zmp: np.ndarray  # (f, 2)
     cmp: np.ndarray  # (f, 2)
-    hull_xy: np.ndarray  # (h, 2)
-    hull_start: np.ndarray  # (f + 1,) int
+    support_xy: np.ndarray  # (c, 2) loaded contact points, all frames
+    support_start: np.ndarray  # (f + 1,) int
     push_force: np.ndarray  # (f, 3) N
     push_point: np.ndarray  # (f, 3)
     fall_time_s: float | None = None
@@ -73,8 +75,8 @@ class Recording:
         return float(self.meta["fps"])
 
     def hull(self, i: int) -> np.ndarray:
-        """Support polygon (h, 2) of frame ``i``."""
-        return self.hull_xy[self.hull_start[i]:self.hull_start[i + 1]]
+        """Support polygon (h, 2) of frame ``i``, CCW (empty in flight)."""
+        return convex_hull(self.support_xy[self.support_start[i]:self.support_start[i + 1]])
 
     def save(self, path: str | Path) -> Path:
         """Write ``path`` (``.npz``, compressed)."""
@@ -88,7 +90,7 @@ class Recording:
 
 
 _ARRAYS = ("t", "base_pos", "base_quat", "q", "link_pos", "link_rot", "com", "cop", "zmp", "cmp",
-           "hull_xy", "hull_start", "push_force", "push_point")
+           "support_xy", "support_start", "push_force", "push_point")
 
 
 def load_recording(path: str | Path) -> Recording:
@@ -171,8 +173,8 @@ def point_indicators(robot: Robot, body_names: tuple[str, ...]) -> list[Any]:
 
 def frame_row(t: float, snap: Any, robot: Robot, indicators: list[Any], f_min: float
               ) -> dict[str, Any]:
-    """One frame from a snapshot: poses, CoM, CoP, ZMP, CMP, support polygon (contacts with
-    a normal force above ``f_min``, N), the external force."""
+    """One frame from a snapshot: poses, CoM, CoP, ZMP, CMP, the contact points with a normal
+    force above ``f_min`` (N), the external force."""
     cop, zmp, cmp = (ind.measure(snap, robot, {}) for ind in indicators)
     c = snap.contacts
     fn = (c.force * c.normal).sum(axis=1) if len(c.body) else np.zeros(0)
@@ -182,7 +184,7 @@ def frame_row(t: float, snap: Any, robot: Robot, indicators: list[Any], f_min: f
     return {"t": t, "base_pos": snap.base_pos.copy(), "base_quat": snap.base_quat.copy(),
             "q": np.array(snap.q), "link_pos": snap.link_pos, "link_rot": snap.link_rot,
             "com": com(snap), "cop": np.asarray(cop, float), "zmp": np.asarray(zmp, float),
-            "cmp": np.asarray(cmp, float), "hull": support_polygon(c.position, fn, f_min),
+            "cmp": np.asarray(cmp, float), "support": c.position[fn > f_min, :2],
             "push_force": force, "push_point": np.array(point, float)}
 
 
@@ -202,8 +204,8 @@ def recording_from_rows(rows: list[dict[str, Any]], robot: Robot, backend: Backe
         return np.array([empty if v is None else v for v in values],
                         dtype=float).reshape(f, *shape)
 
-    hulls = [r.get("hull", np.zeros((0, 2))) for r in rows]
-    starts = np.concatenate([[0], np.cumsum([len(h) for h in hulls])]).astype(np.int64)
+    support = [r.get("support", np.zeros((0, 2))) for r in rows]
+    starts = np.concatenate([[0], np.cumsum([len(h) for h in support])]).astype(np.int64)
     info = {"backend": backend.name, "engine": backend.describe(),
             "robot": robot.name, "robot_spec": str(robot.spec_path),
             "fps": fps, "dt": backend.dt, "overlays": overlays,
@@ -219,6 +221,6 @@ def recording_from_rows(rows: list[dict[str, Any]], robot: Robot, backend: Backe
         link_rot=stack("link_rot", np.full((n, 3, 3), np.nan), (n, 3, 3)),
         com=stack("com", nan3, (3,)), cop=stack("cop", nan2, (2,)),
         zmp=stack("zmp", nan2, (2,)), cmp=stack("cmp", nan2, (2,)),
-        hull_xy=(np.concatenate(hulls).reshape(-1, 2) if hulls else np.zeros((0, 2))),
-        hull_start=starts, push_force=stack("push_force", np.zeros(3), (3,)),
+        support_xy=(np.concatenate(support).reshape(-1, 2) if support else np.zeros((0, 2))),
+        support_start=starts, push_force=stack("push_force", np.zeros(3), (3,)),
         push_point=stack("push_point", np.zeros(3), (3,)), fall_time_s=fall_time_s)
