@@ -10,6 +10,7 @@ import sys
 import pytest
 
 from locoframe.registry import get_registry
+from locoframe.robot import load_robot
 
 FACT_SHEET_TOTAL_KG = 7.15989
 BACKENDS = sorted(get_registry().classes("backends"))
@@ -59,10 +60,11 @@ def test_stand_done_when(backend, hoap2) -> None:
 @needs_default
 def test_walk_defaults_done_when() -> None:
     """The default 20 s walk does not fall and goes forward (how far:
-    ``benchmarks/pinned_runs.py``, MuJoCo starter sine)."""
+    ``benchmarks/pinned_runs.py``, MuJoCo, the default gait)."""
     w = cli_json("walk")
     assert set(w) >= WALK_KEYS
-    assert w["backend"] == "mujoco" and w["robot"] == "hoap2" and w["gait"] == "starter"
+    default = load_robot(get_registry().robot_path("hoap2")).spec.default_gait
+    assert w["backend"] == "mujoco" and w["robot"] == "hoap2" and w["gait"] == default
     assert not w["fell"] and w["sim_time_s"] == pytest.approx(20.0)
     assert w["forward_m"] > 0
 

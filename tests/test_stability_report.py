@@ -21,6 +21,7 @@ from locoframe.errors import ConfigError
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
 from locoframe.report import write_report
+from locoframe.robot import load_robot
 
 needs_mujoco = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
                                   reason="the default backend (MuJoCo) is not installed")
@@ -117,8 +118,9 @@ def test_small_sweep_writes_the_documented_summary(sweep) -> None:
         assert (sweep / name).is_file(), name
     s = json.loads((sweep / "summary.json").read_text())
     assert set(s) >= SUMMARY_KEYS
+    default = load_robot(get_registry().robot_path("hoap2")).spec.default_gait
     assert (s["backend"], s["robot"], s["gait"], s["controller"]) == (
-        "mujoco", "hoap2", "starter", "sine")
+        "mujoco", "hoap2", default, "sine")
     assert s["runs_per_level"] == 4 and s["forces"] == [0.0, 1.5, 3.0]
     assert s["push_direction"] == "horizontal" and s["steps_per_run"] == 4
     assert set(s["success_levels"]) == {"0.99", "0.95", "0.9", "0.8", "0.5", "0.25"}
@@ -127,7 +129,7 @@ def test_small_sweep_writes_the_documented_summary(sweep) -> None:
         for key in ("steps_fraction", "no_fall"):
             lo, hi = row[f"{key}_ci"]
             assert 0 <= lo <= row[key] <= hi <= 1
-    assert s["success"][0]["no_fall"] == 1.0  # no push: the starter gait does not fall
+    assert s["success"][0]["no_fall"] == 1.0  # no push: the default gait does not fall
     for key in ("steps_fraction", "no_fall"):  # success does not rise with force here
         curve = [row[key] for row in s["success"]]
         assert all(b <= a for a, b in itertools.pairwise(curve)), (key, curve)

@@ -142,8 +142,13 @@ def trajectory_digest(backend_name: str, robot_spec: str) -> dict:
     return {"digest": h.hexdigest(), "steps": res.steps, "pushes": len(res.perturbation_log)}
 
 
-def walk_gait(robot: Robot) -> SineGait:
-    """The robot's default gait (the small :func:`demo_gait` if it names none)."""
+def walk_gait(robot: Robot, name: str | None = None) -> SineGait:
+    """The probe walk's gait: the robot's gait ``name`` if it has one, else its default gait
+    (else the small :func:`demo_gait`). The walk checks need both single-support phases within
+    ``WALK_S``: the HOAP-2's default ``robust-0.75hz`` keeps both feet down on DART, so the suite
+    asks for ``starter`` (``BackendConformance.walk_gait_name``)."""
+    if name is not None and name in robot.gait_names():
+        return load_gait(robot.gaits_dir / f"{name}.toml")
     if robot.spec.default_gait is None:
         return demo_gait()
     return load_gait(robot.gaits_dir / f"{robot.spec.default_gait}.toml")
@@ -263,6 +268,8 @@ class BackendConformance:
 
     backend_name: ClassVar[str]
     expected_failures: ClassVar[dict[str, str]] = {}
+    #: The gait of the walk checks, if the robot has it (see :func:`walk_gait`).
+    walk_gait_name: ClassVar[str | None] = "starter"
 
     def _maybe_xfail(self, request: pytest.FixtureRequest, name: str) -> None:
         if name in self.expected_failures:
@@ -292,7 +299,9 @@ class BackendConformance:
         """A short walk (the robot's gait, sine controller, random pushes) under the probe."""
         probe = WalkProbe(robot, backend)
         push = RandomPush({"force_n": WALK_PUSH_N, "start_s": 0.5, "pause_s": (0.0, 0.3)})
-        probe.result = run_episode(backend, robot, SineController({"gait": walk_gait(robot)}),
+        probe.duration_s = WALK_S
+        probe.result = run_episode(backend, robot,
+                                   SineController({"gait": walk_gait(robot, cls.walk_gait_name)}),
                                    duration_s=WALK_S, seed=3, perturbations=[push],
                                    observers=[probe])
         return probe
@@ -462,7 +471,8 @@ class BackendConformance:
         the reads before the step); the snapshot's link frames too."""
         self._maybe_xfail(request, "link_pose")
         probe = walk_probe
-        assert probe.k >= 0.9 * WALK_S / probe.dt, f"the walk ended after {probe.k} steps"
+        assert probe.k >= 0.9 * probe.duration_s / probe.dt, \
+            f"the walk ended after {probe.k} steps"
         assert probe.pre_state_err <= POSE_ATOL, probe.pre_state_err
         pos, rot = probe.link_pose_err
         assert pos <= POSE_ATOL and rot <= ROT_ATOL, f"link_pose: {pos:.3g} m, {rot:.3g}"
