@@ -95,6 +95,6 @@ def test_load_feedback_keeps_the_starter_walking_on_every_engine(backend) -> Non
     ankle-offset learning from the foot sensors (γl = γf = 0.01) it walks 20 s on every engine,
     forward (the distances per engine: ``benchmarks/pinned_runs.py``)."""
     s = Session(backend, "hoap2")
-    w = walk(s, controller="cpg", gait=None, duration_s=20.0, seed=0,
+    w = walk(s, controller="cpg", gait="starter", duration_s=20.0, seed=0,
                controller_params={"feedback_gains": (0.01, 0.01)})
     assert not w["fell"] and w["forward_m"] > 0
