@@ -227,15 +227,21 @@ def _check_joint(path: Path, name: str, kind: str, origin: ET.Element | None,
         raise ModelLoadError(f"{where}: <limit>: lower {got['lower']!r} > upper {got['upper']!r}")
 
 
-def load_urdf(path: str | Path) -> UrdfModel:
-    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
-    path = Path(path)
+def parse_urdf_root(path: Path) -> ET.Element:
+    """The ``<robot>`` element of a URDF file; anything else raises :class:`ModelLoadError`."""
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
         raise ModelLoadError(f"{path}: cannot read URDF: {exc}") from exc
     if root.tag != "robot":
         raise ModelLoadError(f"{path}: root element is <{root.tag}>, expected <robot>")
+    return root
+
+
+def load_urdf(path: str | Path) -> UrdfModel:
+    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
+    path = Path(path)
+    root = parse_urdf_root(path)
     links = tuple(el.get("name") for el in root.findall("link"))
     inertials = {}
     for el in root.findall("link"):

@@ -105,14 +105,12 @@ class FallCheck:
         return bool(pos[2] < self.min_height or 1.0 - 2.0 * (x * x + y * y) < self.min_cos_tilt)
 
 
-def run_episode(backend: Backend, robot: Robot, controller: Controller, *, duration_s: float,
-                seed: int, settle_s: float = 0.5, perturbations: Sequence[Perturbation] = (),
-                observers: Sequence[Observer] = ()) -> EpisodeResult:
-    """One seeded run on a loaded backend; the same seed gives identical results.
-
-    A diverging engine ends the run: the result has ``diverged`` set (and ``fell``), never
-    numbers from a state the engine has lost.
-    """
+def start_episode(backend: Backend, robot: Robot, controller: Controller, *, seed: int,
+                  settle_s: float, perturbations: Sequence[Perturbation]
+                  ) -> EpisodeResult | None:
+    """Everything before a run's first step: the seeded streams (``rng.spawn``: controller,
+    then one per perturbation), standing and settling, the controller's and perturbations'
+    resets. Returns a failed result if the engine diverged while settling, else None."""
     rng = np.random.default_rng(seed)
     ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
     try:
@@ -124,6 +122,21 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
     controller.reset(robot, ctrl_rng, dt=backend.dt, q0=q0)
     for p, r in zip(perturbations, pert_rngs, strict=True):
         p.reset(r, backend, robot)
+    return None
+
+
+def run_episode(backend: Backend, robot: Robot, controller: Controller, *, duration_s: float,
+                seed: int, settle_s: float = 0.5, perturbations: Sequence[Perturbation] = (),
+                observers: Sequence[Observer] = ()) -> EpisodeResult:
+    """One seeded run on a loaded backend; the same seed gives identical results.
+
+    A diverging engine ends the run: the result has ``diverged`` set (and ``fell``), never
+    numbers from a state the engine has lost.
+    """
+    failed = start_episode(backend, robot, controller, seed=seed, settle_s=settle_s,
+                           perturbations=perturbations)
+    if failed is not None:
+        return failed
     start, quat0 = backend.base_pose()
     obs = Observation(RobotSensors(backend, robot))
     dt = backend.dt

@@ -39,8 +39,7 @@ from locoframe.experiments.episode import (
     EpisodeResult,
     FallCheck,
     _displacement,
-    hold,
-    place_standing,
+    start_episode,
 )
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
@@ -64,18 +63,11 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     nj, nb = len(robot.joint_names), len(backend.body_names)
     if backend.open_loop_rollout(np.empty((0, nj)), np.empty((0, nb, 3))) is None:
         return None
-    rng = np.random.default_rng(seed)
-    ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
-    try:
-        place_standing(backend, robot)
-        hold(backend, robot.standing_joints, settle_s)
-    except SimulationDivergedError as exc:
-        return EpisodeResult(0.0, True, 0.0, math.nan, math.nan, 0, 0.0, diverged=str(exc))
+    failed = start_episode(backend, robot, controller, seed=seed, settle_s=settle_s,
+                           perturbations=perturbations)
+    if failed is not None:
+        return failed
     dt = backend.dt
-    q0 = robot.sign * backend.joint_state()[0]
-    controller.reset(robot, ctrl_rng, dt=dt, q0=q0)
-    for p, r in zip(perturbations, pert_rngs, strict=True):
-        p.reset(r, backend, robot)
     start, quat0 = backend.base_pose()
     obs = Observation(_NoSensors())
     targets = TargetFilter(robot, dt, backend.joint_state()[0])

@@ -26,7 +26,7 @@ import numpy as np
 from locoframe.errors import ModelLoadError
 from locoframe.model.geometry import Geom
 from locoframe.model.tree import RobotModel, massless_inertial, topological
-from locoframe.urdf import Box, _inertial, _joint, _vec, rpy_matrix
+from locoframe.urdf import Box, _inertial, _joint, _vec, parse_urdf_root, rpy_matrix
 
 WORLD = "world"
 
@@ -117,12 +117,7 @@ def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collis
 def read_urdf(path: str | Path) -> RobotModel:
     """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
     path = Path(path)
-    try:
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as exc:
-        raise ModelLoadError(f"{path}: cannot read URDF: {exc}") from exc
-    if root.tag != "robot":
-        raise ModelLoadError(f"{path}: root element is <{root.tag}>, expected <robot>")
+    root = parse_urdf_root(path)
     meshdir = mujoco_meshdir(root)
     link_els = root.findall("link")
     names = [el.get("name") for el in link_els]
