@@ -32,6 +32,11 @@ class RobotSensors:
         self._sole_rot = (None if not any(any(f.sole_rpy) for _, f in self._feet)
                           else [f.sole_rot for _, f in self._feet])
         self._last_imu: tuple[float, np.ndarray] | None = None
+        # sensors in the frame _sole_frames returns: link frame (the sole centre added back)
+        # unless the sole has its own frame
+        self._sensors_link = (self._sensors if self._sole_rot is not None
+                              else self._sensors + self._sole_xy[:, None, :])  # (2, 4, 2)
+        self._origin, self._axes = np.zeros((2, 3)), np.zeros((2, 3, 2))
 
     def q(self) -> np.ndarray:
         """(n,) joint angles, role convention."""
@@ -46,25 +51,19 @@ class RobotSensors:
 
         Inlined :func:`locoframe.analysis.load_sensors.sensor_loads` (same weights, tested
         against it) on ``backend.foot_contacts`` (the feet's contacts only, tested against the
-        full decode): a feedback controller reads this every step.
+        full decode): a feedback controller reads this every step, so it is a dozen array
+        operations on the k contacts (docs/timing.md §3).
         """
         body, position, fn = self.backend.foot_contacts(self._foot_bodies)
         out = np.zeros((2, 4))
         if not len(body):
             return out
-        slot = (body == self._foot_bodies[1]).astype(int)  # (k,) 0 left, 1 right
-        poses = [self.backend.link_pose(b) for b in self._foot_bodies]
-        if self._sole_rot is None:
-            origin = np.array([pose[0] for pose in poses])[slot]  # (k, 3)
-            axes = np.array([pose[1][:, :2] for pose in poses])[slot]  # (k, 3, 2) sole x, y
-            xy = ((position - origin)[:, :, None] * axes).sum(axis=1) - self._sole_xy[slot]
-        else:  # the sole frame: centre and axes from the link frame
-            centre = np.array([p + r @ c for (p, r), c in zip(poses, self._sole, strict=True)])
-            axes = np.array([(r @ s)[:, :2] for (_, r), s in zip(poses, self._sole_rot,
-                                                                  strict=True)])[slot]
-            xy = ((position - centre[slot])[:, :, None] * axes).sum(axis=1)
-        diff = self._sensors[slot] - xy[:, None, :]  # (k, 4, 2)
-        delta = np.sqrt((diff * diff).sum(axis=2))  # (k, 4)
+        right = body == self._foot_bodies[1]  # (k,) False: left foot
+        slot = right.astype(np.intp)
+        origin, axes = self._sole_frames()  # (2, 3), (2, 3, 2)
+        xy = np.einsum("kj,kjc->kc", position - origin[slot], axes[slot])  # sole frame (k, 2)
+        diff = self._sensors_link[slot] - xy[:, None, :]  # (k, 4, 2) sensor minus contact
+        delta = np.sqrt(np.einsum("kic,kic->ki", diff, diff))  # (k, 4)
         at = delta <= AT_SENSOR_TOL_M
         if at.any():  # a contact at a sensor loads only that sensor (or those sensors)
             inv = np.where(at.any(axis=1, keepdims=True), at.astype(float),
@@ -72,9 +71,23 @@ class RobotSensors:
         else:
             inv = 1.0 / delta
         share = inv * (np.maximum(fn, 0.0) / inv.sum(axis=1))[:, None]  # (k, 4)
-        out[0] = share[slot == 0].sum(axis=0)
-        out[1] = share[slot == 1].sum(axis=0)
+        out[0] = share[~right].sum(axis=0)
+        out[1] = share[right].sum(axis=0)
         return out
+
+    def _sole_frames(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per foot (left, right): the origin (2, 3) and the x, y axes (2, 3, 2) of the frame
+        in which ``_sensors_link`` holds the sensors (the link frame unless ``sole_rpy``)."""
+        origin, axes = self._origin, self._axes
+        for f, b in enumerate(self._foot_bodies):
+            p, r = self.backend.link_pose(b)
+            if self._sole_rot is None:
+                origin[f] = p
+                axes[f] = r[:, :2]
+            else:  # the sole frame: centre and axes from the link frame
+                origin[f] = p + r @ self._sole[f]
+                axes[f] = (r @ self._sole_rot[f])[:, :2]
+        return origin, axes
 
     def imu(self) -> dict[str, np.ndarray]:
         """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame.

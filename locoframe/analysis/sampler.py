@@ -129,7 +129,31 @@ class PoincareSampler:
 
     def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Detect section crossings at the start of the coming step; prepare its snapshot."""
-        crossed = self.detector.update(t, self._phase(backend, controller, t))
+        if self._plan(t, self._phase(backend, controller, t)):
+            backend.prepare_snapshot()
+
+    def plan(self, t: float, controller: Controller) -> bool | None:
+        """``before_step`` without the backend, for :func:`~locoframe.experiments.open_loop.
+        run_open_loop`: whether the coming step must run in the step loop (a sample, or a step
+        of a contact window), or None if the phase needs the contacts (no controller phase).
+        A True step then gets ``before_step_planned`` and ``on_step``; others neither."""
+        s = controller.phase()
+        if not math.isfinite(s):
+            return None
+        return self._plan(t, s) or self._step <= self._window.open_until
+
+    def before_step_planned(self, backend: Backend) -> None:
+        """The backend half of ``before_step`` for a step that ``plan`` sent to the loop."""
+        if self._pending:
+            backend.prepare_snapshot()
+
+    def skip_step(self) -> None:
+        """A planned step that ran without the step loop (no ``on_step``)."""
+        self._step += 1
+
+    def _plan(self, t: float, s: float) -> bool:
+        """Feed phase ``s`` at ``t``; True if a section is sampled in the coming step."""
+        crossed = self.detector.update(t, s)
         phi = self.detector.unwrapped_phase
         rate = phi - self._last_phi
         self._last_phi = phi
@@ -140,9 +164,8 @@ class PoincareSampler:
             self._first_cycle = crossed[0][0]
         if self.max_cycles is not None and self._first_cycle is not None:
             crossed = [c for c in crossed if c[0] - self._first_cycle < self.max_cycles]
-        if crossed:
-            backend.prepare_snapshot()
-            self._pending = crossed
+        self._pending = crossed
+        return bool(crossed)
 
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Measure every indicator on the prepared snapshot; track contacts near samples."""

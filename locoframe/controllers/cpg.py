@@ -20,7 +20,8 @@ Start (``start``):
   (HOAP-2: ``lateral``, ``hip_pitch``, ``ankle_pitch``, ``knee``) or per node, in either mode.
 
 Load feedback (§5.5, eq. 5.8 and corrected 5.9, docs/physics.md §1.3): from ``obs.foot_loads`` only,
-ε_l, ε_f = :func:`load_errors` (both feet, W = robot weight), optionally low-passed with time
+ε_l, ε_f = :func:`~locoframe.analysis.load_sensors.load_errors` (both feet, W = robot weight),
+optionally low-passed with time
 constant ``feedback_filter_s``, and the learned ankle offsets ``C_l`` (added to the offset target
 C of both ankle-roll oscillators) and ``C_f`` (both ankle-pitch oscillators) follow
 ``C_{k+1} = C_k + s γ (Δt ε_k + T_d (ε_k − ε_{k−1}))`` with ``γ = feedback_gains`` and
@@ -43,7 +44,6 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from locoframe.analysis.load_sensors import load_errors
 from locoframe.backend import GRAVITY as G
 from locoframe.controller import Controller, ControllerParams, Observation
 from locoframe.controllers.cpg_network import CpgNetwork, Gain
@@ -163,6 +163,7 @@ class CpgController(Controller):
         gains = np.asarray(self.params.feedback_gains, dtype=float)
         self._fb_on = bool(np.any(gains != 0.0))
         self._fb_gain = FEEDBACK_SIGN * gains
+        self._fb_gain_list = self._fb_gain.tolist()
         self._fb_rows: list[np.ndarray] = []
         for axis, roles in enumerate(FEEDBACK_ROLES):
             have = [self.nodes.index(r) for r in roles if r in self.nodes]
@@ -171,6 +172,7 @@ class CpgController(Controller):
                                   field="feedback_gains")
             self._fb_rows.append(np.array(have, dtype=np.intp))
         self._C0 = self._net.offset_target
+        self._C = self._C0.copy()  # scratch: C0 plus the learned offsets
         self._learned = np.zeros(2)  # (C_l, C_f), rad
         self._eps = np.zeros(2)
         self._eps_prev: np.ndarray | None = None
@@ -201,16 +203,24 @@ class CpgController(Controller):
         return q
 
     def _feedback(self, obs: Observation, h: float) -> None:
-        """Corrected eq. 5.9 on the learned ankle offsets (C_l, C_f) from eq. 5.8's ε."""
-        loads = obs.foot_loads
-        eps = np.array(load_errors(loads[0], loads[1], self._weight))
+        """Corrected eq. 5.9 on the learned ankle offsets (C_l, C_f) from eq. 5.8's ε.
+
+        Scalar arithmetic (it runs every step); :func:`~locoframe.analysis.load_sensors.
+        load_errors` is the reference it is tested against."""
+        s1, s2, s3, s4 = (obs.foot_loads.sum(axis=0) / self._weight).tolist()
+        eps = (s1 + s3 - s2 - s4, s1 + s2 - s3 - s4)  # eq. 5.8: (ε_l, ε_f)
         prev = eps if self._eps_prev is None else self._eps_prev
-        tau = self.params.feedback_filter_s
+        tau, td = self.params.feedback_filter_s, self.params.feedback_td
         if tau > 0.0 and self._eps_prev is not None:  # backward-Euler low-pass
-            eps = prev + (h / (tau + h)) * (eps - prev)
-        self._learned += self._fb_gain * (h * eps + self.params.feedback_td * (eps - prev))
-        self._eps_prev, self._eps = eps, eps
-        C = self._C0.copy()
+            a = h / (tau + h)
+            eps = (prev[0] + a * (eps[0] - prev[0]), prev[1] + a * (eps[1] - prev[1]))
+        g = self._fb_gain_list
+        self._learned[0] += g[0] * (h * eps[0] + td * (eps[0] - prev[0]))
+        self._learned[1] += g[1] * (h * eps[1] + td * (eps[1] - prev[1]))
+        self._eps_prev = eps
+        self._eps[:] = eps
+        C = self._C
+        np.copyto(C, self._C0)
         for axis, rows in enumerate(self._fb_rows):
             C[rows] += self._learned[axis]
         self._net.set_offset_target(C)

@@ -5,6 +5,7 @@ See :mod:`locoframe.controllers.hopf` for the equations of the two forms.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -140,6 +141,10 @@ class HopfNetwork(ABC):
 
     def set_offset_target(self, C: ArrayLike) -> None:
         """Move the (N,) offset targets C (a scalar is broadcast); c follows at rate γ_c (4.4)."""
+        if (isinstance(C, np.ndarray) and C.shape == self._C.shape and C.dtype == np.float64
+                and math.isfinite(float(C.sum()))):  # the per-step path of load feedback
+            np.copyto(self._C, C)
+            return
         self._C[...] = _vector(C, self.n, "C")
 
     def shift_phase(self, delta: ArrayLike) -> None:

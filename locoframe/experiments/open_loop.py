@@ -49,16 +49,23 @@ from locoframe.servo import TargetFilter
 def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
                   duration_s: float, seed: int, settle_s: float = 0.5,
                   perturbations: Sequence[Perturbation] = (),
+                  observers: Sequence[Any] = (),
                   chunk_s: float = 1.0) -> EpisodeResult | None:
     """``run_episode`` for open-loop runs, chunk by chunk through ``open_loop_rollout``.
 
+    Observers must be *plannable*: ``plan(t, controller) -> bool | None`` says, from the
+    controller alone, whether the coming step needs the step loop (then ``before_step_planned
+    (backend)`` and ``on_step`` are called around it) or not (``skip_step()``); e.g.
+    :class:`~locoframe.analysis.sampler.PoincareSampler`, whose samples and contact windows are
+    a few percent of the steps. The steps between run through the rollout.
+
     None when not applicable: the controller is not ``open_loop``, the backend has no
-    ``open_loop_rollout``, or a perturbation does more than push at a COM (``apply_force``
-    with a point, or any other use of the backend in ``apply``). None can come after the
-    engine has been stepped (a perturbation found unsupported in a later chunk); the caller
-    then runs ``run_episode``, which starts the run anew.
+    ``open_loop_rollout``, an observer is not plannable (or ``plan`` returns None), or a
+    perturbation does more than push at a COM (``apply_force`` with a point, or any other use
+    of the backend in ``apply``). None can come after the engine has been stepped; the caller
+    then runs ``run_episode`` with fresh observers, which starts the run anew.
     """
-    if not controller.open_loop:
+    if not controller.open_loop or not all(hasattr(o, "plan") for o in observers):
         return None
     nj, nb = len(robot.joint_names), len(backend.body_names)
     if backend.open_loop_rollout(np.empty((0, nj)), np.empty((0, nb, 3))) is None:
@@ -69,15 +76,14 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         return failed
     dt = backend.dt
     start, quat0 = backend.base_pose()
+    run = _Segments(backend, robot, observers)
     obs = Observation(_NoSensors())
     targets = TargetFilter(robot, dt, backend.joint_state()[0])
     recorder = _ForceRecorder(backend, nb)
-    fallen = FallCheck(robot)
+    target_observers = [o for o in observers if hasattr(o, "on_targets")]
     memo = {id(backend): backend, id(robot): robot}  # perturbations may hold these: not copied
     n = round(duration_s / dt)
     chunk = max(1, round(chunk_s / dt))
-    fell_at, diverged, k, end = None, None, 0, None
-    log_from: tuple[list[Perturbation], int] | None = None  # replay (copies, first step)
     wall, cpu = time.perf_counter(), time.process_time()
     for c0 in range(0, n, chunk):
         m = min(chunk, n - c0)
@@ -85,38 +91,37 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
             saved = copy.deepcopy(list(perturbations), memo)
         except Exception:  # a perturbation that cannot be copied: not here
             return None
-        tgt, frc = np.empty((m, nj)), np.zeros((m, nb, 3))
+        run.begin_chunk(c0, m, saved)
         for i in range(m):
             t = (c0 + i) * dt
             obs.advance(t)
-            tgt[i] = targets(controller.step(t, obs))
-            if not recorder.draw(perturbations, t, frc[i]):
+            q = run.tgt[i]
+            q[:] = targets(controller.step(t, obs))
+            for o in target_observers:
+                o.on_targets(t, q)
+            if not recorder.draw(perturbations, t, run.frc[i]):
                 return None
-        try:
-            out = backend.open_loop_rollout(tgt, frc)
-        except SimulationDivergedError as exc:
-            i = exc.step  # type: ignore[attr-defined] - set by open_loop_rollout
-            j = _first_fall(fallen, exc.base_pos, exc.base_quat)  # type: ignore[attr-defined]
-            if j is None:
-                k, diverged = c0 + i, str(exc)
-            else:
-                k, fell_at, end = c0 + j, (c0 + j) * dt + dt, exc.base_pos[j]  # type: ignore
-            log_from = (saved, c0)
+            wants = [o.plan(t, controller) for o in observers]
+            if None in wants:
+                return None
+            for o, w in zip(observers, wants, strict=True):
+                if not w:
+                    o.skip_step()
+            if any(wants) and (run.rollout(i) or run.loop_step(i, t, controller, wants)):
+                break
+        else:
+            if run.rollout(m):
+                break
+        if run.ended:
             break
-        if out is None:
-            return None
-        pos, quat = out
-        j = _first_fall(fallen, pos, quat)
-        if j is not None:
-            k, fell_at, end = c0 + j, (c0 + j) * dt + dt, pos[j]
-            log_from = (saved, c0) if j < m - 1 else None
-            break
-        k, end = c0 + m - 1, pos[-1]
+    if run.unsupported:
+        return None
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    if log_from is None:
+    k, fell_at, end, diverged = run.k, run.fell_at, run.end, run.diverged
+    if run.log_from is None:
         log = [e for p in perturbations for e in p.log()]
-    else:  # the perturbations ran on to the chunk's end: replay copies up to step k
-        copies, c0 = log_from
+    else:  # the perturbations ran on past step k: replay copies up to it
+        copies, c0 = run.log_from
         for step in range(c0, k + 1):
             recorder.draw(copies, step * dt, np.zeros((nb, 3)))
         log = [e for p in copies for e in p.log()]
@@ -131,6 +136,92 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         fall_time_s=fell_at if not diverged else (k * dt), forward_m=forward,
         lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged, cpu_time_s=cpu,
         perturbation_log=log)
+
+
+class _Segments:
+    """The steps of one chunk, run as rollout stretches and step-loop steps, in order.
+
+    ``tgt`` (m, nj) and ``frc`` (m, nb, 3) hold the chunk's inputs as they are drawn; steps
+    ``[done, i)`` are drawn and not yet run. The outcome (``k``: last step run, ``fell_at``,
+    ``diverged``, ``end``: last root position, ``log_from``) follows ``run_episode``'s rules.
+    """
+
+    def __init__(self, backend: Backend, robot: Robot, observers: Sequence[Any]):
+        self.backend, self.observers = backend, list(observers)
+        self.fallen = FallCheck(robot)
+        self.nj, self.nb = len(robot.joint_names), len(backend.body_names)
+        self.k, self.fell_at, self.end = 0, None, None
+        self.diverged: str | None = None
+        self.log_from: tuple[list[Perturbation], int] | None = None
+        self.ended = self.unsupported = False
+
+    def begin_chunk(self, c0: int, m: int, saved: list[Perturbation]) -> None:
+        """A new chunk of ``m`` steps from global step ``c0``; ``saved``: the perturbations
+        as they were before it (to replay their log if the run stops inside it)."""
+        self.c0, self.m, self.saved, self.done = c0, m, saved, 0
+        self.tgt, self.frc = np.empty((m, self.nj)), np.zeros((m, self.nb, 3))
+
+    def _stop(self, i: int) -> bool:
+        """The run ended at chunk step ``i``. The perturbations may have been drawn past it,
+        so their log is replayed from the chunk's start (exact whether or not they were)."""
+        self.k, self.ended = self.c0 + i, True
+        self.log_from = (self.saved, self.c0)
+        return True
+
+    def rollout(self, b: int) -> bool:
+        """Run the drawn steps ``[done, b)`` through the rollout; True if the run ended."""
+        a, self.done = self.done, b
+        if a == b:
+            return False
+        try:
+            out = self.backend.open_loop_rollout(self.tgt[a:b], self.frc[a:b])
+        except SimulationDivergedError as exc:
+            i = exc.step  # type: ignore[attr-defined] - set by open_loop_rollout
+            j = _first_fall(self.fallen, exc.base_pos, exc.base_quat)  # type: ignore
+            if j is None:
+                self.diverged = str(exc)
+                return self._stop(a + i)
+            return self._fell(a + j, exc.base_pos[j])  # type: ignore[attr-defined]
+        if out is None:
+            self.unsupported = self.ended = True
+            return True
+        pos, quat = out
+        j = _first_fall(self.fallen, pos, quat)
+        if j is not None:
+            return self._fell(a + j, pos[j])
+        self.k, self.end = self.c0 + b - 1, pos[-1]
+        return False
+
+    def loop_step(self, i: int, t: float, controller: Controller, wants: list) -> bool:
+        """Run chunk step ``i`` in the step loop, observed; True if the run ended."""
+        be = self.backend
+        self.done = i + 1
+        be.set_targets(self.tgt[i])
+        for b in np.flatnonzero(self.frc[i].any(axis=1)):
+            be.apply_force(int(b), self.frc[i, b])
+        watching = [o for o, w in zip(self.observers, wants, strict=True) if w]
+        for o in watching:
+            o.before_step_planned(be)
+        try:
+            be.step()
+        except SimulationDivergedError as exc:
+            self.diverged = str(exc)
+            return self._stop(i)
+        for o in watching:
+            o.on_step(t, be, controller)
+        pos, quat = be.base_pose()
+        self.k, self.end = self.c0 + i, pos
+        if any(getattr(o, "finished", False) for o in self.observers):
+            return self._stop(i)
+        if self.fallen(pos, quat):
+            return self._fell(i, pos)
+        return False
+
+    def _fell(self, i: int, pos: np.ndarray) -> bool:
+        """The root pose after chunk step ``i`` (position ``pos``) has fallen."""
+        dt = self.backend.dt
+        self.fell_at, self.end = (self.c0 + i) * dt + dt, pos  # run_episode's t + dt
+        return self._stop(i)
 
 
 def _first_fall(fallen: FallCheck, pos: np.ndarray, quat: np.ndarray) -> int | None:

@@ -50,7 +50,9 @@ from locoframe.execution import (
     run_seed,
 )
 from locoframe.execution.store import write_atomic
-from locoframe.experiments.walk import run_walk
+from locoframe.experiments.episode import run_episode
+from locoframe.experiments.open_loop import run_open_loop
+from locoframe.experiments.walk import walk_summary
 from locoframe.json_safe import json_safe
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
@@ -59,18 +61,33 @@ from locoframe.session import Session, make_controller, make_indicators, resolve
 
 
 def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
-    """One pushed walk (a job of the execution layer): (record, samples)."""
+    """One pushed walk (a job of the execution layer): (record, samples).
+
+    ``job``: ``spec`` (the sweep's), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
+    open-loop runner (the benchmark's reference; same results)."""
     spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
     robot, backend = session.robot, session.backend
     gait_name, gait = resolve_gait(robot, spec["gait"])
     ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
-    sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
-                              start_s=spec["start_s"], max_cycles=spec["cycles"])
-    push = RandomPush({"force_n": force, "start_s": spec["start_s"],
-                       "direction": spec.get("push_direction", "horizontal")})
     seed = run_seed(spec["seed"], k, r)
-    summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=spec["duration_s"],
-                       seed=seed, perturbations=[push], observers=[sampler])
+
+    def observed() -> tuple[PoincareSampler, RandomPush]:
+        return (PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
+                                start_s=spec["start_s"], max_cycles=spec["cycles"]),
+                RandomPush({"force_n": force, "start_s": spec["start_s"],
+                            "direction": spec.get("push_direction", "horizontal")}))
+
+    # open loop on MuJoCo: the rollout between the samples (bit-identical to the step loop,
+    # tested); anything else, or a run it cannot take, through the step loop afresh
+    sampler, push = observed()
+    res = None if job.get("step_loop") else run_open_loop(
+        backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed, perturbations=[push],
+        observers=[sampler])
+    if res is None:
+        sampler, push = observed()
+        res = run_episode(backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed,
+                          perturbations=[push], observers=[sampler])
+    summary = walk_summary(res, backend, robot, ctrl, gait=gait_name)
     samples = sampler.table(run=k * 100_000 + r)
     samples.insert(1, "force_n", force)
     failed = bool(summary.get("failed", False))

@@ -10,7 +10,7 @@ from locoframe.analysis.sampler import PoincareSampler
 from locoframe.analysis.search_plots import TrajectoryRecorder
 from locoframe.backend import Backend
 from locoframe.controller import Controller
-from locoframe.experiments.episode import Observer, run_episode
+from locoframe.experiments.episode import EpisodeResult, Observer, run_episode
 from locoframe.experiments.record import write_run
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
@@ -24,6 +24,12 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
     """Walk for ``duration_s`` (controller time, after settling) and summarise."""
     res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed,
                       perturbations=perturbations, observers=observers)
+    return walk_summary(res, backend, robot, controller, gait=gait)
+
+
+def walk_summary(res: EpisodeResult, backend: Backend, robot: Robot, controller: Controller,
+                 *, gait: str) -> dict:
+    """The JSON contract's keys for one episode's result."""
     out = {
         "backend": backend.name, "robot": robot.name, "controller": controller.name,
         "gait": gait, "sim_time_s": res.sim_time_s, "fell": res.fell,

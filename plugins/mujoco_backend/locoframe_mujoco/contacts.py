@@ -19,7 +19,8 @@ class ContactReader:
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, floor: int):
         self.model, self.data, self.floor = model, data, floor
         self._geom_body = model.geom_bodyid - 1
-        self._geom_body_list = self._geom_body.tolist()
+        self._mask_for: tuple[int, ...] | None = None
+        self._geom_mask = np.zeros(model.ngeom, bool)
         self._pyramidal = model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
         self._edges = np.arange(4)
         self._f6 = np.zeros(6)
@@ -63,31 +64,35 @@ class ContactReader:
         """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N.
 
         The normal force is the contact frame's first component: the sum of the pyramid's edge
-        forces (pyramidal cone), else ``mj_contactForce``; nothing is rotated.
+        forces (pyramidal cone), else ``mj_contactForce``; nothing is rotated. A feedback
+        controller calls this every step: a few array operations, the mask of ``bodies`` kept.
         """
         d = self.data
         n = d.ncon
         if n == 0:
             return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
         con = d.contact
-        floor, geom_body, wanted = self.floor, self._geom_body_list, set(bodies)
-        rows, owners = [], []
-        # a few contacts: a plain loop over Python ints beats numpy's set operations here
-        for i, ((g1, g2), adr) in enumerate(zip(con.geom[:n].tolist(),
-                                                 con.efc_address[:n].tolist(), strict=True)):
-            b = geom_body[g2] if g1 == floor else geom_body[g1] if g2 == floor else -1
-            if adr >= 0 and b in wanted:
-                rows.append(i)
-                owners.append(b)
-        if not rows:
+        geom, adr = con.geom[:n], con.efc_address[:n]
+        g1, g2 = geom[:, 0], geom[:, 1]
+        other = np.where(g1 == self.floor, g2, g1)  # the robot's geom if the floor is one
+        owner = self._geom_body[other]
+        keep = self._mask(bodies)[other] & (adr >= 0) & ((g1 == self.floor) | (g2 == self.floor))
+        if not keep.any():
             return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
-        idx = np.array(rows)
-        adr = con.efc_address[idx]
-        if self._pyramidal and np.all(con.dim[idx] == 3):
+        idx = np.flatnonzero(keep)
+        adr = adr[idx]
+        if self._pyramidal and (con.dim[idx] == 3).all():
             fn = d.efc_force[adr[:, None] + self._edges].sum(axis=1)
         else:
             fn = self._local_forces(idx, adr, con.dim[idx], con.friction[idx])[:, 0]
-        return np.array(owners), con.pos[idx], fn
+        return owner[idx], con.pos[idx], fn
+
+    def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
+        """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple)."""
+        if self._mask_for != bodies:
+            self._geom_mask = np.isin(self._geom_body, np.asarray(bodies, dtype=int))
+            self._mask_for = bodies
+        return self._geom_mask
 
     def _local_forces(self, idx: np.ndarray, adr: np.ndarray, dim: np.ndarray,
                       mu: np.ndarray) -> np.ndarray:

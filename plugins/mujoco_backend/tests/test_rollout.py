@@ -262,3 +262,48 @@ def test_a_false_open_loop_claim_is_an_error(backend, robot) -> None:
 def test_forces_at_a_point_get_none(backend, robot) -> None:
     assert run_open_loop(backend, robot, _sine(robot), duration_s=0.1, seed=0,
                          perturbations=(_PushAtPoint(),)) is None
+
+
+def _sampled(backend, robot, runner, *, push, duration_s, seed):
+    from locoframe.analysis.sampler import PoincareSampler
+    from locoframe.session import make_indicators
+
+    sampler = PoincareSampler(robot, backend, make_indicators(None), start_s=1.0, max_cycles=3)
+    res = runner(backend, robot, _sine(robot), duration_s=duration_s, seed=seed,
+                 perturbations=(RandomPush(push),), observers=[sampler])
+    return res, sampler
+
+
+@pytest.mark.parametrize(("force", "duration_s", "chunk_s"), [(2.0, 6.0, 1.0), (8.0, 8.0, 0.7)])
+def test_sampled_pushed_walk_is_bit_identical(backend, robot, force, duration_s, chunk_s):
+    """Poincaré sampling in the open-loop runner: the samples of the step loop, bit for bit.
+
+    The sections and their ±5-step contact windows run in the step loop, the stretches between
+    through ``mujoco.rollout``; an 8 N push makes the run fall mid-chunk (the log replay)."""
+    push = {"force_n": force, "start_s": 1.0}
+    a, sa = _sampled(backend, robot, run_episode, push=push, duration_s=duration_s, seed=3)
+
+    def fast(*args, **kw):
+        return run_open_loop(*args, chunk_s=chunk_s, **kw)
+
+    b, sb = _sampled(backend, robot, fast, push=push, duration_s=duration_s, seed=3)
+    assert b is not None
+    _assert_same(a, b)
+    ta, tb = sa.table(), sb.table()
+    assert len(ta) > 100
+    assert ta.equals(tb)
+    assert sa.midstance["left"] and len(sa.midstance["left"]) == len(sb.midstance["left"])
+    if force == 8.0:
+        assert a.fell and a.steps < duration_s * 1000
+
+
+def test_unplannable_observer_means_the_step_loop(backend, robot) -> None:
+    class Watch:
+        def on_step(self, t, backend, controller):
+            pass
+
+        def before_step(self, t, backend, controller):
+            pass
+
+    assert run_open_loop(backend, robot, _sine(robot), duration_s=0.1, seed=0,
+                         observers=[Watch()]) is None
