@@ -137,9 +137,10 @@ class StabilityConfig(_ControlledConfig):
 
 
 class ReportConfig(CommandConfig):
-    """``report``."""
+    """``report``: one sweep folder, or several side by side into ``out``."""
 
-    dir: str
+    dir: list[str]
+    out: str | None = None
 
 
 class SearchConfig(_EngineConfig):
@@ -313,8 +314,10 @@ def _parser() -> argparse.ArgumentParser:
     stab.add_argument("--workers", type=int, help="processes (default: one per core)")
     _executor_options(stab)
     rep = sub.add_parser("report", parents=[common],
-                         help="report.html and report.md of a stability sweep folder")
-    rep.add_argument("dir", help="the sweep's --out folder")
+                         help="report.html and report.md of a stability sweep folder, or "
+                              "several sweeps side by side (--out)")
+    rep.add_argument("dir", nargs="+", help="the sweep's --out folder (several: compared)")
+    rep.add_argument("--out", help="folder for comparison.html/.md/.json (several folders)")
     cmp = sub.add_parser("compare", parents=[common],
                          help="stand, check and walk on several backends, side by side")
     cmp.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
@@ -555,6 +558,23 @@ def run(argv: list[str] | None = None) -> int:
         return _run(args, cfg, out)
 
 
+def _report(cfg: Any) -> dict[str, str]:
+    """``report``: one folder's report, or the comparison of several into ``--out``."""
+    if len(cfg.dir) == 1:
+        if cfg.out is not None:
+            raise ConfigError("--out is for comparing several sweep folders; one folder's "
+                              "report is written into it", field="out")
+        from locoframe.report import write_report
+
+        return write_report(Path(cfg.dir[0]))
+    if cfg.out is None:
+        raise ConfigError(f"comparing {len(cfg.dir)} sweep folders needs --out FOLDER",
+                          field="out")
+    from locoframe.report_compare import write_comparison
+
+    return write_comparison([Path(d) for d in cfg.dir], Path(cfg.out))
+
+
 def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) -> int:
     if args.command == "robot":
         result, status = _robot_command(cfg)
@@ -611,9 +631,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "report":
-        from locoframe.report import write_report
-
-        result = write_report(Path(cfg.dir))
+        result = _report(cfg)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "transfer":

@@ -164,6 +164,60 @@ def test_report_of_a_folder_without_a_sweep_is_an_error(tmp_path) -> None:
         write_report(tmp_path)
 
 
+# -- several sweeps side by side (part 5) ----------------------------------------------------
+@needs_mujoco
+def test_sweeps_side_by_side(sweep, tmp_path) -> None:
+    """Two sweeps (the default gait and ``starter``, one with another force grid): one column
+    each in the success-level tables and rankings, the differing setting named."""
+    from locoframe.report_compare import compare, load_sweeps
+
+    other = tmp_path / "starter"
+    assert cli_run(["stability", "--out", str(other), "--forces", "0:2:2", "--runs", "3",
+                    "--cycles", "2", "--sample-after", "1", "--workers", "1", "--gait",
+                    "starter", "--indicators", "cop,com", "--json"]) == 0
+    out = tmp_path / "cmp"
+    assert cli_run(["report", str(sweep), str(other), "--out", str(out), "--json"]) == 0
+    data = json.loads((out / "comparison.json").read_text())
+    sweeps = load_sweeps([sweep, other])
+    labels = [s["label"] for s in sweeps]
+    assert len(set(labels)) == 2 and "starter" in labels[1]
+    assert data == json.loads(json.dumps(compare(sweeps)))
+    assert data["differ"] == ["forces", "runs_per_level"]  # same robot, cycles, push, seed
+    for measure in ("steps", "no_fall"):
+        table = data["success_levels"][measure]
+        assert set(table) == {"0.99", "0.95", "0.9", "0.8", "0.5", "0.25"}
+        for level, row in table.items():
+            assert set(row) == set(labels)
+            for lab, s in zip(labels, sweeps, strict=True):  # each column is its own summary's
+                key = "success_levels" if measure == "steps" else "success_levels_no_fall"
+                assert row[lab]["force_n"] == s[key][level]
+    for lab, s in zip(labels, sweeps, strict=True):
+        want = [(r["indicator"], r["component"]) for r in s["indicator_quality"][:10]]
+        assert [(r["indicator"], r["component"]) for r in data["rankings"][lab]] == want
+    common = {(c["indicator"], c["component"], c["section"]) for c in data["top_in_every_sweep"]}
+    for s in sweeps:
+        top = {(r["indicator"], r["component"], r["section"]) for r in
+               s["indicator_quality"][:10]}
+        assert common <= top
+    html = (out / "comparison.html").read_text()
+    assert "Warning: the sweeps differ in forces, runs_per_level" in html
+    assert (out / "comparison_files" / "success.png").is_file()
+
+
+def test_comparison_input_errors(tmp_path) -> None:
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    with pytest.raises(ConfigError, match="needs --out"):
+        cli_run(["report", str(tmp_path / "a"), str(tmp_path / "b")])
+    with pytest.raises(ConfigError, match=r"summary\.json") as exc:
+        cli_run(["report", str(tmp_path / "a"), str(tmp_path / "b"), "--out",
+                 str(tmp_path / "c")])
+    assert str(tmp_path / "a") in str(exc.value)
+    assert not (tmp_path / "c").exists()  # nothing written before the inputs are checked
+    with pytest.raises(ConfigError, match="--out is for comparing"):
+        cli_run(["report", str(tmp_path / "a"), "--out", str(tmp_path / "c")])
+
+
 # -- the feedback gain grid (part 4, small) ----------------------------------------------------
 def test_gain_grid_parse() -> None:
     from locoframe.experiments.gain_grid import parse_gain_grid

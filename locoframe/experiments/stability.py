@@ -148,9 +148,11 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     ex = make_executor(executor, workers, address) if own else executor
     try:
         with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
+            # run-major order: a sweep stopped part-way has every force level, with fewer runs
+            done = store.finished()
             jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f}
-                    for k, f in enumerate(forces) for r in range(runs)
-                    if run_id(k, r) not in store.finished()]
+                    for r in range(runs) for k, f in enumerate(forces)
+                    if run_id(k, r) not in done]
             store.write_manifest(_manifest(spec, ex))
             _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
                       total=len(forces) * runs, progress=progress)
