@@ -180,6 +180,13 @@ class Backend(ABC):
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
         """Link frame position (3,) and rotation (3, 3) at the instant ``contacts()`` refers to."""
 
+    def link_frames(self, bodies: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``link_pose`` of several links: positions (k, 3), rotations (k, 3, 3). Engines with
+        the frames in arrays answer in one read (the load-feedback path calls this every step);
+        the conformance suite checks it against ``link_pose``."""
+        poses = [self.link_pose(int(b)) for b in bodies]
+        return np.array([p for p, _ in poses]), np.array([r for _, r in poses])
+
     @abstractmethod
     def contacts(self) -> Contacts:
         """Contacts of the step just taken (cheaper than a snapshot)."""

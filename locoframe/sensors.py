@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from locoframe import sensor_kernels as kernels
 from locoframe.analysis.load_sensors import AT_SENSOR_TOL_M
 from locoframe.backend import GRAVITY, Backend
 from locoframe.errors import ConfigError
@@ -36,7 +37,8 @@ class RobotSensors:
         # unless the sole has its own frame
         self._sensors_link = (self._sensors if self._sole_rot is not None
                               else self._sensors + self._sole_xy[:, None, :])  # (2, 4, 2)
-        self._origin, self._axes = np.zeros((2, 3)), np.zeros((2, 3, 2))
+        self._foot_array = np.array(self._foot_bodies)
+        self._sole_arr = np.array(self._sole)  # (2, 3) sole centres, link frame
 
     def q(self) -> np.ndarray:
         """(n,) joint angles, role convention."""
@@ -51,43 +53,26 @@ class RobotSensors:
 
         Inlined :func:`locoframe.analysis.load_sensors.sensor_loads` (same weights, tested
         against it) on ``backend.foot_contacts`` (the feet's contacts only, tested against the
-        full decode): a feedback controller reads this every step, so it is a dozen array
-        operations on the k contacts (docs/timing.md §3).
+        full decode): a feedback controller reads this every step, so the model is one compiled
+        call (:mod:`locoframe.sensor_kernels`, docs/timing.md §3).
         """
         body, position, fn = self.backend.foot_contacts(self._foot_bodies)
         out = np.zeros((2, 4))
-        if not len(body):
-            return out
-        right = body == self._foot_bodies[1]  # (k,) False: left foot
-        slot = right.astype(np.intp)
-        origin, axes = self._sole_frames()  # (2, 3), (2, 3, 2)
-        xy = np.einsum("kj,kjc->kc", position - origin[slot], axes[slot])  # sole frame (k, 2)
-        diff = self._sensors_link[slot] - xy[:, None, :]  # (k, 4, 2) sensor minus contact
-        delta = np.sqrt(np.einsum("kic,kic->ki", diff, diff))  # (k, 4)
-        at = delta <= AT_SENSOR_TOL_M
-        if at.any():  # a contact at a sensor loads only that sensor (or those sensors)
-            inv = np.where(at.any(axis=1, keepdims=True), at.astype(float),
-                           1.0 / np.where(at, 1.0, delta))
-        else:
-            inv = 1.0 / delta
-        share = inv * (np.maximum(fn, 0.0) / inv.sum(axis=1))[:, None]  # (k, 4)
-        out[0] = share[~right].sum(axis=0)
-        out[1] = share[right].sum(axis=0)
+        if len(body):
+            origin, rot = self._sole_frames()  # (2, 3), (2, 3, 3)
+            kernels.foot_loads(body, self._foot_bodies[1], position, fn, origin, rot,
+                               self._sensors_link, AT_SENSOR_TOL_M, out)
         return out
 
     def _sole_frames(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per foot (left, right): the origin (2, 3) and the x, y axes (2, 3, 2) of the frame
-        in which ``_sensors_link`` holds the sensors (the link frame unless ``sole_rpy``)."""
-        origin, axes = self._origin, self._axes
-        for f, b in enumerate(self._foot_bodies):
-            p, r = self.backend.link_pose(b)
-            if self._sole_rot is None:
-                origin[f] = p
-                axes[f] = r[:, :2]
-            else:  # the sole frame: centre and axes from the link frame
-                origin[f] = p + r @ self._sole[f]
-                axes[f] = (r @ self._sole_rot[f])[:, :2]
-        return origin, axes
+        """Per foot (left, right): the origin (2, 3) and rotation (2, 3, 3) of the frame in
+        which ``_sensors_link`` holds the sensors (the link frame unless ``sole_rpy``)."""
+        pos, rot = self.backend.link_frames(self._foot_array)
+        if self._sole_rot is None:
+            return pos, rot
+        # the sole frame: centre and axes from the link frame
+        origin = pos + np.einsum("kij,kj->ki", rot, self._sole_arr)
+        return origin, np.array([r @ s for r, s in zip(rot, self._sole_rot, strict=True)])
 
     def imu(self) -> dict[str, np.ndarray]:
         """Torso orientation (4,) wxyz, gyro (3,) rad/s, specific force (3,) m/s^2, torso frame.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from locoframe.errors import ConfigError
 from locoframe.execution import SerialExecutor
 from locoframe.experiments.transfer import run_transfer
 from locoframe.experiments.walk import run_walk
@@ -26,3 +27,15 @@ def test_cells_are_the_walks_and_a_rerun_resumes(tmp_path) -> None:
         assert cell["speed_m_s"] == pytest.approx(want["forward_m"] / want["sim_time_s"])
     again = run_transfer(["starter", "gentle"], executor=SerialExecutor(), **kw)
     assert again["table"] == a["table"]  # read back from the store, nothing rerun
+
+
+def test_gait_files_with_one_name_are_separate_cells(tmp_path) -> None:
+    """Two searches' ``best.toml``: one cell each (the id is the path, not the file name)."""
+    from locoframe.experiments.transfer import cell_id
+
+    assert cell_id("a/best.toml", "mujoco") != cell_id("b/best.toml", "mujoco")
+    assert cell_id("robust-0.75hz", "dart") == "robust-0.75hz--dart"  # names as before
+    with pytest.raises(ConfigError, match="share one record"):
+        run_transfer(["starter", "starter"], backends=["mujoco"], duration_s=0.1,
+                     out=tmp_path / "t", executor="serial")
+    assert not (tmp_path / "t").exists()

@@ -172,10 +172,13 @@ class CpgController(Controller):
                                   field="feedback_gains")
             self._fb_rows.append(np.array(have, dtype=np.intp))
         self._C0 = self._net.offset_target
-        self._C = self._C0.copy()  # scratch: C0 plus the learned offsets
-        self._learned = np.zeros(2)  # (C_l, C_f), rad
-        self._eps = np.zeros(2)
-        self._eps_prev: np.ndarray | None = None
+        # per learned offset: (node index, its C0) of the oscillators it moves (Python scalars:
+        # four scalar writes a step beat any array update, docs/timing.md §3)
+        self._fb_targets = [[(int(i), float(self._C0[i])) for i in rows]
+                            for rows in self._fb_rows]
+        self._learned = [0.0, 0.0]  # (C_l, C_f), rad
+        self._eps = (0.0, 0.0)
+        self._eps_prev: tuple[float, float] | None = None
         self._weight = robot.mass * G
 
     # --- running -------------------------------------------------------------------------------
@@ -207,23 +210,21 @@ class CpgController(Controller):
 
         Scalar arithmetic (it runs every step); :func:`~locoframe.analysis.load_sensors.
         load_errors` is the reference it is tested against."""
-        s1, s2, s3, s4 = (obs.foot_loads.sum(axis=0) / self._weight).tolist()
-        eps = (s1 + s3 - s2 - s4, s1 + s2 - s3 - s4)  # eq. 5.8: (ε_l, ε_f)
+        loads = obs.foot_loads
+        s1, s2, s3, s4 = (loads[0] + loads[1]).tolist()  # both feet, FL, FR, BL, BR
+        w = self._weight
+        eps = ((s1 + s3 - s2 - s4) / w, (s1 + s2 - s3 - s4) / w)  # eq. 5.8: (ε_l, ε_f)
         prev = eps if self._eps_prev is None else self._eps_prev
         tau, td = self.params.feedback_filter_s, self.params.feedback_td
         if tau > 0.0 and self._eps_prev is not None:  # backward-Euler low-pass
             a = h / (tau + h)
             eps = (prev[0] + a * (eps[0] - prev[0]), prev[1] + a * (eps[1] - prev[1]))
-        g = self._fb_gain_list
-        self._learned[0] += g[0] * (h * eps[0] + td * (eps[0] - prev[0]))
-        self._learned[1] += g[1] * (h * eps[1] + td * (eps[1] - prev[1]))
-        self._eps_prev = eps
-        self._eps[:] = eps
-        C = self._C
-        np.copyto(C, self._C0)
-        for axis, rows in enumerate(self._fb_rows):
-            C[rows] += self._learned[axis]
-        self._net.set_offset_target(C)
+        g, learned, net = self._fb_gain_list, self._learned, self._net
+        for axis in (0, 1):
+            learned[axis] += g[axis] * (h * eps[axis] + td * (eps[axis] - prev[axis]))
+            for node, c0 in self._fb_targets[axis]:
+                net.set_offset_target_at(node, c0 + learned[axis])
+        self._eps_prev = self._eps = eps
 
     # --- inspection ----------------------------------------------------------------------------
 

@@ -141,11 +141,13 @@ class HopfNetwork(ABC):
 
     def set_offset_target(self, C: ArrayLike) -> None:
         """Move the (N,) offset targets C (a scalar is broadcast); c follows at rate γ_c (4.4)."""
-        if (isinstance(C, np.ndarray) and C.shape == self._C.shape and C.dtype == np.float64
-                and math.isfinite(float(C.sum()))):  # the per-step path of load feedback
-            np.copyto(self._C, C)
-            return
         self._C[...] = _vector(C, self.n, "C")
+
+    def set_offset_target_at(self, node: int, value: float) -> None:
+        """Move one oscillator's offset target C (rad); the per-step path of load feedback."""
+        if not math.isfinite(value):
+            raise ConfigError(f"must be finite, got {value!r}", field=f"C[{node}]")
+        self._C[node] = value
 
     def shift_phase(self, delta: ArrayLike) -> None:
         """Advance each oscillator's phase by ``delta`` rad (scalar or (N,)); r and c are kept."""

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -29,6 +32,13 @@ class PhaseHopfNetwork(HopfNetwork):
         np.subtract(self._C, s[2], out=out[2])
         out[2] *= p.gamma_c
 
+    def _euler(self, dt: float) -> None:
+        """The Euler step compiled (it runs every physics step; docs/timing.md §3); the same
+        arithmetic as ``_derivative`` in numpy, which it is tested against (tests/controllers/
+        test_hopf.py)."""
+        p = self.params
+        _phase_euler(self._s, dt, self._B, p.omega, self._mu2, p.gamma_r, p.gamma_c, self._C)
+
     @property
     def state(self) -> FloatArray:
         """A copy of the (3, N) state (r, φ, c); φ is not wrapped."""
@@ -51,3 +61,25 @@ class PhaseHopfNetwork(HopfNetwork):
         r, phi, c = self._s
         return r * np.sin(phi) + c
 
+
+
+@numba.njit(cache=True, nogil=True)
+def _phase_euler(s: FloatArray, dt: float, B: np.ndarray, omega: FloatArray, mu2: FloatArray,
+                 gamma_r: FloatArray, gamma_c: FloatArray, C: FloatArray
+                 ) -> None:  # pragma: no cover - compiled
+    """One Euler step of 4.2/4.6/4.7 in place on the (3, N) state (r, φ, c)."""
+    n = s.shape[1]
+    e = np.empty(n, np.complex128)
+    for j in range(n):
+        e[j] = complex(math.cos(s[1, j]), math.sin(s[1, j]))
+    for i in range(n):
+        w = 0j
+        for j in range(n):
+            w += B[i, j] * e[j]
+        dphi = (e[i].conjugate() * w).imag + omega[i]
+        r = s[0, i]
+        dr = (mu2[i] - r * r) * gamma_r[i] * r
+        dc = (C[i] - s[2, i]) * gamma_c[i]
+        s[0, i] = r + dr * dt
+        s[1, i] += dphi * dt
+        s[2, i] += dc * dt

@@ -8,9 +8,11 @@ walked, and fall time (None: no fall). A cell whose engine diverged is marked fa
 from __future__ import annotations
 
 import contextlib
+import re
 from pathlib import Path
 from typing import Any
 
+from locoframe.errors import ConfigError
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
 from locoframe.experiments.walk import run_walk
 from locoframe.json_safe import json_safe
@@ -39,6 +41,12 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
                  address: str | None = None) -> dict[str, Any]:
     """``{"robot", "duration_s", "gaits", "backends", "table": {gait: {backend: cell}}}``."""
     names = backends or sorted(get_registry().classes("backends"))
+    ids = [cell_id(g, names[0]) for g in gaits]
+    if len(set(ids)) != len(ids):
+        same = sorted({g for g, i in zip(gaits, ids, strict=True) if ids.count(i) > 1})
+        raise ConfigError(f"gaits {', '.join(same)} would share one record (repeated, or "
+                          "paths that differ only in punctuation); give each gait once",
+                          field="gaits")
     cells = [(g, b) for g in gaits for b in names]
     table: dict[str, dict[str, Any]] = {g: {} for g in gaits}
     config = {"gaits": gaits, "backends": names, "robot": robot, "duration_s": duration_s,
@@ -73,5 +81,7 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
 
 
 def cell_id(gait: str, backend: str) -> str:
-    """The store id of one (gait, engine) cell."""
-    return f"{Path(gait).stem}--{backend}"
+    """The store id of one (gait, engine) cell: the gait as given (a name, or a path without
+    its ``.toml``), characters other than letters, digits, ``.``, ``_``, ``-`` as ``_``."""
+    key = str(Path(gait).with_suffix("")) if gait.endswith(".toml") else gait
+    return f"{re.sub(r'[^A-Za-z0-9._-]+', '_', key).strip('_')}--{backend}"

@@ -231,9 +231,11 @@ class WalkProbe:
                                      float(np.abs(snap.base_quat - quat).max()))
             q, pos, quat = snap.q, snap.base_pos, snap.base_quat
         want = urdf_frames(self.robot, q, pos, quat)
+        many = backend.link_frames(np.arange(len(backend.body_names)))  # (n, 3), (n, 3, 3)
         for i, name in enumerate(backend.body_names):
             p, r = backend.link_pose(i)
             _max_into(self.link_pose_err, p - want[name][0], r - want[name][1])
+            _max_into(self.link_pose_err, many[0][i] - want[name][0], many[1][i] - want[name][1])
             if snap is not None and snap.link_pos is not None:
                 _max_into(self.snapshot_frame_err, snap.link_pos[i] - want[name][0],
                           snap.link_rot[i] - want[name][1])
@@ -466,9 +468,9 @@ class BackendConformance:
     # -- during a walk ------------------------------------------------------------------
     def test_link_pose_is_the_urdf_kinematics_of_the_step_start(self, request,
                                                                  walk_probe: WalkProbe) -> None:
-        """``link_pose(body)`` after each step = the URDF forward kinematics of the joint
-        angles and root pose at that step's start (prepared steps: the snapshot's, which equal
-        the reads before the step); the snapshot's link frames too."""
+        """``link_pose(body)`` and ``link_frames(bodies)`` after each step = the URDF forward
+        kinematics of the joint angles and root pose at that step's start (prepared steps: the
+        snapshot's, which equal the reads before the step); the snapshot's link frames too."""
         self._maybe_xfail(request, "link_pose")
         probe = walk_probe
         assert probe.k >= 0.9 * probe.duration_s / probe.dt, \

@@ -367,3 +367,20 @@ def test_bad_state_shape_is_an_error() -> None:
     with pytest.raises(ConfigError) as info:
         net.set_state(np.zeros((2, 10)))
     assert info.value.field == "state"
+
+
+def test_compiled_phase_euler_is_the_numpy_derivative() -> None:
+    """The compiled Euler step (the per-step path) against ``_derivative`` in numpy, from an
+    arbitrary start with coupling, over 2000 steps, moving the offset target on the way."""
+    net, _ = arbitrary_start(PhaseHopfNetwork, "euler")
+    ref = net.state
+    k = np.empty_like(ref)
+    dt = 1e-3
+    for i in range(2000):
+        if i == 700:
+            net.set_offset_target(net.offset_target + 0.1)
+        net._derivative(ref, k)  # numpy, on its own copy of the state
+        ref += k * dt
+        net.step(dt)
+    assert np.abs(net.state - ref).max() < 1e-12
+    assert np.abs(net.state - arbitrary_start(PhaseHopfNetwork, "euler")[0].state).max() > 0.1

@@ -298,6 +298,11 @@ class MujocoBackend(BackendCore):
         (MuJoCo's own: its kinematics in data are those of the step's start)."""
         return self.data.xpos[body + 1].copy(), self.data.xmat[body + 1].reshape(3, 3).copy()
 
+    def link_frames(self, bodies: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``link_pose`` of several links (k, 3), (k, 3, 3): two reads of MuJoCo's arrays."""
+        rows = np.asarray(bodies) + 1
+        return self.data.xpos[rows], self.data.xmat[rows].reshape(-1, 3, 3)
+
     def _body_velocities(self, d: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """COM linear (n, 3) and angular (n, 3) velocities from the kinematics in ``d``."""
         ang = d.cvel[1:, :3].copy()

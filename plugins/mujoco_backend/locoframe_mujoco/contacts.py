@@ -8,6 +8,7 @@ fall back to ``mj_contactForce``. Only active contacts (with a constraint row) c
 from __future__ import annotations
 
 import mujoco
+import numba
 import numpy as np
 
 from locoframe.backend import Contacts
@@ -65,27 +66,27 @@ class ContactReader:
 
         The normal force is the contact frame's first component: the sum of the pyramid's edge
         forces (pyramidal cone), else ``mj_contactForce``; nothing is rotated. A feedback
-        controller calls this every step: a few array operations, the mask of ``bodies`` kept.
+        controller calls this every step: one compiled pass over the contact arrays
+        (:func:`_select`; pyramidal cone), the mask of ``bodies`` kept.
         """
         d = self.data
         n = d.ncon
         if n == 0:
             return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
         con = d.contact
+        mask = self._mask(bodies)
+        if self._pyramidal:
+            owner, pos, fn = _select(n, con.geom, con.efc_address, con.dim, con.pos,
+                                     d.efc_force, self.floor, mask, self._geom_body)
+            if len(fn) == 0 or fn[0] == fn[0]:  # NaN first: a contact with dim != 3
+                return owner, pos, fn
         geom, adr = con.geom[:n], con.efc_address[:n]
         g1, g2 = geom[:, 0], geom[:, 1]
         other = np.where(g1 == self.floor, g2, g1)  # the robot's geom if the floor is one
-        owner = self._geom_body[other]
-        keep = self._mask(bodies)[other] & (adr >= 0) & ((g1 == self.floor) | (g2 == self.floor))
-        if not keep.any():
-            return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
+        keep = mask[other] & (adr >= 0) & ((g1 == self.floor) | (g2 == self.floor))
         idx = np.flatnonzero(keep)
-        adr = adr[idx]
-        if self._pyramidal and (con.dim[idx] == 3).all():
-            fn = d.efc_force[adr[:, None] + self._edges].sum(axis=1)
-        else:
-            fn = self._local_forces(idx, adr, con.dim[idx], con.friction[idx])[:, 0]
-        return owner[idx], con.pos[idx], fn
+        fn = self._local_forces(idx, adr[idx], con.dim[idx], con.friction[idx])[:, 0]
+        return self._geom_body[other[idx]], con.pos[idx], fn
 
     def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
         """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple)."""
@@ -106,3 +107,34 @@ class ContactReader:
             mujoco.mj_contactForce(self.model, self.data, int(i), self._f6)
             out[row] = self._f6[:3]
         return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
+            efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """The active floor contacts of geoms in ``mask``: body, position, normal force (the
+    pyramidal cone's four edge forces summed). A contact with ``dim != 3`` makes the first
+    normal force NaN (the caller then decodes with ``mj_contactForce``)."""
+    keep = np.empty(n, np.int64)
+    k = 0
+    for i in range(n):
+        g1, g2 = geom[i, 0], geom[i, 1]
+        g = g2 if g1 == floor else g1 if g2 == floor else -1
+        if g >= 0 and adr[i] >= 0 and mask[g]:
+            keep[k] = i
+            k += 1
+    owner = np.empty(k, np.int64)
+    pos = np.empty((k, 3))
+    fn = np.empty(k)
+    for r in range(k):
+        i = keep[r]
+        g = geom[i, 1] if geom[i, 0] == floor else geom[i, 0]
+        owner[r] = geom_body[g]
+        pos[r, 0], pos[r, 1], pos[r, 2] = cpos[i, 0], cpos[i, 1], cpos[i, 2]
+        if dim[i] != 3:
+            fn[0] = np.nan
+            return owner, pos, fn
+        a = adr[i]
+        fn[r] = efc_force[a] + efc_force[a + 1] + efc_force[a + 2] + efc_force[a + 3]
+    return owner, pos, fn
