@@ -81,6 +81,7 @@ def main() -> None:
     ap.add_argument("--backends", default=",".join(sorted(reg.classes("backends"))))
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--verbose", action="store_true", help="print every repeat")
     a = ap.parse_args()
     from locoframe.robot import load_robot
 
@@ -99,6 +100,8 @@ def main() -> None:
                                          params={"feedback_gains": (0.01, 0.01)}))
             rates["ind"].append(loop_rate(backend, robot, a.steps, sample=True))
         med = {k: statistics.median(v) for k, v in rates.items()}
+        if a.verbose:
+            print({k: [round(x) for x in v] for k, v in rates.items()})
         sweep_min = SWEEP_RUNS * SWEEP_RUN_S / backend.dt / (med["sine"] * cores) / 60
         print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} "
               f"{med['sine'] / med['engine']:8.2f} {med['fb']:7.0f} "

@@ -22,7 +22,7 @@ import numpy as np
 
 from locoframe.backend import Backend, BackendSettings, Bodies, Contacts, ExternalForces, Snapshot
 from locoframe.errors import LocoframeError, SimulationDivergedError
-from locoframe.kinematics import chain_pose, fk_chains
+from locoframe.kinematics import Chains, fk_chains
 from locoframe.robot import Robot
 
 #: Divergence thresholds, the same on every engine (docs/engines.md §1): a generalised velocity
@@ -86,7 +86,7 @@ class BackendCore(Backend):
         self._want_pre = False
         self._pre: PreStep | None = None
         self._cache: Snapshot | None = None
-        self._chains: list | None = None
+        self._chains: Chains | None = None
         self._bad_force: str | None = None  # why a queued force cannot be applied
 
     # -- engine primitives (the plugin's part) ------------------------------------------
@@ -270,10 +270,18 @@ class BackendCore(Backend):
     def link_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
         """Link frame position (3,) and rotation (3, 3) at the instant of ``contacts()``,
         from the URDF's forward kinematics."""
+        q, pos, rot = self._link_state()
+        return self._fk().pose(body, pos, rot, q)
+
+    def link_frames(self, bodies: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``link_pose`` of several links (k, 3), (k, 3, 3), in one compiled call."""
+        q, pos, rot = self._link_state()
+        return self._fk().frames(bodies, pos, rot, q)
+
+    def _fk(self) -> Chains:
         if self._chains is None:
             self._chains = fk_chains(self._robot(), self.body_names)
-        q, pos, rot = self._link_state()
-        return chain_pose(pos, rot, self._chains[body], q)
+        return self._chains
 
     def _robot(self) -> Robot:
         if self.robot is None:
