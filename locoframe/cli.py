@@ -160,6 +160,18 @@ class SearchConfig(_EngineConfig):
     address: str | None = Field(None, description="Ray cluster address (ray executor)")
 
 
+class PickConfig(CommandConfig):
+    """``pick``."""
+
+    dir: str
+    duration: float = Field(60.0, gt=0, le=MAX_RUN_S, description="re-check horizon, s")
+    top: int = Field(10, ge=1, description="best distinct candidates re-checked")
+    seed: int = Field(0, ge=0)
+    out: str | None = Field(None, description="gait file (default DIR/picked-<duration>s.toml)")
+    name: str | None = Field(None, description="the gait's name (default: the file's stem)")
+    workers: int | None = Field(None, ge=1)
+
+
 class CpgPlotConfig(CommandConfig):
     """``cpg-plot``."""
 
@@ -220,6 +232,7 @@ class RobotCommandConfig(CommandConfig):
 
 COMMAND_CONFIGS["robot"] = RobotCommandConfig
 COMMAND_CONFIGS["report"] = ReportConfig
+COMMAND_CONFIGS["pick"] = PickConfig
 COMMAND_CONFIGS["render"] = RenderConfig
 
 
@@ -313,6 +326,15 @@ def _parser() -> argparse.ArgumentParser:
     stab.add_argument("--seed", type=int, help="random seed (default 0)")
     stab.add_argument("--workers", type=int, help="processes (default: one per core)")
     _executor_options(stab)
+    pick = sub.add_parser("pick", parents=[common],
+                          help="the best gait of a search that walks a longer horizon")
+    pick.add_argument("dir", help="the search's --out folder")
+    pick.add_argument("--duration", type=float, help="re-check horizon, s (default 60)")
+    pick.add_argument("--top", type=int, help="best distinct candidates re-checked (default 10)")
+    pick.add_argument("--seed", type=int, help="random seed of the re-check walks (default 0)")
+    pick.add_argument("--out", help="gait file to write (default DIR/picked-<duration>s.toml)")
+    pick.add_argument("--name", help="the gait's name (default: the file's stem)")
+    pick.add_argument("--workers", type=int, help="processes (default: one per core)")
     rep = sub.add_parser("report", parents=[common],
                          help="report.html and report.md of a stability sweep folder, or "
                               "several sweeps side by side (--out)")
@@ -549,8 +571,9 @@ def run(argv: list[str] | None = None) -> int:
     """Parse ``argv``, run the command, print its result; returns the exit status."""
     args = _parser().parse_args(argv)
     cfg = _config(args)
-    if args.command not in ("robot", "report"):  # robot init/check read and check the model
-        # themselves; report reads a sweep folder and says what is missing
+    args.argv = list(sys.argv[1:] if argv is None else argv)  # for provenance records
+    if args.command not in ("robot", "report", "pick"):  # robot init/check read and check the
+        # model themselves; report and pick read a folder and say what is missing
         check_command(args.command, cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)
@@ -628,6 +651,14 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
             progress=not cfg.json_output, push_direction=cfg.push_direction, report=True)
+        if not cfg.json_output:
+            print_summary(args.command, result)
+    elif args.command == "pick":
+        from locoframe.experiments.gait_pick import pick_gait
+
+        result = pick_gait(Path(cfg.dir), duration_s=cfg.duration, top=cfg.top, seed=cfg.seed,
+                           out=Path(cfg.out) if cfg.out else None, name=cfg.name,
+                           workers=cfg.workers, command="locoframe " + " ".join(args.argv))
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "report":

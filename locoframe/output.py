@@ -51,6 +51,9 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     if command == "report":
         console.print(f"wrote {escape(result['html'])} and {escape(result['md'])}")
         return
+    if command == "pick":
+        _print_pick(result)
+        return
     if command == "stability-grid":
         _print_grid(result)
         return
@@ -169,3 +172,22 @@ def _print_grid(result: dict[str, Any]) -> None:
                   _num(p["mcnemar_p"], ".3g"),
                   _num(p["steps_diff"], "+.3f"), _interval(p["steps_diff_ci"]))
     console.print(t)
+
+
+def _print_pick(result: dict) -> None:
+    """``pick``: each re-checked candidate, and the one written."""
+    t = Table(title=f"{result['search']}: {result['duration_s']:g} s on "
+                    f"{', '.join(result['engines'])}")
+    for col in ("iteration", "particle", "search fitness", *result["engines"], "walks"):
+        t.add_column(col)
+    for c in result["candidates"]:
+        cells = []
+        for e in result["engines"]:
+            w = c["recheck"][e]
+            cells.append("failed" if w.get("failed") else f"{w['forward_m']:.3f} m" + (
+                f", fell {w['fall_time_s']:.1f} s" if w["fell"] else ""))
+        t.add_row(str(c["iteration"]), str(c["particle"]), f"{c['fitness']:.4f}", *cells,
+                  "yes" if c["walks"] else "no")
+    console.print(t)
+    picked = result["picked"]
+    console.print(f"wrote {escape(picked['file'])}" if picked else result["note"])

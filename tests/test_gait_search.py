@@ -104,3 +104,40 @@ def test_convergence_is_logged_and_plotted(tmp_path) -> None:
     assert best == list(np.maximum.accumulate(it_best))
     assert all(m <= b for m, b in zip(mean, it_best, strict=True))
     assert (tmp_path / "convergence.png").stat().st_size > 1000
+
+
+def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> None:
+    """``pick``: the top candidates walked again over a longer horizon; the written gait is
+    the one that does not fall and walks furthest, each figure the walk of that vector."""
+    from locoframe.cli import run as cli_run
+    from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
+    from locoframe.experiments.episode import run_episode
+    from locoframe.experiments.gait_pick import pick_gait
+    from locoframe.session import Session, resolve_gait
+
+    session = Session("mujoco", "hoap2")
+    robust = resolve_gait(session.robot, "robust-0.75hz")[1].to_vector()
+    run_search(tmp_path / "s", iterations=1, frequency=0.75, initial=[robust],
+               **{**TINY, "horizon_s": 1.0})
+    res = pick_gait(tmp_path / "s", duration_s=3.0, top=3, executor="serial",
+                    out=tmp_path / "g.toml", command="test")
+    cands = res["candidates"]
+    assert len(cands) == 3 and len({tuple(c["x"]) for c in cands}) == 3
+    assert [c["fitness"] for c in cands] == sorted((c["fitness"] for c in cands), reverse=True)
+    defaults = robot_gait_defaults(session.robot)
+    for c in cands:  # each re-check is the walk of that vector
+        gait = SineGait.from_vector(c["x"], frequency_hz=0.75, **defaults)
+        want = run_episode(session.backend, session.robot, SineController({"gait": gait}),
+                           duration_s=3.0, seed=0)
+        assert c["recheck"]["mujoco"]["forward_m"] == want.forward_m
+        assert c["walks"] == (not want.fell)
+    walking = [c for c in cands if c["walks"]]
+    assert any(c["x"] == robust for c in walking)  # the robust gait walks 3 s
+    win = max(walking, key=lambda c: c["recheck_forward_m"])
+    assert res["picked"]["x"] == win["x"]
+    text = (tmp_path / "g.toml").read_text()
+    assert "# re-checked: 3 s, seed 0, no fall" in text and "# command: test" in text
+    assert load_gait(tmp_path / "g.toml").to_vector() == win["x"]
+    session.close()
+    with pytest.raises(ConfigError, match="config.json"):
+        cli_run(["pick", str(tmp_path / "nothing")])

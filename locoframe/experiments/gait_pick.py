@@ -1,0 +1,134 @@
+"""``locoframe pick DIR``: the best gait of a finished search that also walks a longer horizon.
+
+A search scores candidates over a short horizon (10–20 s); a gait that is to be shipped must walk
+longer (issue 11: 60 s on its own engine without a fall). :func:`pick_gait` takes the search's
+``top`` best distinct candidates (fitness over the search's horizon; with ``--backends``, the
+minimum over its engines), walks each for ``duration_s`` on every engine of the search, and picks
+the one that falls on none of them with the largest forward distance (the minimum over the
+engines). The gait file it writes carries its provenance as comments: the search's configuration
+and engine versions, the candidate's iteration, particle and fitness, the re-check and the
+command. When no candidate walks the horizon, nothing is written and the result says so.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
+from locoframe.errors import ConfigError
+from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
+from locoframe.execution.store import read_json
+from locoframe.experiments.episode import run_episode
+from locoframe.experiments.gait_search import write_gait
+from locoframe.experiments.open_loop import run_open_loop
+from locoframe.registry import get_registry
+from locoframe.robot import load_robot
+from locoframe.session import Session
+
+
+def walk_vector(session: Session, job: dict[str, Any]) -> dict[str, Any]:
+    """Walk one search vector for the horizon (a job of the execution layer)."""
+    robot, backend = session.robot, session.backend
+    gait = SineGait.from_vector(job["x"], frequency_hz=job["frequency"],
+                                **robot_gait_defaults(robot))
+    ctrl = SineController({"gait": gait})
+    res = run_open_loop(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
+    if res is None:
+        res = run_episode(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
+    return {"forward_m": None if res.diverged else res.forward_m, "fell": res.fell,
+            "fall_time_s": res.fall_time_s, "failed": res.diverged is not None}
+
+
+def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """The search's configuration and its ``top`` best distinct candidates, best first:
+    ``x``, ``fitness`` (minimum over the search's engines), ``iteration``, ``particle``."""
+    if not (search / "config.json").is_file():
+        raise ConfigError("no config.json: not a folder written by 'locoframe search --out'",
+                          file=str(search), field="dir")
+    config = read_json(search / "config.json")
+    engines = config.get("backends") or [config["backend"]]
+    with RunStore(search, config, ignore=("iterations",)) as store:
+        records = store.records()
+    best: dict[tuple[float, ...], dict[str, Any]] = {}
+    for r in records:
+        key = tuple(r["x"])
+        c = best.setdefault(key, {"x": list(key), "iteration": r["iteration"],
+                                  "particle": r["particle"], "scores": {}})
+        c["scores"][r.get("backend", engines[0])] = r["fitness"]
+    full = [c for c in best.values() if set(c["scores"]) >= set(engines)]
+    for c in full:
+        c["fitness"] = min(c.pop("scores")[e] for e in engines)
+    full.sort(key=lambda c: (-c["fitness"], c["iteration"], c["particle"]))
+    return config, full[:top]
+
+
+def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: int = 0,
+              out: Path | None = None, name: str | None = None, executor: str = "processes",
+              workers: int | None = None, command: str | None = None) -> dict[str, Any]:
+    """Re-check the best candidates over ``duration_s`` and write the winner (module doc)."""
+    config, cands = candidates(search, top)
+    if not cands:
+        raise ConfigError("the search has no finished evaluation yet", file=str(search),
+                          field="dir")
+    engines = config.get("backends") or [config["backend"]]
+    settings = config.get("settings") or {}
+    multi = "backends" in config
+    jobs = [(WorkerSpec(e, config["robot"], settings.get(e, {}) if multi else settings),
+             {"x": c["x"], "frequency": config["frequency_hz"], "duration_s": duration_s,
+              "seed": seed}) for c in cands for e in engines]
+    ex = make_executor(executor, workers, None)
+    try:
+        results = dict(ex.map_unordered(walk_vector, jobs))
+    finally:
+        ex.close()
+    for i, c in enumerate(cands):
+        walks = [results[i * len(engines) + j] for j in range(len(engines))]
+        c["recheck"] = {e: ({"failed": True, "error": w.error} if isinstance(w, JobError)
+                            else w) for e, w in zip(engines, walks, strict=True)}
+        ok = all(not w.get("failed") and not w["fell"] for w in c["recheck"].values())
+        c["walks"] = ok
+        c["recheck_forward_m"] = (min(w["forward_m"] for w in c["recheck"].values())
+                                  if ok else None)
+    good = [c for c in cands if c["walks"]]
+    result: dict[str, Any] = {"search": str(search), "engines": engines,
+                              "duration_s": duration_s, "candidates": cands, "picked": None}
+    if not good:
+        result["note"] = (f"none of the {len(cands)} best candidates walks {duration_s:g} s "
+                          f"on {', '.join(engines)} without a fall")
+        return result
+    win = max(good, key=lambda c: c["recheck_forward_m"])
+    path = out or search / f"picked-{duration_s:g}s.toml"
+    gait_name = name or path.stem
+    robot = load_robot(get_registry().robot_path(config["robot"]))
+    gait = SineGait.from_vector(win["x"], frequency_hz=config["frequency_hz"], name=gait_name,
+                                **robot_gait_defaults(robot))
+    write_gait(path, gait, f"{'+'.join(engines)} {config['frequency_hz']:g} Hz: search "
+               f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
+    command = command or f"pick_gait({str(search)!r}, duration_s={duration_s!r}, top={top})"
+    path.write_text(_provenance(search, config, win, engines, duration_s, seed, command)
+                    + path.read_text())
+    result["picked"] = {**win, "file": str(path)}
+    return result
+
+
+def _provenance(search: Path, config: dict[str, Any], win: dict[str, Any],
+                engines: list[str], duration_s: float, seed: int, command: str) -> str:
+    manifest = read_json(search / "manifest.json") if (search / "manifest.json").is_file() \
+        else {}
+    reg = get_registry()
+    versions = ", ".join(f"{e} {reg.get('backends', e).engine_version()}" for e in engines)
+    walks = ", ".join(f"{e} {w['forward_m']:.3f} m" for e, w in win["recheck"].items())
+    lines = [
+        f"search: {search.name}, {config.get('optimizer', 'pso')}, "
+        f"{config['particles']} particles, {config['iterations']} iterations, "
+        f"{config['horizon_s']:g} s horizon, seed {config['seed']}, amplitude scale "
+        f"{config['amplitude_scale']:g}",
+        f"engines: {versions}; settings {config.get('settings') or 'default'}",
+        f"locoframe {manifest.get('locoframe_version', '?')}",
+        f"candidate: iteration {win['iteration']}, particle {win['particle']}, fitness "
+        f"{win['fitness']:.4f} (forward distance x fraction of the horizon survived)",
+        f"re-checked: {duration_s:g} s, seed {seed}, no fall: {walks} forward",
+        f"command: {command}",
+    ]
+    return "".join(f"# {line}\n" for line in lines)
