@@ -206,6 +206,14 @@ class Backend(ABC):
         keep = (c.body[:, None] == np.asarray(bodies)[None, :]).any(axis=1)  # not np.isin: slow
         return c.body[keep], c.position[keep], (c.force[keep] * c.normal[keep]).sum(axis=1)
 
+    def render_scene(self, colours: dict[str, tuple[float, float, float, float]],
+                     body: tuple[float, float, float, float]) -> Any:
+        """Optional: the engine's own renderer for videos (the interface of
+        :class:`locoframe.render.tiny.RobotScene`), links ``colours`` (name -> RGBA) painted,
+        the others ``body``; None: this engine has none (``--renderer`` lists the ones that
+        do)."""
+        return None
+
     def engine_joint_torques(self) -> np.ndarray:
         """Optional: joint torques (nj,) the engine applied during the step just taken, N m.
 

@@ -107,6 +107,7 @@ class WalkConfig(_ControlledConfig):
     side_by_side: list[str] | None = Field(None, min_length=2, description="walk on each of "
                                            "these engines; one pane each in --video")
     video_size: VideoSize = Field((320, 240), description="pane size, pixels")
+    renderer: Literal["tiny", "mujoco"] = Field("tiny", description="video renderer")
     fps: float = Field(30.0, gt=0, le=1000, description="video frames per simulated second")
 
 
@@ -116,6 +117,7 @@ class RenderConfig(CommandConfig):
     runs: list[str] = Field(min_length=1, description="run folders of walk --out")
     video: VideoFile
     video_size: VideoSize = Field((320, 240), description="pane size, pixels")
+    renderer: Literal["tiny", "mujoco"] = Field("tiny", description="video renderer")
 
 
 class StabilityConfig(_ControlledConfig):
@@ -236,6 +238,10 @@ COMMAND_CONFIGS["pick"] = PickConfig
 COMMAND_CONFIGS["render"] = RenderConfig
 
 
+RENDERER_HELP = ("tiny (default: PyBullet's TinyRenderer, no GPU) or mujoco (MuJoCo's own "
+                 "renderer, needs EGL)")
+
+
 class _Parser(argparse.ArgumentParser):
     """Bad arguments are one line (a :class:`ConfigError`: exit status 2), not a usage dump."""
 
@@ -275,12 +281,14 @@ def _parser() -> argparse.ArgumentParser:
                       help="walk on each of these engines (comma-separated) and show them "
                            "side by side in --video")
     walk.add_argument("--video-size", help="video pane size WxH, pixels (default 320x240)")
+    walk.add_argument("--renderer", help=RENDERER_HELP)
     walk.add_argument("--fps", type=float, help="video frames per simulated second (default 30)")
     ren = sub.add_parser("render", parents=[common],
                          help="video of runs recorded with walk --out; several side by side")
     ren.add_argument("runs", nargs="+", help="run folders (walk --out) or their poses.npz")
     ren.add_argument("--video", required=True, help="the .mp4 or .gif to write")
     ren.add_argument("--video-size", help="pane size WxH, pixels (default 320x240)")
+    ren.add_argument("--renderer", help=RENDERER_HELP)
     plot = sub.add_parser("cpg-plot", parents=[common],
                           help="CPG outputs against the sine targets, and phase locking")
     plot.add_argument("--out", required=True, help="folder for the PNGs")
@@ -572,6 +580,8 @@ def run(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     cfg = _config(args)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # for provenance records
+    if getattr(cfg, "renderer", None) == "mujoco":  # before mujoco is imported (docs/engines.md)
+        os.environ.setdefault("MUJOCO_GL", "egl")
     if args.command not in ("robot", "report", "pick"):  # robot init/check read and check the
         # model themselves; report and pick read a folder and say what is missing
         check_command(args.command, cfg)  # before anything is simulated

@@ -139,5 +139,5 @@ def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> No
     assert "# re-checked: 3 s, seed 0, no fall" in text and "# command: test" in text
     assert load_gait(tmp_path / "g.toml").to_vector() == win["x"]
     session.close()
-    with pytest.raises(ConfigError, match="config.json"):
+    with pytest.raises(ConfigError, match=r"config\.json"):
         cli_run(["pick", str(tmp_path / "nothing")])

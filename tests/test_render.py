@@ -129,3 +129,68 @@ def test_video_options_are_checked() -> None:
         run(["walk", "--video", "a.mp4", "--video-size", "320x241"])
     with pytest.raises(ConfigError, match="--video"):
         run(["walk", "--side-by-side", ",".join(BACKENDS * 2)])
+
+
+_MASKS = """
+import json, os, sys
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
+from locoframe.errors import ConfigError
+from locoframe.render import load_recording
+from locoframe.render.camera import Camera, CameraSpec
+from locoframe.render.tiny import RobotScene
+from locoframe.render.video import Scenes, recording_robot
+rec = load_recording(sys.argv[1])
+robot = recording_robot(rec)
+scenes = Scenes("mujoco")
+try:
+    mj = scenes.get(robot)
+    out = []
+    tiny = RobotScene(robot)
+    for i in (0, len(rec) - 1):
+        cam = Camera(CameraSpec(), 320, 240, heading=0.4, scale=robot.standing_base_height())
+        cam.move(rec.base_pos[i][:2])
+        for s in (tiny, mj):
+            s.pose(rec.q[i], rec.base_pos[i], rec.base_quat[i])
+        a, b = tiny.image(320, 240, cam)[1], mj.image(320, 240, cam)[1]
+        out.append({"iou": float((a & b).sum() / (a | b).sum()), "area": float(b.mean())})
+    print(json.dumps(out))
+except ConfigError as exc:
+    print(json.dumps({"skip": str(exc)}))
+finally:
+    scenes.close()
+"""
+
+
+@pytest.mark.skipif("mujoco" not in BACKENDS, reason="MuJoCo is not installed")
+def test_mujoco_renderer_shows_the_robot_where_tinyrenderer_does(recorded, tmp_path) -> None:
+    """``--renderer mujoco`` (EGL): the robot's pixels under the same camera cover the same
+    region as TinyRenderer's (two renderers, one pose and camera), and the command writes a
+    playable video. In a fresh process: MUJOCO_GL must be set before mujoco is imported."""
+    import json
+    import subprocess
+    import sys
+
+    import imageio.v2 as imageio
+
+    folder, _ = recorded
+    res = subprocess.run([sys.executable, "-c", _MASKS, str(folder)], capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    data = json.loads(res.stdout.strip().splitlines()[-1])
+    if isinstance(data, dict):
+        pytest.skip(f"no EGL here: {data['skip']}")
+    for frame in data:
+        assert 0.01 < frame["area"] < 0.5, frame  # the robot fills part of the picture
+        assert frame["iou"] > 0.7, frame  # the same silhouette
+    video = tmp_path / "mj.mp4"
+    res = subprocess.run([sys.executable, "-m", "locoframe", "render", str(folder),
+                          "--video", str(video), "--renderer", "mujoco", "--json"],
+                         capture_output=True, text=True, timeout=300,
+                         env={k: v for k, v in __import__("os").environ.items()
+                              if k != "MUJOCO_GL"})
+    assert res.returncode == 0, res.stderr[-2000:]
+    reader = imageio.get_reader(video)
+    try:
+        assert reader.count_frames() == 15
+    finally:
+        reader.close()

@@ -47,4 +47,5 @@ VideoSize = Annotated[tuple[int, int], BeforeValidator(_size_text), AfterValidat
 def render_options(cfg: Any) -> RenderOptions:
     """The :class:`RenderOptions` of a command's validated options (``video_size``)."""
     width, height = getattr(cfg, "video_size", None) or DEFAULT_SIZE
-    return RenderOptions(width=width, height=height)
+    return RenderOptions(width=width, height=height,
+                         renderer=getattr(cfg, "renderer", None) or "tiny")

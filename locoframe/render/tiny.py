@@ -116,12 +116,13 @@ class RobotScene:
         rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
         return np.array(pos, float), rot
 
-    def image(self, width: int, height: int, view: list[float], proj: list[float]
-              ) -> tuple[np.ndarray, np.ndarray]:
-        """RGB (h, w, 3) uint8 and the robot's mask (h, w) bool."""
+    def image(self, width: int, height: int, camera: Any) -> tuple[np.ndarray, np.ndarray]:
+        """RGB (h, w, 3) uint8 and the robot's mask (h, w) bool, seen by ``camera`` (a
+        :class:`~locoframe.render.camera.Camera`)."""
         p = self.p
         _, _, rgb, _, seg = p.getCameraImage(
-            width, height, view, proj, renderer=p.ER_TINY_RENDERER, shadow=0,
+            width, height, camera.view_list, camera.proj_list, renderer=p.ER_TINY_RENDERER,
+            shadow=0,
             lightDirection=[0.4, 0.6, 1.0], lightAmbientCoeff=0.55, lightDiffuseCoeff=0.5,
             lightSpecularCoeff=0.05, physicsClientId=self.client)
         rgb = np.asarray(rgb, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]

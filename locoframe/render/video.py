@@ -38,6 +38,7 @@ PUSH_M_PER_N = 0.2
 #: Default pane size, pixels (even numbers: H.264 in yuv420p needs them).
 DEFAULT_SIZE = (320, 240)
 VIDEO_SUFFIXES = (".mp4", ".gif")
+RENDERERS = ("tiny", "mujoco")
 
 _COP, _ZMP, _CMP = (220, 40, 40), (30, 90, 225), (150, 60, 185)
 _SUPPORT = (20, 150, 70)
@@ -55,8 +56,14 @@ class RenderOptions:
     overlays: bool = True
     shadows: bool = True
     text: bool = True
+    #: ``tiny`` (PyBullet's TinyRenderer, no GPU or system library) or ``mujoco`` (MuJoCo's own
+    #: renderer through EGL, where the system has it: docs/engines.md §2)
+    renderer: str = "tiny"
 
     def __post_init__(self) -> None:
+        if self.renderer not in RENDERERS:
+            raise ConfigError(f"renderer {self.renderer!r}; allowed: {', '.join(RENDERERS)}",
+                              field="renderer")
         for name in ("width", "height"):
             v = getattr(self, name)
             if not (isinstance(v, int) and 16 <= v <= 4096 and v % 2 == 0):
@@ -102,7 +109,7 @@ class PaneRenderer:
         rec, cam, opt = self.rec, self.camera, self.opt
         cam.move(self.path[i])
         self.scene.pose(rec.q[i], rec.base_pos[i], rec.base_quat[i])
-        rgb, mask = self.scene.image(opt.width, opt.height, cam.view_list, cam.proj_list)
+        rgb, mask = self.scene.image(opt.width, opt.height, cam)
         shade = self._shadow(*cam.ground_xy(), i) if opt.shadows else None
         out = cam.ground(shade, rgb, mask)
         if opt.overlays or opt.text:
@@ -257,23 +264,43 @@ class PaneRenderer:
 
 
 class Scenes:
-    """One PyBullet scene per robot spec, shared by the panes that show that robot."""
+    """One scene per robot spec (and renderer), shared by the panes that show that robot."""
 
-    def __init__(self) -> None:
+    def __init__(self, renderer: str = "tiny") -> None:
+        self.renderer = renderer
         self._scenes: dict[str, Any] = {}
+        self._backends: list[Any] = []
 
     def get(self, robot: Robot) -> Any:
         key = str(robot.spec_path)
         if key not in self._scenes:
-            from locoframe.render.tiny import RobotScene
-
-            self._scenes[key] = RobotScene(robot)
+            self._scenes[key] = self._make(robot)
         return self._scenes[key]
+
+    def _make(self, robot: Robot) -> Any:
+        from locoframe.render.tiny import BODY, LEFT, RIGHT, RobotScene, leg_links
+
+        if self.renderer == "tiny":
+            return RobotScene(robot)
+        from locoframe.registry import get_registry
+
+        backend = get_registry().get("backends", self.renderer)()
+        self._backends.append(backend)
+        backend.load(robot)
+        colours = {name: {"left": LEFT, "right": RIGHT}[side]
+                   for name, side in leg_links(robot).items()}
+        scene = backend.render_scene(colours, BODY)
+        if scene is None:
+            raise ConfigError(f"the {self.renderer} backend has no renderer", field="renderer")
+        return scene
 
     def close(self) -> None:
         for scene in self._scenes.values():
             scene.close()
         self._scenes.clear()
+        for b in self._backends:
+            b.close()
+        self._backends.clear()
 
 
 def recording_robot(rec: Recording) -> Robot:
@@ -373,7 +400,7 @@ def render_recordings(recordings: Sequence[Recording], path: str | Path, *,
     empty = [k for k, r in enumerate(recordings) if len(r) == 0]
     if empty:
         raise ConfigError(f"recording {empty[0]} has no frames", field="runs")
-    scenes = Scenes()
+    scenes = Scenes(options.renderer)
     try:
         panes = []
         for k, rec in enumerate(recordings):
@@ -399,7 +426,7 @@ def render_frame(recording: Recording, i: int = -1, *,
                  options: RenderOptions | None = None) -> np.ndarray:
     """One frame (h, w, 3) uint8 of a recording (default: the last)."""
     options = options or RenderOptions()
-    scenes = Scenes()
+    scenes = Scenes(options.renderer)
     try:
         robot = recording_robot(recording)
         pane = PaneRenderer(recording, robot, scenes.get(robot), options)
@@ -416,7 +443,7 @@ class LiveRenderer:
                  label: str = "", fps: float = 30.0):
         self.robot, self.options, self.label, self.fps = robot, options or RenderOptions(), \
             label, fps
-        self._scenes = Scenes()
+        self._scenes = Scenes(self.options.renderer)
         self.scene = self._scenes.get(robot)
         self._pane: PaneRenderer | None = None
         self._xy: np.ndarray | None = None

@@ -13,7 +13,8 @@ the engine is :class:`locoframe.backend_core.BackendCore`'s.
 
 from __future__ import annotations
 
-from typing import Literal
+import copy
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -308,6 +309,13 @@ class MujocoBackend(BackendCore):
         ang = d.cvel[1:, :3].copy()
         lin = d.cvel[1:, 3:] + cross(ang, d.xipos[1:] - d.subtree_com[self._root_of])
         return lin, ang
+
+    def render_scene(self, colours: dict[str, tuple[float, float, float, float]],
+                     body: tuple[float, float, float, float]) -> Any:
+        """MuJoCo's own renderer (EGL) on a copy of this backend's model."""
+        from locoframe_mujoco.render import MujocoScene
+
+        return MujocoScene(copy.deepcopy(self.model), self._qadr, colours, body)
 
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
