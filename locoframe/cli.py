@@ -133,6 +133,7 @@ class StabilityConfig(_ControlledConfig):
     push_direction: Literal["horizontal", "perpendicular"] = Field(
         "horizontal", description="pushes in the ground plane, or perpendicular to the torso's "
         "up axis (the thesis' wording)")
+    record_poses: bool = Field(False, description="record every run's frames for render")
     feedback_grid: tuple[list[Annotated[float, Field(ge=0)]],
                          list[Annotated[float, Field(ge=0)]]] | None = Field(
         None, description="(γ_l values, γ_f values): one sweep per pair plus open loop")
@@ -326,6 +327,8 @@ def _parser() -> argparse.ArgumentParser:
                       help="γl,γf axes, each a number or start:stop:step: one sweep per pair "
                            "and open loop, same seeds (thesis §5.5; --controller cpg)")
     stab.add_argument("--runs", type=int, help="runs per force level (default 10)")
+    stab.add_argument("--record-poses", action="store_true", default=None,
+                      help="record every run's frames (runs/<id>.poses.npz) for 'render'")
     stab.add_argument("--controller", help="controller name (default sine)")
     stab.add_argument("--gait", help="gait name or .toml path (default: the robot's)")
     stab.add_argument("--cycles", type=int, help="gait cycles sampled per run (default 10)")
@@ -641,6 +644,10 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
     elif args.command == "stability" and cfg.feedback_grid is not None:
         from locoframe.experiments.gain_grid import run_gain_grid
 
+        if cfg.record_poses:
+            raise ConfigError("--record-poses records the runs of one sweep, not of a "
+                              "--feedback-grid", field="record_poses")
+
         result = run_gain_grid(
             Path(cfg.out), gains_l=cfg.feedback_grid[0], gains_f=cfg.feedback_grid[1],
             forces=cfg.forces, runs=cfg.runs, backend=cfg.backend, robot=cfg.robot,
@@ -660,7 +667,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
-            progress=not cfg.json_output, push_direction=cfg.push_direction, report=True)
+            progress=not cfg.json_output, push_direction=cfg.push_direction, report=True,
+            record_poses=cfg.record_poses)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "pick":

@@ -258,3 +258,45 @@ def test_a_small_gain_grid_runs_paired_sweeps(tmp_path) -> None:
     assert open_loop["seed"] == fb["seed"]  # the same seeds, so the same pushes
     html = (tmp_path / "report.html").read_text()
     assert "gain grid" in html and html.count("data:image/png;base64,") == 3
+
+
+@needs_mujoco
+def test_sweep_records_poses_for_rendering_afterwards(tmp_path) -> None:
+    """``--record-poses``: every run's frames beside its record, the frames of the same run
+    in the step loop (the sweep runs it through the open-loop runner), rendered afterwards."""
+    from locoframe.controllers.sine import SineController
+    from locoframe.execution import run_seed
+    from locoframe.experiments.episode import run_episode
+    from locoframe.render import PoseRecorder, load_recording
+    from locoframe.session import Session, resolve_gait
+
+    out = tmp_path / "sweep"
+    assert cli_run(["stability", "--out", str(out), "--forces", "0,4", "--runs", "2",
+                    "--cycles", "2", "--sample-after", "1", "--workers", "1",
+                    "--indicators", "cop", "--record-poses", "--json"]) == 0
+    records = [json.loads(p.read_text()) for p in sorted((out / "runs").glob("*.json"))]
+    assert len(records) == 4
+    spec = json.loads((out / "config.json").read_text())
+    assert spec["record_poses"] is True
+    with Session("mujoco", "hoap2") as s:
+        name, gait = resolve_gait(s.robot, None)
+        for r in records:
+            rec = load_recording(out / "runs" / f"{r['run_id']}.poses.npz")
+            steps = round(r["sim_time_s"] / 0.001)  # frame i at step round(i / (30 dt))
+            assert len(rec) == sum(1 for i in range(1000) if round(i / 30 / 0.001) < steps)
+            assert rec.meta["force_n"] == r["force_n"] and rec.meta["gait"] == name
+            ref = PoseRecorder(s.robot, s.backend)
+            push = RandomPush({"force_n": r["force_n"], "start_s": 1.0})
+            run_episode(s.backend, s.robot, SineController({"gait": gait}),
+                        duration_s=r["sim_time_s"], seed=run_seed(0, r["force_index"], r["run"]),
+                        perturbations=[push], observers=[ref])
+            want = ref.recording()
+            for key in ("base_pos", "q", "cop", "push_force"):
+                np.testing.assert_array_equal(getattr(rec, key), getattr(want, key)[:len(rec)])
+    video = tmp_path / "run.mp4"
+    first = out / "runs" / f"{records[0]['run_id']}.poses.npz"
+    assert cli_run(["render", str(first), "--video", str(video), "--json"]) == 0
+    assert video.stat().st_size > 1000
+    with pytest.raises(ConfigError, match="feedback-grid"):
+        cli_run(["stability", "--out", str(tmp_path / "g"), "--forces", "0", "--controller",
+                 "cpg", "--feedback-grid", "0.01,0.01", "--record-poses"])

@@ -56,6 +56,7 @@ from locoframe.experiments.walk import walk_summary
 from locoframe.json_safe import json_safe
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
+from locoframe.render.recording import PoseRecorder
 from locoframe.robot import load_robot
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
@@ -71,22 +72,28 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
     seed = run_seed(spec["seed"], k, r)
 
-    def observed() -> tuple[PoincareSampler, RandomPush]:
-        return (PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
-                                start_s=spec["start_s"], max_cycles=spec["cycles"]),
-                RandomPush({"force_n": force, "start_s": spec["start_s"],
-                            "direction": spec.get("push_direction", "horizontal")}))
+    def observed() -> tuple[PoincareSampler, RandomPush, list[Any]]:
+        sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
+                                  start_s=spec["start_s"], max_cycles=spec["cycles"])
+        extra = [PoseRecorder(robot, backend)] if spec.get("record_poses") else []
+        return (sampler, RandomPush({"force_n": force, "start_s": spec["start_s"],
+                                     "direction": spec.get("push_direction", "horizontal")}),
+                extra)
 
     # open loop on MuJoCo: the rollout between the samples (bit-identical to the step loop,
     # tested); anything else, or a run it cannot take, through the step loop afresh
-    sampler, push = observed()
+    sampler, push, extra = observed()
     res = None if job.get("step_loop") else run_open_loop(
         backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed, perturbations=[push],
-        observers=[sampler])
+        observers=[sampler, *extra])
     if res is None:
-        sampler, push = observed()
+        sampler, push, extra = observed()
         res = run_episode(backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed,
-                          perturbations=[push], observers=[sampler])
+                          perturbations=[push], observers=[sampler, *extra])
+    if extra and job.get("poses_to"):  # beside the run's record (docs/stability.md §1)
+        extra[0].recording(fall_time_s=res.fall_time_s if res.fell else None,
+                           meta={"gait": gait_name, "force_n": force, "seed": seed}
+                           ).save(job["poses_to"])
     summary = walk_summary(res, backend, robot, ctrl, gait=gait_name)
     samples = sampler.table(run=k * 100_000 + r)
     samples.insert(1, "force_n", force)
@@ -123,13 +130,15 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
-                  push_direction: str = "horizontal", report: bool = False
-                  ) -> dict[str, Any]:
+                  push_direction: str = "horizontal", report: bool = False,
+                  record_poses: bool = False) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
     axis; module docstring). ``report``: also write ``report.html`` and ``report.md``
     (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
+    ``record_poses``: also record every run's frames (30 fps, with the CoP/ZMP/CMP overlays)
+    as ``runs/<id>.poses.npz``, for ``locoframe render`` afterwards (never in the workers).
     """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
@@ -143,6 +152,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                           "perpendicular", field="push_direction")
     if push_direction != "horizontal":  # absent means horizontal: older folders still resume
         spec["push_direction"] = push_direction
+    if record_poses:  # absent means not recorded: likewise
+        spec["record_poses"] = True
     duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
@@ -150,7 +161,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
         with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
             # run-major order: a sweep stopped part-way has every force level, with fewer runs
             done = store.finished()
-            jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f}
+            jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
+                     "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
                     for r in range(runs) for k, f in enumerate(forces)
                     if run_id(k, r) not in done]
             store.write_manifest(_manifest(spec, ex))

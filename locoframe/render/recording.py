@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -79,13 +80,15 @@ class Recording:
         return convex_hull(self.support_xy[self.support_start[i]:self.support_start[i + 1]])
 
     def save(self, path: str | Path) -> Path:
-        """Write ``path`` (``.npz``, compressed)."""
+        """Write ``path`` (``.npz``, compressed), atomically (a temporary file renamed)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         meta = {**self.meta, "format": _FORMAT, "fall_time_s": self.fall_time_s}
         arrays = {k: getattr(self, k) for k in _ARRAYS}
-        with path.open("wb") as fh:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        with tmp.open("wb") as fh:
             np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
+        os.replace(tmp, path)
         return path
 
 
@@ -138,6 +141,19 @@ class PoseRecorder:
         self._due = self._k(t) >= self._next_k
         if self._due and self.overlays:
             backend.prepare_snapshot()
+
+    def plan(self, t: float, controller: Controller) -> bool:
+        """``before_step`` without the backend (open-loop runner): is this a frame step?"""
+        self._due = self._k(t) >= self._next_k
+        return self._due
+
+    def before_step_planned(self, backend: Backend) -> None:
+        """The backend half of ``before_step`` for a frame step."""
+        if self.overlays:
+            backend.prepare_snapshot()
+
+    def skip_step(self) -> None:
+        """A step that is not a frame step ran without the step loop."""
 
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Record the frame (the state at the start of the step just taken)."""
