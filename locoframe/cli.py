@@ -153,6 +153,9 @@ class SearchConfig(_EngineConfig):
     backends: list[str] | None = Field(None, description="score on several engines (minimum)")
     initial_gaits: list[str] | None = Field(None, description="gaits that seed the swarm")
     optimizer: str = Field("pso", description="a registered optimiser: pso or cma")
+    task: Literal["gait", "startup"] = Field(
+        "gait", description="the sine gait, or the CPG start-up for --gait (thesis §4.4.2)")
+    gait: str | None = Field(None, description="--task startup: the gait the CPG encodes")
     frequency: float = Field(1.0, gt=0, le=5, description="Hz")
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
@@ -304,6 +307,10 @@ def _parser() -> argparse.ArgumentParser:
                             help="evolve a sine gait with the thesis' PSO (resumes in --out)")
     search.add_argument("--out", required=True, help="folder for evaluations, state, best.toml")
     search.add_argument("--frequency", type=float, help="gait frequency, Hz (default 1.0)")
+    search.add_argument("--task", help="gait (default: the sine gait) or startup (the CPG's "
+                                       "start from six postures for --gait, thesis §4.4.2)")
+    search.add_argument("--gait", help="--task startup: gait name or .toml path (default: the "
+                                       "robot's)")
     search.add_argument("--particles", type=int, help="swarm size (default 40)")
     search.add_argument("--iterations", type=int, help="PSO iterations (default 100)")
     search.add_argument("--duration", type=float, help="evaluation horizon, s (default 10)")
@@ -636,9 +643,11 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                          seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
                          address=cfg.address, backends=cfg.backends,
                          initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
-                         settings=cfg.backend_settings, quiet=cfg.json_output)
+                         settings=cfg.backend_settings, quiet=cfg.json_output,
+                         task=cfg.task, gait=cfg.gait)
+        best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
-                  "best_gait": str(Path(cfg.out) / "best.toml")}
+                  "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "stability" and cfg.feedback_grid is not None:

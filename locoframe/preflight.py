@@ -78,8 +78,24 @@ def check_command(command: str, cfg: Any) -> None:
                 file=cfg.file_of("sample_after"), field="sample_after")
         if command == "stability":
             _run_length(cfg, gait)
+    if command == "search":
+        _search_task(cfg, robot)
     if getattr(cfg, "out", None) is not None:
         _out_folder(cfg)
+
+
+def _search_task(cfg: Any, robot: Any) -> None:
+    """``--task startup`` needs a gait and the robot's start-up postures; ``--gait`` is its."""
+    if cfg.task != "startup":
+        if cfg.gait is not None:
+            raise ConfigError("--gait names the gait of a start-up search; a gait search "
+                              "(--task gait) finds the gait", file=cfg.file_of("gait"),
+                              field="gait")
+        return
+    from locoframe.experiments.startup import postures
+
+    _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))
+    postures(robot)
 
 
 def _named(cfg: Any, key: str, load: Callable[[], T]) -> T:

@@ -104,6 +104,9 @@ class RobotFile(_Strict):
     gait: dict[str, Any] = Field(
         default_factory=dict, description="sine gait defaults for this robot: torso_pitch_rad, "
         "hip_pitch_offset_rad, bounds (parameter -> [low, high]) or bounds_scale")
+    startup_postures: dict[str, dict[str, float]] = Field(
+        default_factory=dict, description="name -> role -> angle added to the standing "
+        "posture, rad: the postures of the start-up search (thesis §4.4.2)")
 
     @model_validator(mode="after")
     def _feet_sides(self) -> RobotFile:

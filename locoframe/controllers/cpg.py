@@ -47,7 +47,12 @@ from pydantic import Field
 from locoframe.backend import GRAVITY as G
 from locoframe.controller import Controller, ControllerParams, Observation
 from locoframe.controllers.cpg_network import CpgNetwork, Gain
-from locoframe.controllers.hopf import CartesianHopfNetwork, HopfNetwork, PhaseHopfNetwork
+from locoframe.controllers.hopf import (
+    CartesianHopfNetwork,
+    HopfNetwork,
+    HopfParams,
+    PhaseHopfNetwork,
+)
 from locoframe.controllers.sine import role_arrays
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError
@@ -80,6 +85,14 @@ class CpgParams(ControllerParams):
                                      description="group or node -> γ_c override, 1/s (>= 0)")
     offset_trim: dict[str, float] = Field(
         default_factory=dict, description="role -> added to the gait's offset, rad")
+    leg_phase: float | None = Field(
+        None, ge=0, le=math.pi, description="ψ_lr = φ_right − φ_left, rad: on the edges between "
+        "the legs and in the initial phases (thesis §4.4.1; None: the gait's, π)")
+    leg_coupling: Gain | None = Field(
+        None, description="β_lr: weight of the edges between the legs (None: the network's)")
+    leg_internal_coupling: Gain | None = Field(
+        None, description="β_inter: weight of every edge within a leg (thesis §4.4.1: 50; "
+        "None: the network's)")
     feedback_gains: tuple[float, float] = Field(
         (0.0, 0.0), description="(γ_l, γ_f) of corrected eq. 5.9, rad per unit ε per s")
     feedback_td: float = Field(0.0, ge=0, description="T_d of corrected eq. 5.9, s")
@@ -153,11 +166,36 @@ class CpgController(Controller):
                                       "nor a node of the network", file=file,
                                       field=f"{what}.{key}")
         hp = dataclasses.replace(hp, gamma_r=gr, gamma_c=gc)
+        hp, phase = self._leg_coupling(net, hp, phase)
         cls = FORMS[p.form]
         if p.start == "limit_cycle":
             return cls(hp, phase, integrator=p.integrator)
         c0 = q0 - p.r0 * np.sin(phase)  # output = c + r sin φ starts exactly at q0
         return cls.start_of_locomotion(hp, c0, phase, r0=p.r0, integrator=p.integrator)
+
+    def _leg_coupling(self, net: CpgNetwork, hp: HopfParams, phase: np.ndarray
+                      ) -> tuple[HopfParams, np.ndarray]:
+        """``leg_phase``, ``leg_coupling``, ``leg_internal_coupling`` applied: edges between
+        an ``l_`` and an ``r_`` node get ψ = ±ψ_lr (left to right: +) and β_lr, the others
+        β_inter; each right node starts at its left counterpart's phase + ψ_lr (the phases
+        within a leg are the gait's)."""
+        p = self.params
+        if p.leg_phase is None and p.leg_coupling is None and p.leg_internal_coupling is None:
+            return hp, phase
+        side = np.array([n[:2] for n in net.nodes])
+        across = side[hp.src] != side[hp.dst]
+        psi, beta, phase = hp.psi.copy(), hp.beta.copy(), phase.copy()
+        if p.leg_phase is not None:
+            sign = np.where(side[hp.src] == "l_", 1.0, -1.0)
+            psi[across] = (sign * p.leg_phase)[across]
+            for i, node in enumerate(net.nodes):
+                if node.startswith("r_") and "l_" + node[2:] in net.nodes:
+                    phase[i] = phase[net.index("l_" + node[2:])] + p.leg_phase
+        if p.leg_coupling is not None:
+            beta[across] = p.leg_coupling
+        if p.leg_internal_coupling is not None:
+            beta[~across] = p.leg_internal_coupling
+        return dataclasses.replace(hp, psi=psi, beta=beta), phase
 
     def _setup_feedback(self, robot: Robot, dt: float) -> None:
         gains = np.asarray(self.params.feedback_gains, dtype=float)

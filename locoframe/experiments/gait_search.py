@@ -27,6 +27,7 @@ import numpy as np
 from locoframe.analysis.search_plots import plot_convergence
 from locoframe.controllers.sine import SineController, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
+from locoframe.errors import ConfigError
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
 from locoframe.execution.store import read_json, write_atomic
 from locoframe.experiments.episode import run_episode
@@ -45,8 +46,15 @@ def search_bounds(amplitude_scale: float) -> tuple[np.ndarray, np.ndarray, np.nd
     return lo, hi, periodic
 
 
-def evaluate(session: Session, job: tuple[list[float], float, float, int]) -> dict[str, Any]:
-    """Walk one candidate for the horizon (a job of the execution layer): fitness and figures."""
+def evaluate(session: Session, job: Any) -> dict[str, Any]:
+    """Walk one candidate for the horizon (a job of the execution layer): fitness and figures.
+
+    ``job``: (x, frequency, horizon, seed) of a sine gait, or a start-up search's dict
+    (:func:`locoframe.experiments.startup.evaluate_startup`)."""
+    if isinstance(job, dict):
+        from locoframe.experiments.startup import evaluate_startup
+
+        return evaluate_startup(session, job)
     x, frequency, horizon, seed = job
     backend, robot = session.backend, session.robot
     gait = SineGait.from_vector(x, frequency_hz=frequency, **robot_gait_defaults(robot))
@@ -85,16 +93,42 @@ class SearchRun:
                  frequency: float = 1.0, particles: int = 40, iterations: int = 100,
                  horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
                  settings: dict[str, Any] | None = None, backends: list[str] | None = None,
-                 initial: list[list[float]] | None = None, optimizer: str = "pso"):
+                 initial: list[list[float]] | None = None, optimizer: str = "pso",
+                 task: str = "gait", gait: str | None = None):
         """``backends``: score each candidate on several engines, fitness = the minimum over
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
         ``initial``: start vectors for the first particles (e.g. known gaits).
-        ``optimizer``: a registered optimiser (``pso``, the thesis', or ``cma``)."""
+        ``optimizer``: a registered optimiser (``pso``, the thesis', or ``cma``).
+        ``task``: ``gait`` (the sine gait at ``frequency``) or ``startup`` (the CPG start-up
+        parameters for ``gait``, :mod:`locoframe.experiments.startup`; the frequency is the
+        gait's; the network's own start-up is the first particle)."""
         self.out, self.iterations = Path(out), iterations
         self.frequency, self.horizon_s, self.seed = frequency, horizon_s, seed
+        self.task, self.gait = task, gait
+        from locoframe.robot import load_robot
+
+        model = load_robot(get_registry().robot_path(robot))
+        self._gait_defaults = robot_gait_defaults(model)
         rng = np.random.default_rng(seed)
-        lo, hi, periodic = search_bounds(amplitude_scale)
-        start = seeded_particles(rng, particles // 3, lo, hi)
+        if task == "startup":
+            from locoframe.experiments import startup
+            from locoframe.session import resolve_gait
+
+            gait, sine = resolve_gait(model, gait)
+            self.gait = gait
+            self.frequency = frequency = sine.frequency_hz  # the encoded gait's
+
+            lo, hi = startup.LOWER, startup.UPPER
+            periodic = np.zeros(len(lo), bool)
+            start = np.vstack([startup.DEFAULT, lo + rng.random((particles // 3, len(lo)))
+                               * (hi - lo)])
+            keys: tuple[str, ...] = startup.STARTUP_KEYS
+        elif task == "gait":
+            lo, hi, periodic = search_bounds(amplitude_scale)
+            start = seeded_particles(rng, particles // 3, lo, hi)
+            keys = SEARCH_KEYS
+        else:
+            raise ConfigError(f"search task {task!r}; allowed: gait, startup", field="task")
         if initial:
             start = np.vstack([np.clip(np.array(initial, float), lo, hi), start])[:particles]
         self.pso = get_registry().get("optimizers", optimizer).create(
@@ -106,14 +140,12 @@ class SearchRun:
         config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
                   "particles": particles, "horizon_s": horizon_s, "seed": seed,
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
-                  "keys": list(SEARCH_KEYS), "iterations": iterations,
+                  "keys": list(keys), "iterations": iterations,
+                  **({"task": task, "gait": gait} if task != "gait" else {}),
                   **({"optimizer": optimizer} if optimizer != "pso" else {}),
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}
         self._suffix = multi
-        from locoframe.robot import load_robot
-
-        self._gait_defaults = robot_gait_defaults(load_robot(get_registry().robot_path(robot)))
         self.store = RunStore(self.out, config, ignore=("iterations",))  # more: fine
 
     def __enter__(self) -> SearchRun:
@@ -137,10 +169,15 @@ class SearchRun:
     def jobs(self) -> list[tuple[str, tuple[WorkerSpec, Any]]]:
         """(run id, job) for the current iteration's evaluations not yet in the store."""
         it, finished = self.pso.iteration, self.store.finished()
-        return [(self._rid(it, i, b), (self.workers[b], (x.tolist(), self.frequency,
-                                                          self.horizon_s, self.seed)))
+        return [(self._rid(it, i, b), (self.workers[b], self._payload(x.tolist())))
                 for i, x in enumerate(self.pso.ask()) for b in self.backends
                 if self._rid(it, i, b) not in finished]
+
+    def _payload(self, x: list[float]) -> Any:
+        if self.task == "startup":
+            return {"task": "startup", "x": x, "gait": self.gait, "horizon_s": self.horizon_s,
+                    "seed": self.seed}
+        return (x, self.frequency, self.horizon_s, self.seed)
 
     def accept(self, rid: str, result: Any) -> None:
         """Store one evaluation (a failed job scores 0 and is recorded as failed)."""
@@ -159,6 +196,13 @@ class SearchRun:
         self.pso.tell(np.array(fit, dtype=float))
         write_atomic(self.out / "state.json", json.dumps(self.pso.state()))
         self._log_convergence(it, float(np.max(fit)), float(np.mean(fit)))
+        if self.task == "startup":
+            from locoframe.experiments.startup import write_startup
+
+            write_startup(self.out / "best_startup.toml", self.pso.g_best.tolist(),
+                          gait=self.gait, fitness=float(self.pso.g_fit),
+                          iteration=self.pso.iteration)
+            return
         best = SineGait.from_vector(self.pso.g_best.tolist(), frequency_hz=self.frequency,
                                     name=f"search-{self.frequency:g}hz", **self._gait_defaults)
         write_gait(self.out / "best.toml", best,
