@@ -648,6 +648,10 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}
+        if cfg.task == "startup":  # each posture before (the network's own) and after
+            from locoframe.experiments.startup import write_startup_report
+
+            result["postures"] = write_startup_report(Path(cfg.out), pso.g_best.tolist())
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "stability" and cfg.feedback_grid is not None:

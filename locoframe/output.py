@@ -54,6 +54,9 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     if command == "pick":
         _print_pick(result)
         return
+    if command == "search" and "postures" in result:
+        _print_startup(result)
+        return
     if command == "stability-grid":
         _print_grid(result)
         return
@@ -191,3 +194,18 @@ def _print_pick(result: dict) -> None:
     console.print(t)
     picked = result["picked"]
     console.print(f"wrote {escape(picked['file'])}" if picked else result["note"])
+
+
+def _print_startup(result: dict) -> None:
+    """``search --task startup``: the best, then every posture before and after."""
+    console.print(f"{result['out']}: {result['iterations']} iterations, best fitness "
+                  f"{result['best_fitness']:.4f} -> {escape(result['best'])}")
+    rep = result["postures"]
+    t = Table(title=f"start-up from each posture, {rep['horizon_s']:g} s on {rep['backend']} "
+                    f"({rep['gait']})")
+    for col in ("posture", "before: forward", "before: fell", "after: forward", "after: fell"):
+        t.add_column(col)
+    for b, a in zip(rep["before"]["postures"], rep["after"]["postures"], strict=True):
+        t.add_row(b["posture"], _fmt(b["forward_m"]), _fmt(b["fall_time_s"]) if b["fell"]
+                  else "no", _fmt(a["forward_m"]), _fmt(a["fall_time_s"]) if a["fell"] else "no")
+    console.print(t)

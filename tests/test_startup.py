@@ -123,3 +123,18 @@ def test_gait_option_is_for_the_startup_task(tmp_path) -> None:
         cli_run(["search", "--out", str(tmp_path / "x"), "--gait", "starter"])
     with pytest.raises(ConfigError, match="unknown gait"):
         cli_run(["search", "--task", "startup", "--gait", "nope", "--out", str(tmp_path / "y")])
+
+
+def test_startup_command_reports_every_posture_before_and_after(tmp_path) -> None:
+    out = tmp_path / "su"
+    assert cli_run(["search", "--task", "startup", "--out", str(out), "--particles", "3",
+                    "--iterations", "1", "--duration", "0.5", "--workers", "1",
+                    "--json"]) == 0
+    rep = json.loads((out / "startup_report.json").read_text())
+    assert rep["before"]["x"] == pytest.approx(DEFAULT.tolist())
+    best = load_toml(out / "best_startup.toml")["startup"]
+    assert rep["after"]["x"] == [best[k] for k in STARTUP_KEYS]
+    for label in ("before", "after"):
+        assert [r["posture"] for r in rep[label]["postures"]] == [
+            "upright", "crouch", "lean_right", "lean_left", "lean_back", "crouch_lean_forward"]
+    assert rep["after"]["fitness"] >= rep["before"]["fitness"]  # the default is a particle

@@ -19,6 +19,7 @@ search: the network's defaults against the best).
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
@@ -136,6 +137,24 @@ def startup_report(session: Session, gait: str | None, vectors: dict[str, Any], 
     return {label: evaluate_startup(session, {"x": list(x), "gait": gait,
                                               "horizon_s": horizon_s, "seed": seed})
             for label, x in vectors.items()}
+
+
+def write_startup_report(out: Any, best: list[float]) -> dict[str, Any]:
+    """A finished start-up search's postures before (:data:`DEFAULT`) and after (``best``),
+    on its engine and horizon, into ``out/startup_report.json``."""
+    from pathlib import Path
+
+    from locoframe.execution.store import read_json, write_atomic
+    from locoframe.json_safe import json_safe
+
+    config = read_json(Path(out) / "config.json")
+    with Session(config["backend"], config["robot"], config.get("settings") or None) as s:
+        report = startup_report(s, config["gait"], {"before": DEFAULT, "after": best},
+                                horizon_s=config["horizon_s"], seed=config["seed"])
+    report = json_safe({"gait": config["gait"], "backend": config["backend"],
+                        "horizon_s": config["horizon_s"], **report})
+    write_atomic(Path(out) / "startup_report.json", json.dumps(report, indent=2))
+    return report
 
 
 def write_startup(path: Any, x: list[float], *, gait: str | None, fitness: float,
