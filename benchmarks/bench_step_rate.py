@@ -10,7 +10,13 @@ only ratios measured side by side mean anything), in CPU seconds of this process
   runs in Python there, docs/engines.md §1);
 * ``sine``: :func:`run_episode` with the sine controller and the robot's default gait;
 * ``feedback``: the CPG controller with load feedback (reads the foot sensors every step);
-* ``+indicators``: the sine loop sampling every registered indicator at the six sections.
+* ``+indicators``: the sine loop sampling every registered indicator at the six sections;
+* ``walk engine`` (MuJoCo): bare ``mj_step`` replaying the sine walk's own servo targets, the
+  engine's cost of *walking* (contacts come and go: about twice standing's on this model), so
+  ``sine/walk`` is the share of the loop that is the engine.
+
+Ratios are the median over the repeats of the ratio within each repeat (the two rates measured
+side by side), which is steadier on a shared machine than the ratio of medians.
 
 Targets (issue 8): sine/engine >= 0.8 (MuJoCo) or 0.9 (PyBullet, DART); feedback/sine >= 0.7;
 sampling <= 10 % of the loop. The last column extrapolates a thesis-size open-loop sweep
@@ -21,6 +27,7 @@ bounds it from above) to this machine's cores at the measured sine rate.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import time
@@ -59,6 +66,37 @@ def engine_rate(backend, robot, steps: int) -> float:
     return _cpu_rate(steps, run)
 
 
+def walk_engine_rate(backend, robot, steps: int) -> float:
+    """MuJoCo: steps per CPU second of bare ``mj_step`` replaying the sine walk's targets."""
+    import mujoco
+    import numpy as np
+
+    class Targets:
+        def __init__(self) -> None:
+            self.rows: list[np.ndarray] = []
+
+        def on_targets(self, t: float, q: np.ndarray) -> None:
+            self.rows.append(q.copy())
+
+        def before_step(self, *a) -> None: ...
+
+        def on_step(self, *a) -> None: ...
+
+    rec = Targets()
+    _, gait = resolve_gait(robot, None)
+    run_episode(backend, robot, make_controller("sine", robot, gait), duration_s=steps
+                * backend.dt, seed=0, settle_s=0.0, observers=[rec])
+    place_standing(backend, robot)  # the episode's start again (settle 0)
+    m, d, ctrl = backend.model, backend.data, backend.data.ctrl
+    rows = rec.rows
+
+    def run() -> None:
+        for row in rows:
+            ctrl[:] = row
+            mujoco.mj_step(m, d)
+    return _cpu_rate(len(rows), run)
+
+
 def loop_rate(backend, robot, steps: int, *, controller: str = "sine",
               params: dict | None = None, sample: bool = False) -> float:
     """Steps per CPU second of run_episode (settling excluded) with one controller."""
@@ -87,26 +125,33 @@ def main() -> None:
 
     robot = load_robot(reg.robot_path("hoap2"))
     cores = os.cpu_count() or 1
-    print(f"{'backend':9} {'engine/s':>9} {'sine/s':>8} {'sine/eng':>8} {'fb/s':>7} "
-          f"{'fb/sine':>7} {'ind/s':>7} {'ind/sine':>8} {f'sweep min ({cores} cores)':>20}")
+    print(f"{'backend':9} {'engine/s':>9} {'sine/s':>8} {'sine/eng':>8} {'walk/s':>7} "
+          f"{'sine/walk':>9} {'fb/s':>7} {'fb/sine':>7} {'ind/s':>7} {'ind/sine':>8} "
+          f"{f'sweep min ({cores} cores)':>20}")
     for name in a.backends.split(","):
         backend = reg.get("backends", name)()
         backend.load(robot)
-        rates: dict[str, list[float]] = {"engine": [], "sine": [], "fb": [], "ind": []}
+        rates: dict[str, list[float]] = {"engine": [], "walk": [], "sine": [], "fb": [],
+                                         "ind": []}
         for _ in range(a.repeats):
             rates["engine"].append(engine_rate(backend, robot, a.steps))
+            rates["walk"].append(walk_engine_rate(backend, robot, a.steps)
+                                 if name == "mujoco" else math.nan)
             rates["sine"].append(loop_rate(backend, robot, a.steps))
             rates["fb"].append(loop_rate(backend, robot, a.steps, controller="cpg",
                                          params={"feedback_gains": (0.01, 0.01)}))
             rates["ind"].append(loop_rate(backend, robot, a.steps, sample=True))
         med = {k: statistics.median(v) for k, v in rates.items()}
         if a.verbose:
-            print({k: [round(x) for x in v] for k, v in rates.items()})
+            print({k: [x if math.isnan(x) else round(x) for x in v] for k, v in rates.items()})
+        ratio = {f"{k}/{ref}": statistics.median(
+            x / y for x, y in zip(rates[k], rates[ref], strict=True))
+            for k, ref in (("sine", "engine"), ("sine", "walk"), ("fb", "sine"), ("ind", "sine"))}
         sweep_min = SWEEP_RUNS * SWEEP_RUN_S / backend.dt / (med["sine"] * cores) / 60
-        print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} "
-              f"{med['sine'] / med['engine']:8.2f} {med['fb']:7.0f} "
-              f"{med['fb'] / med['sine']:7.2f} {med['ind']:7.0f} "
-              f"{med['ind'] / med['sine']:8.2f} {sweep_min:20.0f}")
+        print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} {ratio['sine/engine']:8.2f} "
+              f"{med['walk']:7.0f} {ratio['sine/walk']:9.2f} {med['fb']:7.0f} "
+              f"{ratio['fb/sine']:7.2f} {med['ind']:7.0f} {ratio['ind/sine']:8.2f} "
+              f"{sweep_min:20.0f}")
         backend.close()
 
 
