@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from locoframe.robot import Robot
@@ -25,31 +26,34 @@ def servo_torque(q_target: np.ndarray, q: np.ndarray, qd: np.ndarray, kp: np.nda
 class TargetFilter:
     """Role targets -> joint targets: sign, joint limits, rate limit (velocity_limit · dt).
 
-    Per step it is seven in-place ufunc calls on preallocated arrays (the same values as the
-    two ``np.clip`` of the formula, without their wrapper or any allocation) and one dot
-    product: a NaN or ±Inf role target is not clipped into a valid joint target (the limits
-    would turn Inf into a joint limit) but makes that joint's target NaN, from then on, which
-    the backend refuses (docs/engines.md §1).
+    q ← q + clip(clip(sign · role, lo, hi) − q, ±step), per joint, in one compiled call (it runs
+    every physics step; docs/timing.md §3): minima, maxima, sums and differences are exact, so
+    the values are those of the numpy formula bit for bit (tests/test_servo.py). A NaN or ±Inf
+    role target is not clipped into a valid joint target (the limits would turn Inf into a joint
+    limit) but makes that joint's target NaN, from then on, which the backend refuses
+    (docs/engines.md §1).
     """
 
     def __init__(self, robot: Robot, dt: float, q_start: np.ndarray):
         self._sign = robot.sign.astype(float)
         self._lo, self._hi = robot.joint_lower.astype(float), robot.joint_upper.astype(float)
         self._step = robot.velocity_limit * dt
-        self._neg_step = -self._step
         self._q = np.array(q_start, dtype=float)  # joint convention
-        self._d = np.empty_like(self._q)
 
     def __call__(self, role_targets: np.ndarray) -> np.ndarray:
         """Joint targets (n,) for role targets (n,); the array is the filter's own state."""
-        d, q = self._d, self._q
-        np.multiply(self._sign, role_targets, out=d)
-        if not d.dot(d) < math.inf:  # NaN or ±Inf (or beyond 1e154): those joints go NaN
-            np.copyto(q, math.nan, where=~np.isfinite(d))
-        np.maximum(d, self._lo, out=d)
-        np.minimum(d, self._hi, out=d)  # want = clip(sign * role, lo, hi)
-        np.subtract(d, q, out=d)
-        np.maximum(d, self._neg_step, out=d)
-        np.minimum(d, self._step, out=d)  # clip(want - q, ±step)
-        np.add(q, d, out=q)
-        return q
+        _filter(self._sign, np.asarray(role_targets, dtype=float), self._lo, self._hi,
+                self._step, self._q)
+        return self._q
+
+
+@numba.njit(cache=True, nogil=True)
+def _filter(sign: np.ndarray, role: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+            step: np.ndarray, q: np.ndarray) -> None:  # pragma: no cover - compiled
+    for i in range(q.shape[0]):
+        d = sign[i] * role[i]
+        if not abs(d) < math.inf:  # NaN or ±Inf: this joint's target is NaN from now on
+            q[i] = math.nan
+            continue
+        want = min(max(d, lo[i]), hi[i])
+        q[i] += min(max(want - q[i], -step[i]), step[i])
