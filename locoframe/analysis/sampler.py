@@ -17,6 +17,7 @@ contacts otherwise (:class:`ContactPhase`). Mid-stance sole positions (sections 
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -90,9 +91,13 @@ class ContactWindow:
         self._history.append((step, bodies))  # about 11 entries per sample
 
     def changed(self, step: int) -> bool:
-        """Did the set change between ``step`` − 5 and ``step`` + 5 (as far as recorded)?"""
-        sets = {b for k, b in self._history if abs(k - step) <= CONTACT_WINDOW_STEPS}
-        return len(sets) > 1
+        """Did the set change between ``step`` − 5 and ``step`` + 5 (as far as recorded)?
+
+        The history is in step order: the window is found by bisection, not a scan."""
+        h = self._history
+        lo = bisect.bisect_left(h, step - CONTACT_WINDOW_STEPS, key=lambda e: e[0])
+        hi = bisect.bisect_right(h, step + CONTACT_WINDOW_STEPS, key=lambda e: e[0])
+        return len({b for _, b in h[lo:hi]}) > 1
 
 
 class PoincareSampler:
