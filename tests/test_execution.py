@@ -164,3 +164,18 @@ def test_executor_choices() -> None:
     with pytest.raises(ConfigError, match="address"):
         make_executor("processes", address="auto")
     assert isinstance(make_executor("serial"), SerialExecutor)
+
+
+def test_run_ids_with_dots_are_separate_runs(tmp_path) -> None:
+    """Ids named after gaits hold dots (``mujoco-0.5hz--dart``): each its own files, read back."""
+    ids = ["mujoco-0.5hz--dart", "mujoco-0.75hz--dart", "robust-0.75hz--dart", "plain"]
+    with RunStore(tmp_path / "s", {"a": 1}) as store:
+        for i, rid in enumerate(ids):
+            store.add(rid, {"value": i}, pd.DataFrame({"x": [float(i)]}))
+    files = sorted(p.name for p in (tmp_path / "s" / "runs").iterdir())
+    assert files == sorted([f"{r}.json" for r in ids] + [f"{r}.parquet" for r in ids])
+    with RunStore(tmp_path / "s", {"a": 1}) as store:
+        assert store.finished() == set(ids)
+        for i, rid in enumerate(ids):
+            assert store.record(rid)["value"] == i
+            assert store.samples(rid)["x"].tolist() == [float(i)]

@@ -164,12 +164,12 @@ class RunStore:
         if run_id in self._done:
             raise LocoframeError(f"run {run_id} is already in {self.out}")
         record = {"run_id": run_id, **record, "has_samples": samples is not None}
-        base = self.out / "runs" / run_id
+        runs = self.out / "runs"  # ids may hold dots (gait names): no with_suffix here
         if samples is not None:
-            tmp = base.with_name(f".{run_id}.parquet.tmp")
+            tmp = runs / f".{run_id}.parquet.tmp"
             samples.to_parquet(tmp, index=False)
-            os.replace(tmp, base.with_suffix(".parquet"))
-        write_atomic(base.with_suffix(".json"), json.dumps(json_safe(record)))
+            os.replace(tmp, runs / f"{run_id}.parquet")
+        write_atomic(runs / f"{run_id}.json", json.dumps(json_safe(record)))
         with (self.out / "index.jsonl").open("a") as f:
             f.write(json.dumps(json_safe(record)) + "\n")
             f.flush()
