@@ -19,9 +19,8 @@ from locoframe.controllers.sine import SineController, SineGait, robot_gait_defa
 from locoframe.errors import ConfigError
 from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
 from locoframe.execution.store import read_json
-from locoframe.experiments.episode import run_episode
 from locoframe.experiments.gait_search import write_gait
-from locoframe.experiments.open_loop import run_open_loop
+from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import Session
@@ -33,9 +32,7 @@ def walk_vector(session: Session, job: dict[str, Any]) -> dict[str, Any]:
     gait = SineGait.from_vector(job["x"], frequency_hz=job["frequency"],
                                 **robot_gait_defaults(robot))
     ctrl = SineController({"gait": gait})
-    res = run_open_loop(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
-    if res is None:
-        res = run_episode(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
+    res = run_unobserved(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
     return {"forward_m": None if res.diverged else res.forward_m, "fell": res.fell,
             "fall_time_s": res.fall_time_s, "failed": res.diverged is not None}
 

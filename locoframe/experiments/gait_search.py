@@ -30,8 +30,7 @@ from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.errors import ConfigError
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
 from locoframe.execution.store import read_json, write_atomic
-from locoframe.experiments.episode import run_episode
-from locoframe.experiments.open_loop import run_open_loop
+from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.session import Session
 
@@ -60,10 +59,8 @@ def evaluate(session: Session, job: Any) -> dict[str, Any]:
     gait = SineGait.from_vector(x, frequency_hz=frequency, **robot_gait_defaults(robot))
     controller = SineController({"gait": gait})
     # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
-    res = run_open_loop(backend, robot, controller, duration_s=horizon, seed=seed,
-                        chunk_s=0.5)
-    if res is None:
-        res = run_episode(backend, robot, controller, duration_s=horizon, seed=seed)
+    res = run_unobserved(backend, robot, controller, duration_s=horizon, seed=seed,
+                         chunk_s=0.5)
     survived = res.sim_time_s / horizon
     failed = res.diverged is not None
     fitness = 0.0 if failed else max(res.forward_m, 0.0) * survived

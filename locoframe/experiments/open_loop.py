@@ -39,6 +39,7 @@ from locoframe.experiments.episode import (
     EpisodeResult,
     FallCheck,
     _displacement,
+    run_episode,
     start_episode,
 )
 from locoframe.perturbation import Perturbation
@@ -136,6 +137,17 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         fall_time_s=fell_at if not diverged else (k * dt), forward_m=forward,
         lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged, cpu_time_s=cpu,
         perturbation_log=log)
+
+
+def run_unobserved(backend: Backend, robot: Robot, controller: Controller, *,
+                   duration_s: float, seed: int, chunk_s: float = 1.0) -> EpisodeResult:
+    """A run without observers or perturbations: :func:`run_open_loop` where it applies
+    (MuJoCo, an open-loop controller), else :func:`run_episode`; the same result either way."""
+    res = run_open_loop(backend, robot, controller, duration_s=duration_s, seed=seed,
+                        chunk_s=chunk_s)
+    if res is None:
+        res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed)
+    return res
 
 
 class _Segments:
