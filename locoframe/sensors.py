@@ -24,10 +24,9 @@ class RobotSensors:
         self._sign = robot.sign
         self._feet = [(backend.body_index(f.link), f) for f in
                       (robot.foot("left"), robot.foot("right"))]
-        self._sensor_xy = [np.asarray(f.sensors, float) for _, f in self._feet]
         self._sole = [np.asarray(f.sole_center, float) for _, f in self._feet]
         self._foot_bodies = tuple(b for b, _ in self._feet)
-        self._sensors = np.array(self._sensor_xy)  # (2, 4, 2)
+        self._sensors = np.array([f.sensors for _, f in self._feet], float)  # (2, 4, 2)
         self._sole_xy = np.array([c[:2] for c in self._sole])  # (2, 2)
         #: sole frames that are not the link frame (robot.toml ``sole_rpy``), else None
         self._sole_rot = (None if not any(any(f.sole_rpy) for _, f in self._feet)
