@@ -34,13 +34,15 @@ def load_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"not valid TOML: {exc}", file=str(path)) from exc
 
 
-def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = None) -> M:
-    """Validate ``data`` as ``model``; the first error becomes a :class:`ConfigError`.
+def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = None,
+             context: dict[str, Any] | None = None) -> M:
+    """Validate ``data`` as ``model`` (``context``: pydantic's validation context); the
+    first error becomes a :class:`ConfigError`.
 
     The message names the field (dotted path), the bad value and what was expected.
     """
     try:
-        return model.model_validate(data)
+        return model.model_validate(data, context=context)
     except ValidationError as exc:
         err = exc.errors()[0]
         field = ".".join(str(p) for p in err["loc"]) or None
@@ -67,6 +69,6 @@ def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
     return sorted(f.alias or name for name, f in model.model_fields.items())
 
 
-def load_model(model: type[M], path: str | Path) -> M:
+def load_model(model: type[M], path: str | Path, context: dict[str, Any] | None = None) -> M:
     """Load a TOML file and validate it as ``model``."""
-    return validate(model, load_toml(path), file=path)
+    return validate(model, load_toml(path), file=path, context=context)

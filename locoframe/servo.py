@@ -46,6 +46,19 @@ class TargetFilter:
                 self._step, self._q)
         return self._q
 
+    def block(self, role_targets: np.ndarray, out: np.ndarray) -> None:
+        """Rows (m, n) of role targets filtered in order into ``out`` (m, n), as m calls."""
+        _filter_rows(self._sign, np.asarray(role_targets, dtype=float), self._lo, self._hi,
+                     self._step, self._q, out)
+
+
+@numba.njit(cache=True, nogil=True)
+def _filter_rows(sign: np.ndarray, role: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                 step: np.ndarray, q: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover
+    for r in range(role.shape[0]):
+        _filter(sign, role[r], lo, hi, step, q)
+        out[r] = q
+
 
 @numba.njit(cache=True, nogil=True)
 def _filter(sign: np.ndarray, role: np.ndarray, lo: np.ndarray, hi: np.ndarray,

@@ -12,6 +12,7 @@ from typing import Any
 from locoframe.backend import Backend
 from locoframe.config import validate
 from locoframe.controller import Controller
+from locoframe.controllers.gait_bounds import gait_bounds
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError, UnknownNameError
 from locoframe.indicator import Indicator
@@ -27,12 +28,12 @@ def resolve_gait(robot: Robot, gait: str | None) -> tuple[str, SineGait]:
                               file=str(robot.spec_path), field="default_gait")
         gait = robot.spec.default_gait
     if gait.endswith(".toml"):
-        return Path(gait).stem, load_gait(gait)
+        return Path(gait).stem, load_gait(gait, gait_bounds(robot))
     path = robot.gaits_dir / f"{gait}.toml"
     if not path.is_file():
         raise UnknownNameError("gait", gait, robot.gait_names(),
                                hint=f"(gaits of robot {robot.name!r}, or a .toml path)")
-    return gait, load_gait(path)
+    return gait, load_gait(path, gait_bounds(robot))
 
 
 def make_controller(name: str, robot: Robot, gait: SineGait | None,

@@ -72,6 +72,21 @@ class SectionDetector:
         return float("nan") if self._last_s is None else self._cycles + self._last_s
 
     @property
+    def cycles(self) -> int:
+        """Wraps seen so far (the cycle number of the last phase)."""
+        return self._cycles
+
+    @property
+    def last_phase(self) -> float | None:
+        """The last phase fed (None before the first)."""
+        return self._last_s
+
+    def skip(self, phase: float) -> None:
+        """Feed a phase that neither wraps nor reaches the next target (``update`` would only
+        remember it and return [])."""
+        self._last_s = phase
+
+    @property
     def next_target(self) -> float:
         """Unwrapped phase Φ of the next section to be crossed."""
         return self._target

@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from locoframe.analysis.gait_frame import GaitFrame
-from locoframe.analysis.poincare import SECTIONS, SectionDetector
+from locoframe.analysis.poincare import SECTIONS, WRAP_DROP, SectionDetector
 from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.indicator import Indicator
@@ -156,6 +156,34 @@ class PoincareSampler:
         """A planned step that ran without the step loop (no ``on_step``)."""
         self._step += 1
 
+    def quiet(self, ts: np.ndarray, phases: np.ndarray) -> int:
+        """How many of the coming steps (times ``ts``, controller phases ``phases``, (m,)) are
+        *quiet*: ``plan`` would say False and change nothing but the phase it keeps (no wrap,
+        no section reached, no contact window opened or open). Evaluated on the arrays with
+        the same operations as ``_plan``; the first step that is not quiet goes through
+        ``plan`` itself."""
+        det = self.detector
+        last_s = det.last_phase
+        if last_s is None or self._step <= self._window.open_until:
+            return 0
+        last = np.concatenate(([last_s], phases[:-1]))
+        phi = det.cycles + phases
+        rate = phi - np.concatenate(([self._last_phi], phi[:-1]))
+        target = det.next_target
+        event = ((last - phases > WRAP_DROP) | (target <= phi) | ~np.isfinite(phases)
+                 | ((rate > 0) & (target - phi <= (CONTACT_WINDOW_STEPS + 1) * rate)))
+        hits = np.flatnonzero(event)
+        return int(hits[0]) if hits.size else len(phases)
+
+    def skip_quiet(self, ts: np.ndarray, phases: np.ndarray) -> None:
+        """Apply ``len(phases)`` quiet steps (see :meth:`quiet`): each a ``plan`` that said
+        False, then ``skip_step``."""
+        det = self.detector
+        det.skip(float(phases[-1]))
+        self._last_phi = det.unwrapped_phase
+        self._pending = []
+        self._step += len(phases)
+
     def _plan(self, t: float, s: float) -> bool:
         """Feed phase ``s`` at ``t``; True if a section is sampled in the coming step."""
         crossed = self.detector.update(t, s)
@@ -222,22 +250,20 @@ class PoincareSampler:
         for step, a, b in self._sample_steps:
             flags[a:b] = self._window.changed(step)
         df["contact_change"] = flags
-        positional = {i.name for i in self.indicators if i.position}
         frame = self.gait_frame()
-        for name in positional:
-            sel = df["indicator"] == name
-            wide = df[sel].pivot_table(index="time", columns="component",
-                                       values="world_value", aggfunc="first", dropna=False)
-            if frame is None or wide.empty:
-                df.loc[sel & df["component"].isin(["x", "y"]), "value"] = np.nan
+        ind, comp = df["indicator"].to_numpy(), df["component"].to_numpy()
+        world, times = df["world_value"].to_numpy(), df["time"].to_numpy()
+        value = world.copy()
+        for name in {i.name for i in self.indicators if i.position}:
+            # one x row and one y row per measurement, appended together (on_step)
+            xs = np.flatnonzero((ind == name) & (comp == "x"))
+            ys = np.flatnonzero((ind == name) & (comp == "y"))
+            if frame is None or not xs.size:
+                value[xs] = value[ys] = np.nan
                 continue
-            times = wide.index.to_numpy()
-            local = frame.transform(times, wide[["x", "y"]].to_numpy())
-            lookup = {(t, "x"): v[0] for t, v in zip(times, local, strict=True)}
-            lookup.update({(t, "y"): v[1] for t, v in zip(times, local, strict=True)})
-            rows = df[sel & df["component"].isin(["x", "y"])]
-            df.loc[rows.index, "value"] = [lookup[(t, c)] for t, c in
-                                           zip(rows["time"], rows["component"], strict=True)]
+            local = frame.transform(times[xs], np.column_stack([world[xs], world[ys]]))
+            value[xs], value[ys] = local[:, 0], local[:, 1]
+        df["value"] = value
         return df
 
 

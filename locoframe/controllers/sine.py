@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from pydantic import Field
 
 from locoframe.controller import Controller, ControllerParams, Observation
+from locoframe.controllers.gait_bounds import gait_bounds
 from locoframe.controllers.sine_gait import HIP_ROLL_PHASE, SineGait
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
@@ -21,9 +23,12 @@ OPTIONAL_ROLES = ("torso_pitch",)
 GAIT_DEFAULT_KEYS = ("torso_pitch_rad", "hip_pitch_offset_rad")
 
 
-def robot_gait_defaults(robot: Robot) -> dict[str, float]:
-    """The fixed gait values a robot's spec sets (``[gait]``), for ``SineGait.from_vector``."""
-    return {k: float(v) for k, v in robot.spec.gait.items() if k in GAIT_DEFAULT_KEYS}
+def robot_gait_defaults(robot: Robot) -> dict[str, Any]:
+    """The fixed gait values a robot's spec sets (``[gait]``) and its gait bounds
+    (:func:`~locoframe.controllers.gait_bounds.gait_bounds`), for ``SineGait.from_vector``."""
+    fixed: dict[str, Any] = {k: float(v) for k, v in robot.spec.gait.items()
+                             if k in GAIT_DEFAULT_KEYS}
+    return {**fixed, "bounds": gait_bounds(robot)}
 
 
 def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
@@ -80,6 +85,21 @@ class SineController(Controller):
         """Open loop: the observation is not used."""
         self._t = t
         return self.targets(t)
+
+    def open_loop_block(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Targets (m, n) and phases (m,) at the times ``ts`` (m,), as :meth:`step` and
+        :meth:`phase` give them one by one, element for element the same operations (so the
+        same bits; tests/test_open_loop_block.py); the controller's own time is not moved."""
+        ts = np.asarray(ts, dtype=float)
+        out = np.empty((ts.size, self._amp.size))
+        ramp = ts < self._startup
+        if ramp.any():
+            frac = ts[ramp] / self._startup
+            out[ramp] = self._q0 + frac[:, None] * (self._start - self._q0)
+        x = self._omega * (ts[~ramp] - self._startup)
+        out[~ramp] = self._amp * np.sin(x[:, None] + self._phase) + self._offset
+        theta = self._omega * (ts - self._startup) + HIP_ROLL_PHASE + math.pi / 2
+        return out, (theta / (2 * math.pi) + 0.25) % 1.0
 
     def phase(self) -> float:
         """s = 0.25 when the hip roll is at its minimum (body over the left foot)."""

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, model_validator
 
 from locoframe.config import load_model
 
@@ -91,12 +91,16 @@ class SineGait(BaseModel):
     ankle_pitch: Sine
 
     @model_validator(mode="after")
-    def _in_bounds(self) -> SineGait:
-        for key, (lo, hi) in BOUNDS.items():
+    def _in_bounds(self, info: ValidationInfo) -> SineGait:
+        # the robot's bounds when validated for one (context "bounds", gait_bounds.py), else
+        # Table 2.1's
+        given = (info.context or {}).get("bounds")
+        for key, (lo, hi) in (given or BOUNDS).items():
             joint, attr = key.split(".")
             value = getattr(getattr(self, joint), attr)
             if not lo - 1e-12 <= value <= hi + 1e-12:
-                raise ValueError(f"{key} = {value!r} is outside Table 2.1's range "
+                where = "the robot's gait bounds" if given else "Table 2.1's range"
+                raise ValueError(f"{key} = {value!r} is outside {where} "
                                  f"[{lo:.6g}, {hi:.6g}]")
         if abs(self.hip_pitch.offset) > HIP_PITCH_OFFSET_MAX + 1e-12:
             raise ValueError(f"hip_pitch.offset = {self.hip_pitch.offset!r} is outside "
@@ -137,19 +141,24 @@ class SineGait(BaseModel):
     @classmethod
     def from_vector(cls, x: list[float], *, frequency_hz: float, name: str = "candidate",
                     torso_pitch_rad: float = 20 * DEG,
-                    hip_pitch_offset_rad: float = 0.0) -> SineGait:
+                    hip_pitch_offset_rad: float = 0.0,
+                    bounds: dict[str, tuple[float, float]] | None = None) -> SineGait:
         """Inverse of :meth:`to_vector` (values kept at full precision); the fixed values
-        (torso pitch, hip-pitch offset) are the robot's (``[gait]`` in its spec)."""
+        (torso pitch, hip-pitch offset) and ``bounds`` are the robot's (``[gait]`` in its spec,
+        :func:`locoframe.controllers.gait_bounds.gait_bounds`; default Table 2.1)."""
         joints: dict[str, dict[str, float]] = {}
         for key, value in zip(BOUNDS, x, strict=False):
             joint, attr = key.split(".")
             joints.setdefault(joint, {})[attr] = float(value)
         if hip_pitch_offset_rad:
             joints["hip_pitch"]["offset"] = float(hip_pitch_offset_rad)
-        return cls(name=name, frequency_hz=frequency_hz, torso_pitch_rad=torso_pitch_rad,
-                   startup_s=float(x[len(BOUNDS)]) / frequency_hz, **joints)
+        data = {"name": name, "frequency_hz": frequency_hz, "torso_pitch_rad": torso_pitch_rad,
+                "startup_s": float(x[len(BOUNDS)]) / frequency_hz, **joints}
+        return cls.model_validate(data, context={"bounds": bounds})
 
 
-def load_gait(path: str | Path) -> SineGait:
-    """Read and validate a gait file."""
-    return load_model(SineGait, path)
+def load_gait(path: str | Path, bounds: dict[str, tuple[float, float]] | None = None
+              ) -> SineGait:
+    """Read and validate a gait file, against a robot's ``bounds`` if given (else Table
+    2.1's)."""
+    return load_model(SineGait, path, context={"bounds": bounds})

@@ -35,10 +35,14 @@ from locoframe.registry import get_registry
 from locoframe.session import Session
 
 
-def search_bounds(amplitude_scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Lower, upper (d,) and periodic flags (d,) of the search vector (``SEARCH_KEYS``)."""
-    lo = np.array([BOUNDS[k][0] for k in BOUNDS] + [0.0])
-    hi = np.array([BOUNDS[k][1] for k in BOUNDS] + [1.0])
+def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]] | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lower, upper (d,) and periodic flags (d,) of the search vector (``SEARCH_KEYS``):
+    ``bounds`` (a robot's, :func:`~locoframe.controllers.gait_bounds.gait_bounds`; default
+    Table 2.1) with the amplitudes' upper bounds times ``amplitude_scale``."""
+    bounds = bounds or BOUNDS
+    lo = np.array([bounds[k][0] for k in BOUNDS] + [0.0])
+    hi = np.array([bounds[k][1] for k in BOUNDS] + [1.0])
     amp = np.array([k.endswith("amplitude") for k in SEARCH_KEYS])
     hi = np.where(amp, hi * amplitude_scale, hi)
     periodic = np.array([k in ("knee.phase", "ankle_pitch.phase") for k in SEARCH_KEYS])
@@ -121,7 +125,7 @@ class SearchRun:
                                * (hi - lo)])
             keys: tuple[str, ...] = startup.STARTUP_KEYS
         elif task == "gait":
-            lo, hi, periodic = search_bounds(amplitude_scale)
+            lo, hi, periodic = search_bounds(amplitude_scale, self._gait_defaults["bounds"])
             start = seeded_particles(rng, particles // 3, lo, hi)
             keys = SEARCH_KEYS
         else:
@@ -139,6 +143,9 @@ class SearchRun:
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
                   "keys": list(keys), "iterations": iterations,
                   **({"task": task, "gait": gait} if task != "gait" else {}),
+                  # a robot's own gait bounds (Table 2.1's are not written: resumable as before)
+                  **({"bounds": {k: list(v) for k, v in self._gait_defaults["bounds"].items()}}
+                     if task == "gait" and self._gait_defaults["bounds"] != BOUNDS else {}),
                   **({"optimizer": optimizer} if optimizer != "pso" else {}),
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}

@@ -85,6 +85,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     memo = {id(backend): backend, id(robot): robot}  # perturbations may hold these: not copied
     n = round(duration_s / dt)
     chunk = max(1, round(chunk_s / dt))
+    blocks = _blocks_apply(controller, perturbations, observers, target_observers)
     wall, cpu = time.perf_counter(), time.process_time()
     for c0 in range(0, n, chunk):
         m = min(chunk, n - c0)
@@ -93,6 +94,13 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
         except Exception:  # a perturbation that cannot be copied: not here
             return None
         run.begin_chunk(c0, m, saved)
+        if blocks:
+            if _block_chunk(run, c0, m, dt, controller, obs, targets, perturbations,
+                            observers):
+                break
+            if run.ended:
+                break
+            continue
         for i in range(m):
             t = (c0 + i) * dt
             obs.advance(t)
@@ -148,6 +156,55 @@ def run_unobserved(backend: Backend, robot: Robot, controller: Controller, *,
     if res is None:
         res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed)
     return res
+
+
+def _blocks_apply(controller: Controller, perturbations: Sequence[Perturbation],
+                  observers: Sequence[Any], target_observers: Sequence[Any]) -> bool:
+    """Whether a chunk's inputs can be drawn as whole arrays (:func:`_block_chunk`): the
+    controller gives its targets and phases for many times at once (``open_loop_block``),
+    every perturbation draws a block (``apply_block`` on a horizontal push), every observer
+    says how many coming steps it has nothing to do (``quiet``), none watches the targets."""
+    return (hasattr(controller, "open_loop_block") and not target_observers
+            and all(hasattr(o, "quiet") for o in observers)
+            and all(hasattr(p, "apply_block") and getattr(p.params, "direction", None)
+                    in (None, "horizontal") for p in perturbations))
+
+
+def _block_chunk(run: _Segments, c0: int, m: int, dt: float, controller: Controller,
+                 obs: Observation, targets: TargetFilter, perturbations: Sequence[Perturbation],
+                 observers: Sequence[Any]) -> bool:
+    """One chunk with its inputs drawn as arrays: the controller's targets through the filter,
+    the pushes, then the steps, quiet stretches skipped in bulk and the others planned one by
+    one as in the step-by-step chunk (same values, same order of every draw); True if the run
+    ended."""
+    ts = (c0 + np.arange(m)) * dt
+    role, phases = controller.open_loop_block(ts)  # type: ignore[attr-defined]
+    targets.block(role, run.tgt)
+    if not all([p.apply_block(ts, run.frc) for p in perturbations]):  # type: ignore[attr-defined]
+        run.unsupported = run.ended = True
+        return True
+    i = 0
+    while i < m:
+        q = min((o.quiet(ts[i:], phases[i:]) for o in observers), default=m - i)
+        if q:
+            for o in observers:
+                o.skip_quiet(ts[i:i + q], phases[i:i + q])
+            i += q
+            continue
+        t = (c0 + i) * dt
+        obs.advance(t)
+        controller.step(t, obs)  # its time for plan and on_step; the targets are run.tgt[i]
+        wants = [o.plan(t, controller) for o in observers]
+        if None in wants:
+            run.unsupported = run.ended = True
+            return True
+        for o, w in zip(observers, wants, strict=True):
+            if not w:
+                o.skip_step()
+        if any(wants) and (run.rollout(i) or run.loop_step(i, t, controller, wants)):
+            return True
+        i += 1
+    return run.rollout(m)
 
 
 class _Segments:

@@ -77,6 +77,24 @@ class RandomPush(Perturbation):
         if self._pushing and self.params.force_n > 0:
             backend.apply_force(self._body, self._force)
 
+    def apply_block(self, ts: np.ndarray, forces: np.ndarray) -> bool:
+        """:meth:`apply` at each of the ascending times ``ts`` (m,) at once, adding the COM
+        forces into ``forces`` (m, nb, 3): the same draws, log and sums. False (and nothing
+        done) for pushes whose direction needs the backend (``perpendicular``)."""
+        p = self.params
+        if p.direction != "horizontal":
+            return False
+        i, m = int(np.searchsorted(ts, p.start_s, "left")), len(ts)  # first t >= start_s
+        while i < m:
+            j = max(i, int(np.searchsorted(ts, self._until, "left")))  # first t >= until
+            if self._pushing and p.force_n > 0:
+                forces[i:j, self._body] += self._force
+            if j >= m:
+                break
+            self._next(self._until, None)  # type: ignore[arg-type] - horizontal: unused
+            i = j
+        return True
+
     def log(self) -> list[dict[str, Any]]:
         """Every push: start time, length, force vector."""
         return list(self._events)

@@ -155,6 +155,15 @@ class PoseRecorder:
     def skip_step(self) -> None:
         """A step that is not a frame step ran without the step loop."""
 
+    def quiet(self, ts: np.ndarray, phases: np.ndarray) -> int:
+        """How many of the coming steps (times ``ts`` (m,)) are not frame steps."""
+        due = np.flatnonzero(np.round(ts / self.dt) >= self._next_k)
+        return int(due[0]) if due.size else len(ts)
+
+    def skip_quiet(self, ts: np.ndarray, phases: np.ndarray) -> None:
+        """Steps that :meth:`quiet` counted: no frame."""
+        self._due = False
+
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Record the frame (the state at the start of the step just taken)."""
         if not self._due:

@@ -86,7 +86,7 @@ class _Runner:
         if n == 0:
             return np.empty((0, 3)), np.empty((0, 4))
         k0 = be._k
-        warnings0 = [w.number for w in d.warning]
+        warnings0 = d.warning.number.copy()  # one array read (a list of structs: 0.3 ms)
         state0 = np.empty((1, self.nstate))
         mujoco.mj_getState(m, d, state0[0], _FULL)
         warm0 = d.qacc_warmstart.copy()[None]
@@ -102,8 +102,7 @@ class _Runner:
         qpos = state[:, self.qpos0:self.qvel0]
         if not self._trusted(d, state, qpos, k0, be.dt):
             return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces)
-        for w, number in zip(d.warning, warnings0, strict=True):
-            w.number = number  # no warning arose (else not trusted): the counters as before
+        d.warning.number[:] = warnings0  # no warning arose (else not trusted): as before
         be._k = k0 + n
         be._xfrc_dirty = False
         be._cache = None
@@ -116,7 +115,7 @@ class _Runner:
     def _trusted(self, d: mujoco.MjData, state: np.ndarray, qpos: np.ndarray, k0: int,
                  dt: float) -> bool:
         """Whether no step can have tripped a warning or the divergence rule (with margin)."""
-        if any(w.number for w in d.warning):
+        if d.warning.number.any():
             return False
         if not np.isfinite(state).all():
             return False
@@ -131,7 +130,7 @@ class _Runner:
         return bool((vv < MAX_ROOT_SPEED**2 * (1 - _MARGIN)).all()
                     and (qpos[:, 2] > MIN_ROOT_Z + _MARGIN).all())
 
-    def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: list[int],
+    def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: np.ndarray,
                 k0: int, targets: np.ndarray, forces: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
         """The same steps through the backend's own step loop, from the same start."""
@@ -139,8 +138,7 @@ class _Runner:
         mujoco.mj_setState(m, d, state0, _FULL)
         d.qacc_warmstart[:] = warm0
         d.xfrc_applied[:] = 0.0
-        for w, number in zip(d.warning, warnings0, strict=True):
-            w.number = number
+        d.warning.number[:] = warnings0
         be._k = k0
         be._xfrc_dirty = False
         be._cache = None
