@@ -401,17 +401,37 @@ def _copy_model(model: RobotModel, dest: Path, visual_meshes: bool) -> str:
     for comp in root.findall("mujoco/compiler"):
         for key in ("meshdir", "assetdir"):
             comp.attrib.pop(key, None)
+    copied: dict[Path, str] = {}  # source mesh -> its name in model/meshes/
     for link in root.findall("link"):
         for vis in link.findall("visual"):
             if not visual_meshes and vis.find("geometry/mesh") is not None:
                 link.remove(vis)
         for mesh in link.iter("mesh"):
             src = resolve_mesh(mesh.get("filename"), model.path, meshdir)
-            (dest / "meshes").mkdir(exist_ok=True)
-            shutil.copy2(src, dest / "meshes" / src.name)
-            mesh.set("filename", f"meshes/{src.name}")
+            if src not in copied:
+                copied[src] = _mesh_name(src, set(copied.values()))
+                (dest / "meshes").mkdir(exist_ok=True)
+                shutil.copy2(src, dest / "meshes" / copied[src])
+            mesh.set("filename", f"meshes/{copied[src]}")
     tree.write(dest / model.path.name, encoding="unicode", xml_declaration=True)
     return f"model/{model.path.name}"
+
+
+def _mesh_name(src: Path, taken: set[str]) -> str:
+    """A file name in the flat ``model/meshes/`` for ``src``, unique among ``taken``: its own
+    name, else prefixed with its folders (two meshes called ``base_link.STL`` in ``torso/`` and
+    ``gripper/`` become ``base_link.STL`` and ``gripper_base_link.STL``), else numbered."""
+    name = src.name
+    for folder in src.parents:
+        if name.lower() not in {t.lower() for t in taken}:
+            return name
+        if not folder.name:
+            break
+        name = f"{_slug(folder.name)}_{name}"
+    k = 2
+    while f"{k}_{src.name}".lower() in {t.lower() for t in taken}:
+        k += 1
+    return f"{k}_{src.name}"
 
 
 def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,

@@ -97,3 +97,21 @@ def test_bad_bounds_name_file_and_field(tmp_path, table, field) -> None:
     with pytest.raises(ConfigError) as err:
         gait_bounds(robot)
     assert err.value.field == field and str(robot.spec_path) in str(err.value)
+
+
+def test_check_sway_is_dynamically_similar_to_the_hoap2s() -> None:
+    """The check's sway: the HOAP-2's own (0.5 Hz, 5°, 2 s) for the HOAP-2; for another robot
+    the period and window times sqrt(h / h_HOAP-2) and the roll times the sway scale, so the
+    CoM swings over the same fraction of the feet spacing at the same Froude number."""
+    from locoframe.controllers.gait_bounds import sway_scale
+    from locoframe.experiments.check import HOAP2_HEIGHT_M, sway_params, time_scale
+
+    hoap2 = _robot("hoap2")
+    assert time_scale(hoap2) == 1.0
+    assert sway_params(hoap2) == {"frequency_hz": 0.5, "roll_rad": math.radians(5.0)}
+    toddler = _robot("toddlerbot")
+    k = time_scale(toddler)
+    assert k == round(math.sqrt(toddler.standing_base_height() / HOAP2_HEIGHT_M), 2) > 1.0
+    p = sway_params(toddler)
+    assert p["frequency_hz"] == 0.5 / k
+    assert p["roll_rad"] == math.radians(5.0) * sway_scale(toddler)

@@ -238,7 +238,7 @@ def test_robot_specs_checked_with_load_robot(tmp_path) -> None:
     reg = Registry(load_entry_points=False)
     reg.register(_Robots(copy, twin1, no_urdf), name="one", distribution="robots-one")
     reg.register(_Robots(twin2, solo, solo), name="two", distribution="robots-two")
-    others = {"toddlerbot"}  # the other bundled robots
+    others = {"toddlerbot", "talos"}  # the other bundled robots
     assert {k: v for k, v in reg.robots().items() if k not in others} == {
         "hoap2": builtin, "solo": solo}  # solo twice: the same file
     assert reg.robot_distribution(solo) == ("robots-two", "?")

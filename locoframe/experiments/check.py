@@ -6,8 +6,11 @@ residuals of every step. Scenarios (each starts from the standing posture, settl
 
 * ``static``: standing still, servos holding; measured once the motion has decayed (the root
   speed below :func:`decay_speed` for :data:`DECAY_HOLD_S`, at most :data:`STATIC_SETTLE_S`);
-* ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, 0.5 Hz (angles, so
-  the sway is relative to the leg length);
+* ``sway``: a scripted lateral sway (hip and ankle roll) with a knee bend, for
+  :data:`WINDOW_S`, 0.5 Hz and a 5° roll on the HOAP-2; for other robots dynamically similar:
+  times scaled by :func:`time_scale` (pendulum time of the standing height), the roll by the
+  sway geometry of :func:`~locoframe.controllers.gait_bounds.sway_scale` (half feet spacing
+  over leg length), so the CoM swings as far over the feet, as slowly, as the HOAP-2's;
 * ``push``: the sway with a constant horizontal push of :data:`PUSH_FRACTION` M g in the
   direction (5, 3, 0) on the torso COM (the HOAP-2: (5, 3, 0) N, 5.83 N).
 
@@ -51,11 +54,26 @@ WINDOW_S = 2.0
 PUSH_FRACTION = 5.0 / (7.15989 * GRAVITY)
 PUSH_N = 5.0  # the HOAP-2's push (x component), N
 SWAY_HZ = 0.5
+SWAY_ROLL_DEG = 5.0
 
 
 def decay_speed(robot: Robot) -> float:
     """Root speed (m/s) below which the standing robot counts as still."""
     return DECAY_SPEED_HOAP2 * math.sqrt(robot.standing_base_height() / HOAP2_HEIGHT_M)
+
+
+def time_scale(robot: Robot) -> float:
+    """sqrt(h / h_HOAP-2) of the standing heights, rounded to 0.01 (1 for the HOAP-2): the
+    check's sway period and window are this many times the HOAP-2's."""
+    return round(math.sqrt(robot.standing_base_height() / HOAP2_HEIGHT_M), 2)
+
+
+def sway_params(robot: Robot) -> dict[str, float]:
+    """The sway scenario's controller parameters for ``robot`` (module docstring)."""
+    from locoframe.controllers.gait_bounds import sway_scale
+
+    return {"frequency_hz": SWAY_HZ / time_scale(robot),
+            "roll_rad": math.radians(SWAY_ROLL_DEG) * sway_scale(robot)}
 
 
 def push_force(robot: Robot) -> tuple[float, float, float]:
@@ -140,7 +158,7 @@ def scenario_parts(robot: Robot, scenario: str) -> tuple[float, Controller, list
     in the episode, until the motion has decayed)."""
     if scenario == "static":
         return 0.0, HoldPosture(), []
-    sway = Sway({"frequency_hz": SWAY_HZ})
+    sway = Sway(sway_params(robot))
     if scenario == "sway":
         return SETTLE_S, sway, []
     return SETTLE_S, sway, [ConstantPush({"force_n": push_force(robot)})]
@@ -156,7 +174,7 @@ def _run_scenario(backend: Backend, robot: Robot, scenario: str
     settle, controller, perturbations = scenario_parts(robot, scenario)
     static = scenario == "static"
     observer = ResidualObserver(robot, wait_for_decay=static)
-    duration = STATIC_SETTLE_S + WINDOW_S + 0.01 if static else WINDOW_S
+    duration = STATIC_SETTLE_S + WINDOW_S + 0.01 if static else WINDOW_S * time_scale(robot)
     res = run_episode(backend, robot, controller, duration_s=duration, seed=0,
                       settle_s=settle, perturbations=perturbations, observers=[observer])
     if res.diverged:
@@ -195,5 +213,6 @@ def run_check(backend: Backend, robot: Robot) -> dict:
     checks = {t.name: evaluate(t, samples[t.scenario]) for t in TOLERANCES}
     return {"backend": backend.name, "robot": robot.name,
             "engine": backend.describe(), "static_settle_s": runs["static"][1],
-            "push_n": list(push_force(robot)),
-            "checks": checks, "passed": all(c["passed"] for c in checks.values())}
+            "push_n": list(push_force(robot)), "sway": sway_params(robot),
+            "time_scale": time_scale(robot), "checks": checks,
+            "passed": all(c["passed"] for c in checks.values())}

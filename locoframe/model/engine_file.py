@@ -10,7 +10,7 @@ atomically, so parallel workers share it) in which:
 * the ``world`` link and its joint are gone (the base floats on every engine);
 * joints are listed parent-first;
 * every link has an ``<inertial>`` (:data:`~locoframe.model.tree.MASSLESS_KG` where it had
-  none), so per-body and total masses agree on every engine;
+  none or an all-zero one), so per-body and total masses agree on every engine;
 * ``<visual>`` elements are dropped (nothing renders from this copy, and visual geometry must
   never collide);
 * mesh file names are absolute; the ``<mujoco><compiler>`` block loses ``meshdir`` and
@@ -87,7 +87,9 @@ def engine_urdf(model: RobotModel) -> Path:
         el = copy.deepcopy(links[name])
         for vis in el.findall("visual"):
             el.remove(vis)
-        if el.find("inertial") is None:
+        if name in model.massless:  # no <inertial>, or an all-zero one
+            for old in el.findall("inertial"):
+                el.remove(old)
             inertial = ET.SubElement(el, "inertial")
             ET.SubElement(inertial, "origin", {"xyz": "0 0 0", "rpy": "0 0 0"})
             ET.SubElement(inertial, "mass", {"value": repr(MASSLESS_KG)})

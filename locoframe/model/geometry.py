@@ -86,7 +86,7 @@ class Geom:
             return math.pi * s[0] ** 2 * s[1]
         if self.kind == "capsule":
             return math.pi * s[0] ** 2 * s[1] + 4 / 3 * math.pi * s[0] ** 3
-        return float(abs(_mesh(self.mesh).volume) * np.prod(self.size))
+        return float(abs(_mesh(self.mesh).volume * np.prod(self.size)))  # scale may mirror
 
 
 def _circle(radius: float, z: float) -> np.ndarray:

@@ -3,8 +3,8 @@
 On top of :mod:`locoframe.urdf` (whose inertial and joint checks it reuses), this reader takes:
 
 * joints in any order (sorted parent-first);
-* every collision shape: box, sphere, cylinder, capsule (the ``<capsule>`` extension) and mesh,
-  each with its full ``<origin xyz rpy>``;
+* every collision shape: box, sphere, cylinder, capsule (the ``<capsule>`` extension) and mesh
+  (its ``scale`` may be negative: a mirrored mesh), each with its full ``<origin xyz rpy>``;
 * a ``world`` link joined to the base by a ``floating`` or ``fixed`` joint (the robot's root is
   then the base link; ``base_joint`` records the joint's type);
 * a ``<mujoco>`` extension block (its ``<compiler meshdir>`` is one of the places meshes are
@@ -12,11 +12,16 @@ On top of :mod:`locoframe.urdf` (whose inertial and joint checks it reuses), thi
 * mesh file names relative to the URDF, to the ``meshdir`` of the ``<mujoco>`` block, absolute,
   ``file://`` or ``package://pkg/...`` (found in a folder ``pkg`` next to or above the URDF, on
   ``ROS_PACKAGE_PATH``, or ``pkg`` being the URDF's own folder or one above it);
-* links without ``<inertial>`` (listed in ``massless``; given :data:`MASSLESS_KG` everywhere).
+* links without ``<inertial>``, or with an all-zero one (``<mass value="0">`` and a zero
+  ``<inertia>``: the way many URDFs mark a frame-only link) (listed in ``massless``; given
+  :data:`MASSLESS_KG` everywhere);
+* fixed joints with a zero ``<axis>`` (the axis of a fixed joint means nothing; it is read as
+  x).
 """
 
 from __future__ import annotations
 
+import copy
 import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -26,7 +31,7 @@ import numpy as np
 from locoframe.errors import ModelLoadError
 from locoframe.model.geometry import Geom
 from locoframe.model.tree import RobotModel, massless_inertial, topological
-from locoframe.urdf import Box, _inertial, _joint, _vec, parse_urdf_root, rpy_matrix
+from locoframe.urdf import Box, Joint, _inertial, _joint, _vec, parse_urdf_root, rpy_matrix
 
 WORLD = "world"
 
@@ -70,6 +75,35 @@ def resolve_mesh(filename: str, urdf: Path, meshdir: str | None = None) -> Path:
                          f"{', '.join(str(t) for t in tried[:6])}")
 
 
+def _zero_inertial(link: ET.Element) -> bool:
+    """True if the link's ``<inertial>`` has mass 0 and a zero (or no) ``<inertia>``."""
+    el = link.find("inertial")
+    if el is None or el.find("mass") is None:
+        return False
+    try:
+        mass = float(el.find("mass").get("value"))
+        i = el.find("inertia")
+        moments = [] if i is None else [float(i.get(k, "0")) for k in
+                                        ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")]
+    except (TypeError, ValueError):
+        return False  # malformed: the inertial reader says what is wrong
+    return mass == 0.0 and not any(moments)
+
+
+def _read_joint(path: Path, el: ET.Element) -> Joint:
+    """:func:`locoframe.urdf._joint`, with a fixed joint's zero ``<axis>`` read as x."""
+    axis = el.find("axis")
+    if el.get("type", "fixed") == "fixed" and axis is not None:
+        try:
+            zero = not np.any(_vec(axis, "xyz", "1 0 0"))
+        except ValueError:
+            zero = False
+        if zero:
+            el = copy.deepcopy(el)
+            el.remove(el.find("axis"))
+    return _joint(path, el)
+
+
 def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collision"
            ) -> tuple[Geom, ...]:
     out = []
@@ -104,12 +138,15 @@ def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collis
                                      "sphere, cylinder, capsule, mesh")
         except (TypeError, ValueError) as exc:
             raise ModelLoadError(f"{where}: bad <{shape.tag}>: {exc}") from exc
-        if not (ok and np.all(np.isfinite(size)) and np.all(size > 0)
+        # a mesh may be mirrored (a negative scale, e.g. "1 -1 1" for the right-hand copy of a
+        # left-hand mesh); every other size must be positive
+        positive = np.all(size != 0) if shape.tag == "mesh" else np.all(size > 0)
+        if not (ok and np.all(np.isfinite(size)) and positive
                 and np.all(np.isfinite(xyz)) and np.all(np.isfinite(rpy)) and xyz.shape == (3,)
                 and rpy.shape == (3,)):
             raise ModelLoadError(f"{where}: <{shape.tag}>: expected a finite origin and finite "
-                                 f"sizes > 0 m, got origin {xyz.tolist()} {rpy.tolist()}, "
-                                 f"size {size.tolist()}")
+                                 f"sizes > 0 m (mesh scales: != 0), got origin {xyz.tolist()} "
+                                 f"{rpy.tolist()}, size {size.tolist()}")
         out.append(Geom(shape.tag, xyz, rpy_matrix(rpy), size, mesh, col.get("name") or ""))
     return tuple(out)
 
@@ -125,7 +162,7 @@ def read_urdf(path: str | Path) -> RobotModel:
         dup = sorted({n for n in names if names.count(n) > 1} - {None})
         raise ModelLoadError(f"{path}: every <link> needs a unique name"
                              + (f" (repeated: {', '.join(dup)})" if dup else ""))
-    joints = [_joint(path, el) for el in root.findall("joint")]
+    joints = [_read_joint(path, el) for el in root.findall("joint")]
     _, order = topological(path, tuple(names), joints)
     notes: list[str] = []
     base_joint = None
@@ -150,17 +187,22 @@ def read_urdf(path: str | Path) -> RobotModel:
         if j.type in ("floating", "planar"):
             raise ModelLoadError(f"{path}: joint {j.name!r} is {j.type}; only the joint from a "
                                  "'world' link to the base may be floating")
-    inertials, massless = {}, []
+    inertials, massless, zero_mass = {}, [], []
     for el in link_els:
-        inertial = _inertial(path, el)
+        if _zero_inertial(el):
+            zero_mass.append(el.get("name"))
+            inertial = None
+        else:
+            inertial = _inertial(path, el)
         if inertial is None:
             massless.append(el.get("name"))
             inertial = massless_inertial()
         inertials[el.get("name")] = inertial
     if massless:
-        notes.append(f"{len(massless)} link(s) without <inertial> get {massless_inertial().mass}"
-                     f" kg on every engine: {', '.join(massless[:8])}"
-                     + (" ..." if len(massless) > 8 else ""))
+        notes.append(f"{len(massless)} link(s) without <inertial>"
+                     + (f" (or with mass 0 and inertia 0: {len(zero_mass)})" if zero_mass else "")
+                     + f" get {massless_inertial().mass} kg on every engine: "
+                     f"{', '.join(massless[:8])}" + (" ..." if len(massless) > 8 else ""))
     geoms = {el.get("name"): _geoms(path, el, meshdir) for el in link_els}
     boxes = {n: tuple(Box(g.xyz, g.size) for g in gs
                       if g.kind == "box" and np.array_equal(g.rot, np.eye(3)))

@@ -175,3 +175,37 @@ def test_copied_robot_folder_keeps_working(tmp_path) -> None:
     assert robot.engine_model_path.is_file()
     assert sorted(p.name for p in (tmp_path / "copy").iterdir()) == ["b.urdf", "tiny.toml"]
     assert np.isfinite(robot.standing_base_height())
+
+
+def test_zero_mass_frames_zero_axis_fixed_joints_and_mirrored_meshes(tmp_path) -> None:
+    """What the TALOS URDF has (example-robot-data): frame links with an all-zero <inertial>,
+    a fixed joint with <axis xyz="0 0 0">, right-hand meshes mirrored with scale "1 -1 1"."""
+    import warnings
+
+    box_stl(tmp_path / "sole.stl")
+    path = biped_urdf(tmp_path / "b.urdf", foot="mesh", mesh="sole.stl")
+    text = path.read_text().replace(
+        '<link name="imu_frame"/>',
+        '<link name="imu_frame"><inertial><mass value="0"/><origin xyz="0 0 0"/>'
+        '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>')
+    text = text.replace('<child link="imu_frame"/><origin xyz="0 0 0.02"/>',
+                        '<child link="imu_frame"/><origin xyz="0 0 0.02"/><axis xyz="0 0 0"/>')
+    text = text.replace('<mesh filename="sole.stl"/>', '<mesh filename="sole.stl" scale="1 -1 1"/>')
+    path.write_text(text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no division by the zero axis
+        m = read_model(path)
+    assert "imu_frame" in m.massless and m.inertials["imu_frame"].mass == pytest.approx(1e-9)
+    np.testing.assert_array_equal(m.joint("imu_mount").axis, [1.0, 0.0, 0.0])
+    (g,) = m.geoms["l_foot"]
+    np.testing.assert_array_equal(g.size, [1, -1, 1])
+    assert g.volume() == pytest.approx(0.1 * 0.06 * 0.02)
+    assert m.lowest_z({}) == pytest.approx(-STANDING)
+    # the engines get the massless inertial, not the zero one
+    engine = read_model(engine_model_path(m))
+    assert engine.inertials["imu_frame"].mass == pytest.approx(1e-9)
+    # a zero mass with a non-zero inertia is still an error
+    path.write_text(text.replace('ixx="0" ixy="0" ixz="0" iyy="0"', 'ixx="1e-4" ixy="0" ixz="0" '
+                                 'iyy="0"'))
+    with pytest.raises(ModelLoadError, match="mass value"):
+        read_model(path)

@@ -94,3 +94,26 @@ def test_sine_gait_without_torso_pitch(tmp_path) -> None:
     amp, _, offset = role_arrays(robot, gait, robot.standing_roles)
     assert offset[robot.role_index["l_hip_pitch"]] == pytest.approx(-0.1)  # a gait parameter
     assert amp[robot.role_index["l_knee"]] == pytest.approx(0.1)
+
+
+def test_meshes_with_the_same_name_in_different_folders_stay_apart(tmp_path) -> None:
+    """TALOS has meshes/torso/base_link_collision.STL and meshes/gripper/base_link_collision.STL:
+    the flat model/meshes/ copy must keep both."""
+    from lf_test_models import box_stl
+
+    from locoframe.model import read_model
+
+    for folder, size in (("left", (0.1, 0.06, 0.02)), ("right", (0.12, 0.07, 0.02))):
+        (tmp_path / "meshes" / folder).mkdir(parents=True)
+        box_stl(tmp_path / "meshes" / folder / "sole.stl", size)
+    path = biped_urdf(tmp_path / "b.urdf", foot="mesh", mesh="meshes/left/sole.stl")
+    text = path.read_text()
+    i = text.index('<link name="r_foot">')
+    path.write_text(text[:i] + text[i:].replace("meshes/left/", "meshes/right/", 1))
+    spec = write_package(draft(path, name="twins"), tmp_path / "pkg", visual_meshes=False)
+    names = sorted(p.name for p in (spec.parent / "model" / "meshes").iterdir())
+    assert names == ["right_sole.stl", "sole.stl"]
+    copied = read_model(spec.parent / "model" / "b.urdf")
+    original = read_model(path)
+    for foot in ("l_foot", "r_foot"):
+        np.testing.assert_allclose(copied.world_points({}, foot), original.world_points({}, foot))
