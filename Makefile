@@ -18,9 +18,10 @@ setup: $(BIN)/python
 demo: setup
 	$(BIN)/locoframe compare
 
-# The whole test suite: core, every backend's conformance suite, examples.
+# The whole test suite: core, every backend's conformance suite, examples; one worker per core
+# (pytest-xdist; a test class and its class-scoped engine stay on one worker).
 test: setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadscope
 
 bench: setup
 	$(BIN)/python benchmarks/bench_step_rate.py

@@ -1,5 +1,7 @@
 """The shared backend conformance suite, run on PyBullet."""
 
+from typing import ClassVar
+
 from locoframe.testing.conformance import BackendConformance
 
 
@@ -7,7 +9,7 @@ class TestPybulletConformance(BackendConformance):
     """PyBullet passes every check with the shared tolerances."""
 
     backend_name = "pybullet"
-    expected_failures = {
+    expected_failures: ClassVar[dict[str, str]] = {
         # measured: max 2.5e-3 M g over 2140 samples (bound 1e-3 M g), `locoframe robot check
         # toddlerbot --backends pybullet`; MuJoCo 1.3e-4, DART 2.4e-4 (docs/robots.md §5)
         "toddlerbot/I1_push": "PyBullet's contact forces miss the ToddlerBot's force balance "
