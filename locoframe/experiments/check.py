@@ -51,7 +51,8 @@ DECAY_SPEED_HOAP2 = 1.5e-4
 HOAP2_HEIGHT_M = 0.2955
 WINDOW_S = 2.0
 #: The push as a fraction of the robot's weight, along (1, 0.6, 0): the HOAP-2's 5 N (x).
-PUSH_FRACTION = 5.0 / (7.15989 * GRAVITY)
+HOAP2_MASS_KG = 7.15989  # its fact sheet; the pushes of other robots are this fraction of M g
+PUSH_FRACTION = 5.0 / (HOAP2_MASS_KG * GRAVITY)
 PUSH_N = 5.0  # the HOAP-2's push (x component), N
 SWAY_HZ = 0.5
 SWAY_ROLL_DEG = 5.0

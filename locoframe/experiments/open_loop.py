@@ -98,8 +98,6 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
             if _block_chunk(run, c0, m, dt, controller, obs, targets, perturbations,
                             observers):
                 break
-            if run.ended:
-                break
             continue
         for i in range(m):
             t = (c0 + i) * dt
@@ -162,12 +160,12 @@ def _blocks_apply(controller: Controller, perturbations: Sequence[Perturbation],
                   observers: Sequence[Any], target_observers: Sequence[Any]) -> bool:
     """Whether a chunk's inputs can be drawn as whole arrays (:func:`_block_chunk`): the
     controller gives its targets and phases for many times at once (``open_loop_block``),
-    every perturbation draws a block (``apply_block`` on a horizontal push), every observer
-    says how many coming steps it has nothing to do (``quiet``), none watches the targets."""
+    every perturbation can draw a block (``apply_block``; one that cannot, e.g. a push
+    perpendicular to the torso, says so and the run is not open loop), every observer says how
+    many coming steps it has nothing to do (``quiet``), none watches the targets."""
     return (hasattr(controller, "open_loop_block") and not target_observers
             and all(hasattr(o, "quiet") for o in observers)
-            and all(hasattr(p, "apply_block") and getattr(p.params, "direction", None)
-                    in (None, "horizontal") for p in perturbations))
+            and all(hasattr(p, "apply_block") for p in perturbations))
 
 
 def _block_chunk(run: _Segments, c0: int, m: int, dt: float, controller: Controller,

@@ -28,20 +28,19 @@ import numpy as np
 import pytest
 
 from locoframe.backend import GRAVITY, Backend, Snapshot
-from locoframe.controllers.gait_bounds import gait_bounds
 from locoframe.controllers.sine import SineController
-from locoframe.controllers.sine_gait import SineGait, load_gait
-from locoframe.experiments.check import TOLERANCES, run_check, time_scale
+from locoframe.controllers.sine_gait import SineGait
+from locoframe.experiments.check import HOAP2_MASS_KG, TOLERANCES, run_check, time_scale
 from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing, run_episode
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com, cop, fri, zmp
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.rotations import quat_to_matrix
+from locoframe.session import resolve_gait
 from locoframe.urdf import UrdfModel
 
 MASS_RTOL = 1e-9  # per-body masses equal the URDF's
-HOAP2_MASS_KG = 7.15989
 POSE_ATOL = 1e-9  # m, body COMs at a known pose equal the URDF's forward kinematics
 INERTIA_ATOL = 1e-12  # kg m^2
 SERVO_ATOL = 1e-9  # N m, the engine's own applied joint torques against the servo law
@@ -165,10 +164,10 @@ def walk_gait(robot: Robot, name: str | None = None) -> SineGait:
     ``WALK_S``: the HOAP-2's default ``robust-0.75hz`` keeps both feet down on DART, so the suite
     asks for ``starter`` (``BackendConformance.walk_gait_name``)."""
     if name is not None and name in robot.gait_names():
-        return load_gait(robot.gaits_dir / f"{name}.toml", gait_bounds(robot))
+        return resolve_gait(robot, name)[1]
     if robot.spec.default_gait is None:
         return demo_gait()
-    return load_gait(robot.gaits_dir / f"{robot.spec.default_gait}.toml", gait_bounds(robot))
+    return resolve_gait(robot, None)[1]
 
 
 def urdf_frames(robot: Robot, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray
