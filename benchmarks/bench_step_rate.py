@@ -9,6 +9,8 @@ only ratios measured side by side mean anything), in CPU seconds of this process
   (MuJoCo), or the backend's plain ``step()`` with fixed targets (PyBullet, DART: the servo law
   runs in Python there, docs/engines.md §1);
 * ``sine``: :func:`run_episode` with the sine controller and the robot's default gait;
+* ``walk cmd``: the same walk as ``locoframe walk`` runs it without ``--out``
+  (:func:`run_unobserved`: on MuJoCo through ``mujoco.rollout``, elsewhere the step loop);
 * ``feedback``: the CPG controller with load feedback (reads the foot sensors every step);
 * ``+indicators``: the sine loop sampling every registered indicator at the six sections;
 * ``walk engine`` (MuJoCo): bare ``mj_step`` replaying the sine walk's own servo targets, the
@@ -34,6 +36,7 @@ import time
 
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.experiments.episode import hold, place_standing, run_episode
+from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.session import make_controller, make_indicators, resolve_gait
 
@@ -112,6 +115,14 @@ def loop_rate(backend, robot, steps: int, *, controller: str = "sine",
     return res.steps / cpu
 
 
+def walk_cmd_rate(backend, robot, steps: int) -> float:
+    """Steps per CPU second of the walk as ``locoframe walk`` runs it (settling excluded)."""
+    _, gait = resolve_gait(robot, None)
+    res = run_unobserved(backend, robot, make_controller("sine", robot, gait),
+                         duration_s=steps * backend.dt, seed=0)
+    return res.steps / res.cpu_time_s
+
+
 def main() -> None:
     """Print the rates and their ratios per backend."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -126,18 +137,20 @@ def main() -> None:
     robot = load_robot(reg.robot_path("hoap2"))
     cores = os.cpu_count() or 1
     print(f"{'backend':9} {'engine/s':>9} {'sine/s':>8} {'sine/eng':>8} {'walk/s':>7} "
-          f"{'sine/walk':>9} {'fb/s':>7} {'fb/sine':>7} {'ind/s':>7} {'ind/sine':>8} "
+          f"{'sine/walk':>9} {'cmd/s':>7} {'cmd/eng':>7} {'fb/s':>7} {'fb/sine':>7} "
+          f"{'ind/s':>7} {'ind/sine':>8} "
           f"{f'sweep min ({cores} cores)':>20}")
     for name in a.backends.split(","):
         backend = reg.get("backends", name)()
         backend.load(robot)
         rates: dict[str, list[float]] = {"engine": [], "walk": [], "sine": [], "fb": [],
-                                         "ind": []}
+                                         "ind": [], "cmd": []}
         for _ in range(a.repeats):
             rates["engine"].append(engine_rate(backend, robot, a.steps))
             rates["walk"].append(walk_engine_rate(backend, robot, a.steps)
                                  if name == "mujoco" else math.nan)
             rates["sine"].append(loop_rate(backend, robot, a.steps))
+            rates["cmd"].append(walk_cmd_rate(backend, robot, a.steps))
             rates["fb"].append(loop_rate(backend, robot, a.steps, controller="cpg",
                                          params={"feedback_gains": (0.01, 0.01)}))
             rates["ind"].append(loop_rate(backend, robot, a.steps, sample=True))
@@ -146,10 +159,12 @@ def main() -> None:
             print({k: [x if math.isnan(x) else round(x) for x in v] for k, v in rates.items()})
         ratio = {f"{k}/{ref}": statistics.median(
             x / y for x, y in zip(rates[k], rates[ref], strict=True))
-            for k, ref in (("sine", "engine"), ("sine", "walk"), ("fb", "sine"), ("ind", "sine"))}
+            for k, ref in (("sine", "engine"), ("sine", "walk"), ("cmd", "engine"),
+                           ("fb", "sine"), ("ind", "sine"))}
         sweep_min = SWEEP_RUNS * SWEEP_RUN_S / backend.dt / (med["sine"] * cores) / 60
         print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} {ratio['sine/engine']:8.2f} "
-              f"{med['walk']:7.0f} {ratio['sine/walk']:9.2f} {med['fb']:7.0f} "
+              f"{med['walk']:7.0f} {ratio['sine/walk']:9.2f} {med['cmd']:7.0f} "
+              f"{ratio['cmd/engine']:7.2f} {med['fb']:7.0f} "
               f"{ratio['fb/sine']:7.2f} {med['ind']:7.0f} {ratio['ind/sine']:8.2f} "
               f"{sweep_min:20.0f}")
         backend.close()

@@ -11,6 +11,7 @@ from locoframe.analysis.search_plots import TrajectoryRecorder
 from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.experiments.episode import EpisodeResult, Observer, run_episode
+from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.record import write_run
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
@@ -21,9 +22,14 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
              duration_s: float = 20.0, seed: int = 0,
              perturbations: Sequence[Perturbation] = (),
              observers: Sequence[Observer] = ()) -> dict:
-    """Walk for ``duration_s`` (controller time, after settling) and summarise."""
-    res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed,
-                      perturbations=perturbations, observers=observers)
+    """Walk for ``duration_s`` (controller time, after settling) and summarise. An open-loop
+    walk with nothing observed or pushed runs through the backend's rollout where it has one
+    (MuJoCo; :func:`~locoframe.experiments.open_loop.run_unobserved`, the same result)."""
+    if not perturbations and not observers:
+        res = run_unobserved(backend, robot, controller, duration_s=duration_s, seed=seed)
+    else:
+        res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed,
+                          perturbations=perturbations, observers=observers)
     return walk_summary(res, backend, robot, controller, gait=gait)
 
 

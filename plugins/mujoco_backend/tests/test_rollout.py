@@ -307,3 +307,20 @@ def test_unplannable_observer_means_the_step_loop(backend, robot) -> None:
 
     assert run_open_loop(backend, robot, _sine(robot), duration_s=0.1, seed=0,
                          observers=[Watch()]) is None
+
+
+def test_walk_runs_through_the_rollout_with_the_step_loop_result(backend, robot,
+                                                                 monkeypatch) -> None:
+    """``run_walk`` without observers or pushes takes the rollout, and reports what the step
+    loop reports."""
+    from locoframe.experiments.walk import run_walk, walk_summary
+
+    want = walk_summary(run_episode(backend, robot, _sine(robot), duration_s=2.0, seed=3),
+                        backend, robot, _sine(robot), gait="g")
+    calls = []
+    real = backend.open_loop_rollout
+    monkeypatch.setattr(backend, "open_loop_rollout", lambda *a: calls.append(1) or real(*a))
+    got = run_walk(backend, robot, _sine(robot), gait="g", duration_s=2.0, seed=3)
+    assert len(calls) > 1  # the probe, then the chunks
+    for key in ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps"):
+        assert got[key] == want[key], key
