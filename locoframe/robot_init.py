@@ -385,15 +385,20 @@ def _copy_model(model: RobotModel, dest: Path, visual_meshes: bool) -> str:
     from locoframe.model.urdf_reader import mujoco_meshdir, resolve_mesh
 
     dest.mkdir(parents=True, exist_ok=True)
-    if model.format == "mjcf":
-        shutil.copy2(model.path, dest / model.path.name)
-        for g in (g for gs in model.geoms.values() for g in gs if g.mesh is not None):
+    copied: dict[Path, str] = {}  # source mesh -> its name in model/meshes/
+
+    def copy_mesh(src: Path) -> str:
+        if src not in copied:
+            copied[src] = _mesh_name(src, set(copied.values()))
             (dest / "meshes").mkdir(exist_ok=True)
-            shutil.copy2(g.mesh, dest / "meshes" / g.mesh.name)
-        if any(g.mesh for gs in model.geoms.values() for g in gs):
-            raise ConfigError("robot init copies MJCF models with meshes only by hand (mesh "
-                              "paths are not rewritten); copy the model folder instead",
-                              file=str(model.path))
+            shutil.copy2(src, dest / "meshes" / copied[src])
+        return f"meshes/{copied[src]}"
+
+    if model.format == "mjcf":  # one file (includes inlined), its assets in meshes/
+        from locoframe.model.mjcf_reader import self_contained
+
+        self_contained(model.path, copy_mesh).write(dest / model.path.name, encoding="unicode",
+                                                    xml_declaration=True)
         return f"model/{model.path.name}"
     tree = ET.parse(model.path)
     root = tree.getroot()
@@ -401,18 +406,13 @@ def _copy_model(model: RobotModel, dest: Path, visual_meshes: bool) -> str:
     for comp in root.findall("mujoco/compiler"):
         for key in ("meshdir", "assetdir"):
             comp.attrib.pop(key, None)
-    copied: dict[Path, str] = {}  # source mesh -> its name in model/meshes/
     for link in root.findall("link"):
         for vis in link.findall("visual"):
             if not visual_meshes and vis.find("geometry/mesh") is not None:
                 link.remove(vis)
         for mesh in link.iter("mesh"):
-            src = resolve_mesh(mesh.get("filename"), model.path, meshdir)
-            if src not in copied:
-                copied[src] = _mesh_name(src, set(copied.values()))
-                (dest / "meshes").mkdir(exist_ok=True)
-                shutil.copy2(src, dest / "meshes" / copied[src])
-            mesh.set("filename", f"meshes/{copied[src]}")
+            mesh.set("filename", copy_mesh(resolve_mesh(mesh.get("filename"), model.path,
+                                                        meshdir)))
     tree.write(dest / model.path.name, encoding="unicode", xml_declaration=True)
     return f"model/{model.path.name}"
 

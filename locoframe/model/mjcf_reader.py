@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -236,6 +237,37 @@ def _inertial_of(rd: _Reader, body: ET.Element, geoms: list[tuple[Geom, dict]], 
         inertia += g.rot @ _primitive_inertia(g, m) @ g.rot.T + m * ((d @ d) * np.eye(3)
                                                                       - np.outer(d, d))
     return Inertial(total, com, inertia)
+
+
+#: The asset elements that name a file, and the compiler directory MuJoCo resolves each in.
+_ASSET_DIRS = {"mesh": "meshdir", "hfield": "meshdir", "skin": "meshdir",
+               "texture": "texturedir"}
+
+
+def self_contained(path: str | Path, rename: Callable[[Path], str]) -> ET.ElementTree:
+    """The MJCF at ``path`` as one tree that needs no other XML: includes inlined, the
+    compiler's asset directories dropped, every asset file (mesh, height field, skin,
+    texture) resolved as MuJoCo does and renamed to ``rename(source)`` (a path relative to
+    where the tree will be written). An asset without a name keeps the one MuJoCo gave it,
+    its file's stem, so the geoms that refer to it still find it."""
+    path = Path(path)
+    rd = _Reader(path)
+    comp: dict[str, str] = {}
+    for c in rd.root.findall("compiler"):
+        comp.update(c.attrib)
+        for key in ("meshdir", "texturedir", "assetdir"):
+            c.attrib.pop(key, None)
+    for asset in rd.root.iter("asset"):
+        for el in asset:
+            if el.tag not in _ASSET_DIRS or "file" not in el.attrib:
+                continue
+            folder = comp.get(_ASSET_DIRS[el.tag]) or comp.get("assetdir") or ""
+            src = (path.parent / folder / el.get("file", "")).resolve()
+            if not src.is_file():
+                raise ModelLoadError(f"{path}: <{el.tag}> file {str(src)!r} not found")
+            el.set("name", el.get("name") or Path(el.get("file", "")).stem)
+            el.set("file", rename(src))
+    return ET.ElementTree(rd.root)
 
 
 def read_mjcf(path: str | Path) -> RobotModel:

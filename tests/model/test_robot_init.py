@@ -117,3 +117,44 @@ def test_meshes_with_the_same_name_in_different_folders_stay_apart(tmp_path) -> 
     original = read_model(path)
     for foot in ("l_foot", "r_foot"):
         np.testing.assert_allclose(copied.world_points({}, foot), original.world_points({}, foot))
+
+
+def test_an_mjcf_with_included_meshes_is_copied_whole(tmp_path) -> None:
+    """An MJCF whose meshes sit under ``<compiler meshdir>`` and whose assets come from an
+    ``<include>``: the package's copy is one file with its meshes beside it, and it compiles
+    on MuJoCo to the same masses once the original folder is gone (an unnamed mesh that had to
+    be renamed keeps the name MuJoCo gave it)."""
+    import shutil
+
+    from lf_test_models import box_stl
+
+    from locoframe.model import read_model
+
+    mujoco = pytest.importorskip("mujoco")
+    src = tmp_path / "src"
+    (src / "assets" / "other").mkdir(parents=True)
+    box_stl(src / "assets" / "sole.stl", (0.1, 0.06, 0.02))
+    box_stl(src / "assets" / "other" / "sole.stl", (0.11, 0.06, 0.02))
+    (src / "assets.xml").write_text('<mujoco><asset><mesh name="rsole" file="other/sole.stl"/>'
+                                    '<mesh file="sole.stl"/></asset></mujoco>')
+    path = biped_mjcf(src / "b.xml")
+    text = path.read_text().replace('<compiler angle="degree"/>',
+                                    '<compiler angle="degree" meshdir="assets"/>\n'
+                                    '  <include file="assets.xml"/>')
+    for side, mesh in (("l", "sole"), ("r", "rsole")):
+        box = (f'<geom name="{side}_sole" type="box" pos="0.01 0 -0.02" '
+               'size="0.05 0.03 0.01"\n                    density="500"/>')
+        assert box in text
+        text = text.replace(box, '<inertial pos="0.01 0 -0.02" mass="0.06" diaginertia='
+                                 f'"1e-4 1e-4 1e-4"/><geom name="{side}_sole" type="mesh" '
+                                 f'mesh="{mesh}" pos="0.01 0 -0.02"/>')
+    path.write_text(text)
+    want = mujoco.MjModel.from_xml_path(str(path)).body_mass
+    spec = write_package(draft(path, name="meshy"), tmp_path / "pkg")
+    shutil.rmtree(src)
+    copy = spec.parent / "model" / "b.xml"
+    assert sorted(p.name for p in (spec.parent / "model" / "meshes").iterdir()) == [
+        "assets_sole.stl", "sole.stl"]
+    np.testing.assert_allclose(mujoco.MjModel.from_xml_path(str(copy)).body_mass, want,
+                               rtol=1e-12)
+    assert read_model(copy).format == "mjcf"
