@@ -155,6 +155,7 @@ class MujocoBackend(BackendCore):
         self._xfrc_dirty = False
         # views held once: attribute reads on MjData cost more than the arithmetic
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._xpos, self._xmat = d.xpos[1:], d.xmat[1:].reshape(-1, 3, 3)  # without the world
         self._badctrl = d.warning[int(mujoco.mjtWarning.mjWARN_BADCTRL)]
         self._resets = [d.warning[int(w)] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
                                                      mujoco.mjtWarning.mjWARN_BADQPOS,
@@ -300,9 +301,9 @@ class MujocoBackend(BackendCore):
         return self.data.xpos[body + 1].copy(), self.data.xmat[body + 1].reshape(3, 3).copy()
 
     def link_frames(self, bodies: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``link_pose`` of several links (k, 3), (k, 3, 3): two reads of MuJoCo's arrays."""
-        rows = np.asarray(bodies) + 1
-        return self.data.xpos[rows], self.data.xmat[rows].reshape(-1, 3, 3)
+        """``link_pose`` of several links (k, 3), (k, 3, 3): two reads of MuJoCo's arrays
+        (``take`` on views held since load: a third of the cost of fancy indexing)."""
+        return self._xpos.take(bodies, 0), self._xmat.take(bodies, 0)
 
     def _body_velocities(self, d: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """COM linear (n, 3) and angular (n, 3) velocities from the kinematics in ``d``."""
