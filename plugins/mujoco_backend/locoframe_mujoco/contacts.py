@@ -55,11 +55,9 @@ class ContactReader:
         n = d.ncon
         if n == 0:
             return frozenset()
-        geom = d.contact.geom[:n]
-        active = d.contact.efc_address[:n] >= 0
-        g1, g2 = geom[active, 0], geom[active, 1]
-        robot = np.concatenate([g1[g2 == self.floor], g2[g1 == self.floor]])
-        return frozenset(self._geom_body[robot].tolist())
+        con = d.contact
+        return frozenset(_touching(n, con.geom, con.efc_address, self.floor,
+                                   self._geom_body).tolist())
 
     def on(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N.
@@ -107,6 +105,21 @@ class ContactReader:
             mujoco.mj_contactForce(self.model, self.data, int(i), self._f6)
             out[row] = self._f6[:3]
         return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _touching(n: int, geom: np.ndarray, adr: np.ndarray, floor: int, geom_body: np.ndarray
+              ) -> np.ndarray:  # pragma: no cover - compiled
+    """The bodies (with repeats) of the robot geoms in the first ``n`` contacts that are
+    active (``efc_address >= 0``) and touch the floor geom."""
+    out = np.empty(n, np.int64)
+    k = 0
+    for i in range(n):
+        g1, g2 = geom[i, 0], geom[i, 1]
+        if adr[i] >= 0 and (g1 == floor) != (g2 == floor):
+            out[k] = geom_body[g2 if g1 == floor else g1]
+            k += 1
+    return out[:k]
 
 
 @numba.njit(cache=True, nogil=True)
