@@ -57,23 +57,28 @@ def make_indicators(names: list[str] | None) -> list[Indicator]:
     return [reg.get("indicators", n)() for n in names]
 
 
+def load_backend(backend: str, robot: Robot, settings: dict[str, Any] | None = None) -> Backend:
+    """Backend ``backend`` with ``robot`` loaded, at the robot's own engine settings
+    (``[engines.<backend>]`` in its spec) with ``settings`` over them."""
+    cls = get_registry().get("backends", backend)
+    merged = {**robot.engine_settings(cls.name), **(settings or {})}
+    try:
+        checked = validate(cls.Settings, merged)
+    except ConfigError as exc:
+        raise ConfigError(f"backend {backend!r}: {exc} (see the engine's settings with "
+                          f"'locoframe stand --backend {backend} --json')",
+                          field="backend_settings") from None
+    out: Backend = cls(checked)
+    out.load(robot)
+    return out
+
+
 class Session:
     """One backend with one robot loaded."""
 
     def __init__(self, backend: str, robot: str, settings: dict[str, Any] | None = None):
-        reg = get_registry()
-        self.robot = load_robot(reg.robot_path(robot))
-        cls = reg.get("backends", backend)
-        # the robot's own engine settings ([engines.<backend>] in its spec), the user's over them
-        merged = {**self.robot.engine_settings(cls.name), **(settings or {})}
-        try:
-            checked = validate(cls.Settings, merged)
-        except ConfigError as exc:
-            raise ConfigError(f"backend {backend!r}: {exc} (see the engine's settings with "
-                              f"'locoframe stand --backend {backend} --json')",
-                              field="backend_settings") from None
-        self.backend: Backend = cls(checked)
-        self.backend.load(self.robot)
+        self.robot = load_robot(get_registry().robot_path(robot))
+        self.backend: Backend = load_backend(backend, self.robot, settings)
 
     def close(self) -> None:
         """Release the engine."""

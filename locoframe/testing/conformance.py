@@ -37,7 +37,7 @@ from locoframe.physics import com, cop, fri, zmp
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.rotations import quat_to_matrix
-from locoframe.session import resolve_gait
+from locoframe.session import load_backend, resolve_gait
 from locoframe.urdf import UrdfModel
 
 MASS_RTOL = 1e-9  # per-body masses equal the URDF's
@@ -82,10 +82,9 @@ print(json.dumps(trajectory_digest(sys.argv[1], sys.argv[2])))
 
 
 def make_backend(name: str, robot: Robot) -> Backend:
-    """A loaded backend from the registry (entry point included)."""
-    backend = get_registry().get("backends", name)()
-    backend.load(robot)
-    return backend
+    """A loaded backend from the registry (entry point included), at the robot's own engine
+    settings, as every experiment runs it (:func:`locoframe.session.load_backend`)."""
+    return load_backend(name, robot)
 
 
 def hoap2() -> Robot:
