@@ -149,13 +149,14 @@ def _print_stability(result: dict[str, Any]) -> None:
     ranking = result.get("indicator_quality") or []
     if ranking:
         t = Table(title="indicator ranking (AUC of per-run spread, runs that fall vs not, "
-                        "same force; then Spearman ρ of spread with force)")
-        for col in ("rank", "indicator", "component", "section", "AUC", "pairs", "ρ"):
+                        "same force, by its lower 95 % bound; Spearman ρ of spread with force)")
+        for col in ("rank", "indicator", "component", "section", "AUC", "lower", "pairs", "ρ"):
             t.add_column(col)
         for r in ranking[:RANKING_ROWS]:
             t.add_row(str(r["rank"]), escape(r["indicator"]), escape(str(r["component"])),
                       f"{r['section']:g}", _num(r["auc_within_force"]),
-                      str(r["pairs_within_force"]), _num(r["spearman_rho"]))
+                      _num(r.get("auc_lower")), str(r["pairs_within_force"]),
+                      _num(r["spearman_rho"]))
         console.print(t)
     for note in result.get("notes", []):
         console.print(escape(note))

@@ -164,12 +164,14 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
                  "force; AUC of the per-run spread separating runs that fall from runs that do "
                  "not, over pairs at the same force (0.5 = chance; the last step before a fall "
                  "left out); spread ratio = std at the largest force / at the smallest. Ranked "
-                 "by the AUC, then its number of pairs, then ρ.")
+                 "by the AUC's lower 95 % bound (which shrinks an AUC resting on few runs; "
+                 "docs/stability.md §3), then the AUC, its number of pairs, ρ.")
     q = summary.get("indicator_quality", [])
-    ranking.table(["rank", "indicator", "component", "section", "AUC (within force)", "pairs",
-                   "AUC (pooled)", "ρ", "levels", "spread ratio"],
+    ranking.table(["rank", "indicator", "component", "section", "AUC (within force)",
+                   "lower bound", "pairs", "AUC (pooled)", "ρ", "levels", "spread ratio"],
                   [[r["rank"], r["indicator"], r["component"], _fmt(r["section"]),
-                    _fmt(r["auc_within_force"]), r["pairs_within_force"],
+                    _fmt(r["auc_within_force"]), _fmt(r.get("auc_lower")),
+                    r["pairs_within_force"],
                     _fmt(r["auc_pooled"]), _fmt(r["spearman_rho"]), r["levels"],
                     _fmt(r["spread_ratio"])] for r in q[:RANKING_ROWS]])
     if len(q) > RANKING_ROWS:

@@ -15,9 +15,13 @@ For every indicator component at every Poincaré section (docs/stability.md §3)
   the robot is already falling, and every indicator separates trivially. AUC = 0.5 is chance,
   1 means every run that fell had a larger spread than every run at its force that did not.
 
-The ranking orders the rows by ``auc_within_force`` (higher first; rows without one — no
-falls, or no run pair — last), equal AUCs by the number of pairs behind them (more first: an
-AUC of 1 over 25 pairs before one over 2), then by ρ.
+The ranking orders the rows by ``auc_lower``, a lower 95 % bound of ``auc_within_force``
+that shrinks an AUC resting on few runs (higher first; rows without one — no falls, or no run
+pair — last), then by the AUC, the number of pairs behind it and ρ. The bound is Wilson's score
+bound with the AUC's largest possible variance, A (1 − A) / min(m, n) for m runs that fell and
+n that did not (Birnbaum and Klose 1957), combined over the force levels with the pairs'
+weights w_k: the effective count is 1 / Σ w_k² / min(m_k, n_k). So an AUC of 1 over a single
+pair (bound 0.21) no longer ranks above 0.87 over 186 pairs (bound 0.59; a 20-run sweep).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import numpy as np
 import pandas as pd
 
 from locoframe.analysis.poincare import SPREAD_KEYS, section_spread
+from locoframe.analysis.success import wilson_bounds
 
 #: Bootstrap resamples for the std intervals.
 N_BOOT = 1000
@@ -183,8 +188,15 @@ def _grouped_auc(pr: pd.DataFrame, by: list[str]) -> pd.DataFrame:
                                          rpos=("rpos", "sum")).reset_index()
     g["u"] = g["rpos"] - g["pos"] * (g["pos"] + 1) / 2
     g["pairs"] = g["pos"] * (g["n"] - g["pos"])
+    g["minority"] = np.minimum(g["pos"], g["n"] - g["pos"])
     t = g.groupby(keys, observed=True)[["u", "pairs"]].sum()
     t["auc"] = (t["u"] / t["pairs"]).where(t["pairs"] > 0)
+    # the effective count of the AUC's variance bound (module docstring)
+    mixed = g[g["pairs"] > 0]
+    w = mixed["pairs"] / mixed.groupby(keys, observed=True)["pairs"].transform("sum")
+    inv = (w * w / mixed["minority"]).groupby([mixed[k] for k in keys], observed=True).sum()
+    t["n_eff"] = (1.0 / inv).reindex(t.index)
+    t["auc_lower"] = wilson_bounds(t["auc"].to_numpy(float), t["n_eff"].to_numpy(float))[0]
     return t
 
 
@@ -211,11 +223,11 @@ def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
                       exclude_steps: float = EXCLUDE_STEPS_BEFORE_FALL) -> pd.DataFrame:
     """One row per (indicator, component, section), ranked (module docstring): ``rank,
     indicator, component, section, spearman_rho, levels, std_first, std_last, spread_ratio,
-    auc_within_force, pairs_within_force, auc_pooled, runs_fell, runs_kept``."""
+    auc_within_force, auc_lower, pairs_within_force, auc_pooled, runs_fell, runs_kept``."""
     keys = list(SPREAD_KEYS)
     cols = ["rank", *keys, "spearman_rho", "levels", "std_first", "std_last",
-            "spread_ratio", "auc_within_force", "pairs_within_force", "auc_pooled",
-            "runs_fell", "runs_kept"]
+            "spread_ratio", "auc_within_force", "auc_lower", "pairs_within_force",
+            "auc_pooled", "runs_fell", "runs_kept"]
     if spread.empty:
         return pd.DataFrame(columns=cols)
     finite = spread[np.isfinite(spread["std"].to_numpy(dtype=float))].sort_values("force_n")
@@ -231,11 +243,11 @@ def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
                         steps_per_run=steps_per_run, exclude_steps=exclude_steps)
     pr = pr[np.isfinite(pr["std"].to_numpy(dtype=float))]
     if pr.empty:
-        q["auc_within_force"], q["pairs_within_force"] = np.nan, 0
+        q["auc_within_force"], q["auc_lower"], q["pairs_within_force"] = np.nan, np.nan, 0
         q["auc_pooled"], q["runs_fell"], q["runs_kept"] = np.nan, 0, 0
     else:
         within, pooled = _grouped_auc(pr, [*keys, "force_n"]), _grouped_auc(pr, keys)
-        q["auc_within_force"] = within["auc"]
+        q["auc_within_force"], q["auc_lower"] = within["auc"], within["auc_lower"]
         q["pairs_within_force"] = within["pairs"].reindex(q.index).fillna(0).astype(int)
         q["auc_pooled"] = pooled["auc"]
         counts = pr.groupby(keys, observed=True)["fell"].agg(["sum", "size"])
@@ -243,8 +255,8 @@ def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
         q["runs_kept"] = counts["size"].reindex(q.index).fillna(0).astype(int)
     q = q.reset_index()
     q["section"] = q["section"].astype(float)
-    q = q.sort_values(["auc_within_force", "pairs_within_force", "spearman_rho", *keys],
-                      ascending=[False, False, False, True, True, True], na_position="last",
-                      kind="stable").reset_index(drop=True)
+    q = q.sort_values(["auc_lower", "auc_within_force", "pairs_within_force", "spearman_rho",
+                       *keys], ascending=[False, False, False, False, True, True, True],
+                      na_position="last", kind="stable").reset_index(drop=True)
     q.insert(0, "rank", np.arange(1, len(q) + 1))
     return q[cols]

@@ -58,13 +58,19 @@ def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, fl
         return math.nan, math.nan
     if not 0 <= k <= n:
         raise ValueError(f"need 0 <= k <= n, got k={k}, n={n}")
+    lo, hi = wilson_bounds(np.array(k / n), np.array(float(n)), confidence)
+    return (0.0 if k == 0 else max(0.0, float(lo))), (1.0 if k == n else min(1.0, float(hi)))
+
+
+def wilson_bounds(p: np.ndarray, n: np.ndarray, confidence: float = 0.95
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The Wilson score bounds of :func:`wilson_interval` for proportions ``p`` over ``n``
+    (arrays of one shape; ``n`` may be an effective, non-integer count), unclipped."""
     z = z_value(confidence)
-    p = k / n
     denom = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    lo, hi = centre - half, centre + half
-    return (0.0 if k == 0 else max(0.0, lo)), (1.0 if k == n else min(1.0, hi))
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return centre - half, centre + half
 
 
 def bootstrap_mean_interval(values: Sequence[float], confidence: float = 0.95, *,

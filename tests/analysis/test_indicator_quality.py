@@ -121,3 +121,36 @@ def test_indicator_quality_ranks_the_indicator_that_separates_falls_first() -> N
     ref, pairs = stratified_auc(sel["std"], sel["fell"], sel["force_n"])
     row = flat[flat.section == 0.75].iloc[0]
     assert row["auc_within_force"] == pytest.approx(ref) and row["pairs_within_force"] == pairs
+
+
+def test_auc_lower_bound_shrinks_an_auc_on_few_runs() -> None:
+    """The ranking's bound: Wilson's score bound at the AUC's largest variance A (1 − A) / m,
+    m the effective minority count 1 / Σ w_k² / min(fell_k, not_k) over the force levels."""
+    from locoframe.analysis.indicator_quality import _grouped_auc
+    from locoframe.analysis.success import z_value
+
+    def rows(ind, force, fell_stds, kept_stds):
+        return [{"indicator": ind, "component": "x", "section": 0.25, "force_n": force,
+                 "fell": f, "std": s} for f, ss in ((True, fell_stds), (False, kept_stds))
+                for s in ss]
+    pr = pd.DataFrame(rows("lucky", 1.0, [2.0], [1.0])
+                      + rows("solid", 1.0, [5, 6], [1, 2, 3])  # 6 pairs, minority 2
+                      + rows("solid", 2.0, [5, 6, 7, 8], [1]))  # 4 pairs, minority 1
+    t = _grouped_auc(pr, ["indicator", "component", "section", "force_n"]).reset_index()
+    lucky, solid = (t[t.indicator == name].iloc[0] for name in ("lucky", "solid"))
+    z = z_value(0.95)
+    assert lucky["auc"] == 1.0 and lucky["n_eff"] == 1.0
+    assert lucky["auc_lower"] == pytest.approx(1 / (1 + z * z))  # Wilson at p = 1, n = 1
+    n_eff = 1 / (0.6**2 / 2 + 0.4**2 / 1)
+    assert solid["auc"] == 1.0 and solid["n_eff"] == pytest.approx(n_eff)
+    assert solid["auc_lower"] == pytest.approx(n_eff / (n_eff + z * z))
+    assert solid["auc_lower"] > lucky["auc_lower"]
+
+
+def test_the_ranking_follows_the_lower_bound() -> None:
+    samples, records = _synthetic()
+    q = indicator_quality(samples, records, spread_table(samples, n_boot=50),
+                          frequency_hz=1.0, steps_per_run=12)
+    lower = q["auc_lower"].to_numpy(float)
+    assert (lower <= q["auc_within_force"].to_numpy(float) + 1e-12).all()
+    assert (np.diff(lower[np.isfinite(lower)]) <= 0).all()
