@@ -194,7 +194,7 @@ def _grouped_auc(pr: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     # the effective count of the AUC's variance bound (module docstring)
     mixed = g[g["pairs"] > 0]
     w = mixed["pairs"] / mixed.groupby(keys, observed=True)["pairs"].transform("sum")
-    inv = (w * w / mixed["minority"]).groupby([mixed[k] for k in keys], observed=True).sum()
+    inv = mixed.assign(inv=w * w / mixed["minority"]).groupby(keys, observed=True)["inv"].sum()
     t["n_eff"] = (1.0 / inv).reindex(t.index)
     t["auc_lower"] = wilson_bounds(t["auc"].to_numpy(float), t["n_eff"].to_numpy(float))[0]
     return t
