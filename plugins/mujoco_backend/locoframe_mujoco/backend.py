@@ -153,6 +153,7 @@ class MujocoBackend(BackendCore):
         self._mass = m.body_mass[1:].copy()
         self._contacts = ContactReader(m, d, self._floor)
         self._xfrc_dirty = False
+        self._forced = True  # until a reset: whether anything pushed (rollout_memo)
         # views held once: attribute reads on MjData cost more than the arithmetic
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
         self._xpos, self._xmat = d.xpos[1:], d.xmat[1:].reshape(-1, 3, 3)  # without the world
@@ -171,6 +172,7 @@ class MujocoBackend(BackendCore):
         d.ctrl[:] = q
         mujoco.mj_forward(m, d)
         self._xfrc_dirty = False
+        self._forced = False  # no force since the reset (rollout_memo)
 
     def set_targets(self, q_target: np.ndarray) -> None:
         """Servo targets (nj,), joint convention (the native position actuators' ctrl)."""
@@ -217,6 +219,7 @@ class MujocoBackend(BackendCore):
             d.xfrc_applied[body + 1, 3:] += cross(p - com, force)
             points.append(p)
         self._xfrc_dirty = True
+        self._forced = self._forced or any(np.any(f) for _, f, _ in pending)
         return np.array(points)
 
     def _read_pre_step(self) -> PreStep:

@@ -34,6 +34,7 @@ from mujoco import rollout as mj_rollout
 from locoframe.backend import ExternalForces
 from locoframe.backend_core import MAX_ROOT_SPEED, MIN_ROOT_Z
 from locoframe.errors import LocoframeError, SimulationDivergedError
+from locoframe_mujoco.rollout_memo import RolloutMemo, Stretch
 
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_XFRC_APPLIED)
@@ -70,6 +71,7 @@ class _Runner:
         if self.ncontrol != model.nu + 6 * model.nbody:
             raise LocoframeError("unexpected mujoco.rollout control layout")
         self.kin = mujoco.MjData(model)  # COMs for the record of the last step's forces
+        self.memo = RolloutMemo(model)
 
     def run(self, be: Any, targets: np.ndarray, forces: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray]:
@@ -90,6 +92,58 @@ class _Runner:
         state0 = np.empty((1, self.nstate))
         mujoco.mj_getState(m, d, state0[0], _FULL)
         warm0 = d.qacc_warmstart.copy()[None]
+        pushed = bool(forces.any())
+        # a stretch that may recur (rollout_memo): nothing pushed since the reset, nor in it
+        key = (None if pushed or n < 2 or be._forced or warnings0.any()
+               else self.memo.key(d, k0, targets))
+        be._forced = be._forced or pushed
+        hit = None if key is None else self.memo.get(key)
+        if hit is not None:
+            self.memo.restore(d, hit)
+            last = self._roll(d, self._now(d), d.qacc_warmstart.copy()[None], targets[-1:],
+                              forces[-1:])
+            if not np.array_equal(last[0, self.qpos0:self.qpos0 + 3], hit.base_pos[-1]):
+                raise LocoframeError("rollout memo: the replayed last step differs from the "
+                                     "stored one (MuJoCo not deterministic here?)")
+            pos, quat = hit.base_pos.copy(), hit.base_quat.copy()
+        else:
+            if key is None:
+                state = self._roll(d, state0, warm0, targets, forces)
+            else:  # split before the last step, to store the state there
+                head = self._roll(d, state0, warm0, targets[:-1], forces[:-1])
+                before_last = self.memo.before_last(d)
+                state = np.concatenate([head, self._roll(
+                    d, self._now(d), d.qacc_warmstart.copy()[None], targets[-1:],
+                    forces[-1:])])
+            qpos = state[:, self.qpos0:self.qvel0]
+            if not self._trusted(d, state, qpos, k0, be.dt):
+                return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces)
+            pos, quat = qpos[:, 0:3].copy(), qpos[:, 3:7].copy()
+            if key is not None:
+                self.memo.put(key, Stretch(pos.copy(), quat.copy(), before_last))
+            be._applied = self._applied(state0[0] if n == 1 else state[-2], forces[-1])
+        d.xfrc_applied[:] = 0.0  # the step loop clears them after each step
+        d.warning.number[:] = warnings0  # no warning arose (else not trusted): as before
+        be._k = k0 + n
+        be._xfrc_dirty = False
+        be._cache = None
+        be._pre = None
+        be._want_pre = False
+        if hit is not None:
+            be._applied = ExternalForces.empty()  # a stored stretch has no push
+        return pos, quat
+
+    def _now(self, d: mujoco.MjData) -> np.ndarray:
+        """The full physics state of ``d`` (1, nstate)."""
+        out = np.empty((1, self.nstate))
+        mujoco.mj_getState(self.model, d, out[0], _FULL)
+        return out
+
+    def _roll(self, d: mujoco.MjData, state0: np.ndarray, warm0: np.ndarray,
+              targets: np.ndarray, forces: np.ndarray) -> np.ndarray:
+        """Step ``d`` through ``targets`` (n, nu) and COM ``forces`` (n, nb, 3) from
+        ``state0`` (1, nstate) and warm start ``warm0`` (1, nv); the states (n, nstate)."""
+        m, n = self.model, len(targets)
         control = np.zeros((1, n, self.ncontrol))
         control[0, :, :m.nu] = targets
         xfrc = control[0, :, m.nu:].reshape(n, m.nbody, 6)
@@ -97,20 +151,7 @@ class _Runner:
         state = np.empty((1, n, self.nstate))
         self.rollout.rollout([m], [d], state0, control, control_spec=_CONTROL, skip_checks=True,
                              nstep=n, initial_warmstart=warm0, state=state)
-        d.xfrc_applied[:] = 0.0  # the step loop clears them after each step
-        state = state[0]
-        qpos = state[:, self.qpos0:self.qvel0]
-        if not self._trusted(d, state, qpos, k0, be.dt):
-            return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces)
-        d.warning.number[:] = warnings0  # no warning arose (else not trusted): as before
-        be._k = k0 + n
-        be._xfrc_dirty = False
-        be._cache = None
-        be._pre = None
-        be._want_pre = False
-        pre = state0[0] if n == 1 else state[-2]
-        be._applied = self._applied(pre, forces[-1])
-        return qpos[:, 0:3].copy(), qpos[:, 3:7].copy()
+        return state[0]
 
     def _trusted(self, d: mujoco.MjData, state: np.ndarray, qpos: np.ndarray, k0: int,
                  dt: float) -> bool:
