@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -106,16 +106,18 @@ class FallCheck:
 
 
 def start_episode(backend: Backend, robot: Robot, controller: Controller, *, seed: int,
-                  settle_s: float, perturbations: Sequence[Perturbation]
+                  settle_s: float, perturbations: Sequence[Perturbation],
+                  settle: Callable[[Backend, np.ndarray, float], None] = hold
                   ) -> EpisodeResult | None:
     """Everything before a run's first step: the seeded streams (``rng.spawn``: controller,
-    then one per perturbation), standing and settling, the controller's and perturbations'
-    resets. Returns a failed result if the engine diverged while settling, else None."""
+    then one per perturbation), standing and settling (``settle``: :func:`hold`, or what
+    steps the engine exactly as it does), the controller's and perturbations' resets. Returns
+    a failed result if the engine diverged while settling, else None."""
     rng = np.random.default_rng(seed)
     ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
     try:
         place_standing(backend, robot)
-        hold(backend, robot.standing_joints, settle_s)
+        settle(backend, robot.standing_joints, settle_s)
     except SimulationDivergedError as exc:
         return EpisodeResult(0.0, True, 0.0, math.nan, math.nan, 0, 0.0, diverged=str(exc))
     q0 = robot.sign * backend.joint_state()[0]

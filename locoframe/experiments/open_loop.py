@@ -72,7 +72,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     if backend.open_loop_rollout(np.empty((0, nj)), np.empty((0, nb, 3))) is None:
         return None
     failed = start_episode(backend, robot, controller, seed=seed, settle_s=settle_s,
-                           perturbations=perturbations)
+                           perturbations=perturbations, settle=_hold_rollout)
     if failed is not None:
         return failed
     dt = backend.dt
@@ -154,6 +154,14 @@ def run_unobserved(backend: Backend, robot: Robot, controller: Controller, *,
     if res is None:
         res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed)
     return res
+
+
+def _hold_rollout(backend: Backend, q_target: np.ndarray, seconds: float) -> None:
+    """:func:`~locoframe.experiments.episode.hold` through ``open_loop_rollout``: the same
+    steps, bit for bit (and the same settle for every run of a sweep: reused, rollout_memo)."""
+    n = round(seconds / backend.dt)
+    backend.open_loop_rollout(np.tile(np.asarray(q_target, float), (n, 1)),
+                              np.zeros((n, len(backend.body_names), 3)))
 
 
 def _blocks_apply(controller: Controller, perturbations: Sequence[Perturbation],

@@ -60,9 +60,9 @@ def test_a_repeated_walk_is_reused_and_ends_in_the_same_data(backend, robot) -> 
     first = _walk(backend, robot)
     after_first = _data_now(backend)
     memo = _memo(backend)
-    assert memo.hits == 0 and memo.misses == 3  # three 1 s chunks, each computed
+    assert memo.hits == 0 and memo.misses == 4  # the settle, then three 1 s chunks
     second = _walk(backend, robot)
-    assert memo.hits == 3
+    assert memo.hits == 4
     after_second = _data_now(backend)
     for name, value in after_first.items():
         assert np.array_equal(value, after_second[name]), name
@@ -101,9 +101,10 @@ def test_pushed_stretches_are_not_stored_and_the_prefix_is(backend, robot) -> No
     a, ta = pushed(1, run_open_loop)
     memo = _memo(backend)
     first_push = round(a.perturbation_log[0]["t_s"] / backend.dt)  # a step of the run
-    assert a.perturbation_log and 0 < memo._steps <= first_push
+    settle = round(0.5 / backend.dt)  # run_open_loop's default settle, stored as well
+    assert a.perturbation_log and settle < memo._steps <= settle + first_push
     b, tb = pushed(2, run_open_loop)
-    assert memo.hits >= 2  # [0, 1) s and [1, 2) s at least
+    assert memo.hits >= 3  # the settle, [0, 1) s and [1, 2) s at least
     c, tc = pushed(2, run_episode)
     assert (b.forward_m, b.steps, b.perturbation_log) == (c.forward_m, c.steps,
                                                            c.perturbation_log)
