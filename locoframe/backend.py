@@ -250,8 +250,8 @@ class Backend(ABC):
         """Index of the link called ``name`` in the snapshot's body arrays."""
         return self.body_names.index(name)
 
-    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray
-                          ) -> tuple[np.ndarray, np.ndarray] | None:
+    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray,
+                          contacts_after: np.ndarray | None = None) -> tuple | None:
         """Optional: ``n`` steps whose inputs are known in advance, run by the engine alone.
 
         Exactly (bit for bit) the step loop ``set_targets(targets[i])``; ``apply_force(b,
@@ -265,6 +265,10 @@ class Backend(ABC):
         On divergence raises :class:`SimulationDivergedError` as ``step()`` would (engine left
         after the diverged step), with attributes ``step`` (its index in this call) and
         ``base_pos``, ``base_quat`` (the poses after the steps before it).
+
+        ``contacts_after`` (k,) step indices of this call: a third item is returned, the list
+        of what ``contact_bodies()`` would have returned right after each of those steps (the
+        sampler's contact windows, docs/timing.md §4).
 
         None (the default): not supported, nothing done. A zero-step call (``n = 0``) returns
         empty arrays if supported, and changes nothing.

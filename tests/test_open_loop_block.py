@@ -146,7 +146,7 @@ def test_quiet_steps_are_the_plans_that_say_false(session, kind) -> None:
     a, b = make(), make()
     wa = _plan_each(a, _sine(session), ts)
     wb = _plan_quiet(b, _sine(session), ts)
-    assert wa == wb and 50 < sum(wa) < len(ts) // 2
+    assert wa == wb and 50 < sum(bool(w) for w in wa) < len(ts) // 2
     for k, v in vars(a).items():  # the plain state: counters, last phase, due flags
         if isinstance(v, float | int | bool) and not isinstance(v, np.ndarray):
             assert getattr(b, k) == v or (v != v and getattr(b, k) != getattr(b, k)), k

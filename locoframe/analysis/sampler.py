@@ -29,6 +29,7 @@ from locoframe.analysis.gait_frame import GaitFrame
 from locoframe.analysis.poincare import SECTIONS, WRAP_DROP, SectionDetector
 from locoframe.backend import Backend
 from locoframe.controller import Controller
+from locoframe.experiments.open_loop import CONTACTS
 from locoframe.indicator import Indicator
 from locoframe.robot import Robot
 
@@ -87,8 +88,12 @@ class ContactWindow:
 
     def record(self, step: int, backend: Backend) -> None:
         """Read which feet are in contact after ``step``."""
-        bodies = backend.contact_bodies() & frozenset(self._feet)
-        self._history.append((step, bodies))  # about 11 entries per sample
+        self.record_bodies(step, backend.contact_bodies())
+
+    def record_bodies(self, step: int, bodies: frozenset[int]) -> None:
+        """Which feet are in contact after ``step``, from the bodies touching the ground then
+        (steps recorded in order)."""
+        self._history.append((step, bodies & frozenset(self._feet)))  # ~11 per sample
 
     def changed(self, step: int) -> bool:
         """Did the set change between ``step`` − 5 and ``step`` + 5 (as far as recorded)?
@@ -120,9 +125,13 @@ class PoincareSampler:
         self._feet = {s: (backend.body_index(robot.foot(s).link), robot.foot(s))
                       for s in ("left", "right")}
         self._window = ContactWindow([b for b, _ in self._feet.values()])
+        # a window opens about 6 steps before a section; one for a crossing before start_s
+        # (not sampled) is never looked at: none opens before this time
+        self._windows_from = start_s - 4 * (CONTACT_WINDOW_STEPS + 1) * backend.dt
         self._step = 0
         self._last_phi = math.nan
         self._sample_steps: list[tuple[int, int, int]] = []  # (step, first row, end row)
+        self._awaiting: list[int] = []  # contact-window steps whose contacts are to come
 
     def _phase(self, backend: Backend, controller: Controller, t: float) -> float:
         s = controller.phase()
@@ -137,15 +146,29 @@ class PoincareSampler:
         if self._plan(t, self._phase(backend, controller, t)):
             backend.prepare_snapshot()
 
-    def plan(self, t: float, controller: Controller) -> bool | None:
+    def plan(self, t: float, controller: Controller) -> bool | str | None:
         """``before_step`` without the backend, for :func:`~locoframe.experiments.open_loop.
-        run_open_loop`: whether the coming step must run in the step loop (a sample, or a step
-        of a contact window), or None if the phase needs the contacts (no controller phase).
-        A True step then gets ``before_step_planned`` and ``on_step``; others neither."""
+        run_open_loop`: True if the coming step must run in the step loop (a sample; it then
+        gets ``before_step_planned`` and ``on_step``), :data:`CONTACTS` for a step of a
+        contact window (only the contacts after it: ``contacts_step``, then ``on_contacts``
+        once they are known; or the step-loop calls), False for neither (``skip_step``), None
+        if the phase needs the contacts (no controller phase)."""
         s = controller.phase()
         if not math.isfinite(s):
             return None
-        return self._plan(t, s) or self._step <= self._window.open_until
+        if self._plan(t, s):
+            return True
+        return CONTACTS if self._step <= self._window.open_until else False
+
+    def contacts_step(self) -> None:
+        """A contact-window step that ran without the step loop; its contacts follow in
+        :meth:`on_contacts`, before any later step's ``on_step``."""
+        self._awaiting.append(self._step)
+        self._step += 1
+
+    def on_contacts(self, bodies: frozenset[int]) -> None:
+        """The bodies touching the ground after the oldest ``contacts_step`` step."""
+        self._window.record_bodies(self._awaiting.pop(0), bodies)
 
     def before_step_planned(self, backend: Backend) -> None:
         """The backend half of ``before_step`` for a step that ``plan`` sent to the loop."""
@@ -171,7 +194,8 @@ class PoincareSampler:
         rate = phi - np.concatenate(([self._last_phi], phi[:-1]))
         target = det.next_target
         event = ((last - phases > WRAP_DROP) | (target <= phi) | ~np.isfinite(phases)
-                 | ((rate > 0) & (target - phi <= (CONTACT_WINDOW_STEPS + 1) * rate)))
+                 | ((rate > 0) & (target - phi <= (CONTACT_WINDOW_STEPS + 1) * rate)
+                    & (ts >= self._windows_from)))
         hits = np.flatnonzero(event)
         return int(hits[0]) if hits.size else len(phases)
 
@@ -191,7 +215,7 @@ class PoincareSampler:
         rate = phi - self._last_phi
         self._last_phi = phi
         ahead = self.detector.next_target - phi
-        if rate > 0 and ahead <= (CONTACT_WINDOW_STEPS + 1) * rate:
+        if rate > 0 and ahead <= (CONTACT_WINDOW_STEPS + 1) * rate and t >= self._windows_from:
             self._window.open_until = self._step + 2 * CONTACT_WINDOW_STEPS + 2
         if crossed and self._first_cycle is None:
             self._first_cycle = crossed[0][0]

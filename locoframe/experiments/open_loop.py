@@ -46,6 +46,11 @@ from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.servo import TargetFilter
 
+CONTACTS = "contacts"  # an observer's plan: only the contacts after this step (planned)
+# a stretch this long before a contact window runs on its own: without asked contacts it may
+# be one the backend has stored (a sweep's push-free start: rollout_memo in the MuJoCo plugin)
+LONG_STRETCH = 500
+
 
 def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
                   duration_s: float, seed: int, settle_s: float = 0.5,
@@ -111,10 +116,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
             wants = [o.plan(t, controller) for o in observers]
             if None in wants:
                 return None
-            for o, w in zip(observers, wants, strict=True):
-                if not w:
-                    o.skip_step()
-            if any(wants) and (run.rollout(i) or run.loop_step(i, t, controller, wants)):
+            if run.planned(i, t, controller, wants):
                 break
         else:
             if run.rollout(m):
@@ -204,10 +206,7 @@ def _block_chunk(run: _Segments, c0: int, m: int, dt: float, controller: Control
         if None in wants:
             run.unsupported = run.ended = True
             return True
-        for o, w in zip(observers, wants, strict=True):
-            if not w:
-                o.skip_step()
-        if any(wants) and (run.rollout(i) or run.loop_step(i, t, controller, wants)):
+        if run.planned(i, t, controller, wants):
             return True
         i += 1
     return run.rollout(m)
@@ -235,6 +234,7 @@ class _Segments:
         as they were before it (to replay their log if the run stops inside it)."""
         self.c0, self.m, self.saved, self.done = c0, m, saved, 0
         self.tgt, self.frc = np.empty((m, self.nj)), np.zeros((m, self.nb, 3))
+        self.asked: list[tuple[int, Any]] = []  # (chunk step, observer) awaiting contacts
 
     def _stop(self, i: int) -> bool:
         """The run ended at chunk step ``i``. The perturbations may have been drawn past it,
@@ -243,13 +243,32 @@ class _Segments:
         self.log_from = (self.saved, self.c0)
         return True
 
+    def planned(self, i: int, t: float, controller: Controller, wants: list) -> bool:
+        """Chunk step ``i`` as the observers planned it (``wants``: their ``plan`` answers):
+        the step loop if one said True (every observer that said anything then gets the
+        step-loop calls), else left to the rollout, with the contacts after it asked for
+        those that said :data:`CONTACTS`; True if the run ended."""
+        loop = any(w is True for w in wants)
+        for o, w in zip(self.observers, wants, strict=True):
+            if not w:
+                o.skip_step()
+            elif w == CONTACTS and not loop:
+                if not self.asked and i - self.done >= LONG_STRETCH and self.rollout(i):
+                    return True
+                o.contacts_step()
+                self.asked.append((i, o))
+        return loop and (self.rollout(i) or self.loop_step(i, t, controller, wants))
+
     def rollout(self, b: int) -> bool:
-        """Run the drawn steps ``[done, b)`` through the rollout; True if the run ended."""
+        """Run the drawn steps ``[done, b)`` through the rollout, handing the asked contacts
+        to their observers (up to the fall); True if the run ended."""
         a, self.done = self.done, b
+        asked, self.asked = self.asked, []
         if a == b:
             return False
+        ask = {} if not asked else {"contacts_after": np.array([i - a for i, _ in asked])}
         try:
-            out = self.backend.open_loop_rollout(self.tgt[a:b], self.frc[a:b])
+            out = self.backend.open_loop_rollout(self.tgt[a:b], self.frc[a:b], **ask)
         except SimulationDivergedError as exc:
             i = exc.step  # type: ignore[attr-defined] - set by open_loop_rollout
             j = _first_fall(self.fallen, exc.base_pos, exc.base_quat)  # type: ignore
@@ -260,8 +279,11 @@ class _Segments:
         if out is None:
             self.unsupported = self.ended = True
             return True
-        pos, quat = out
+        pos, quat = out[0], out[1]
         j = _first_fall(self.fallen, pos, quat)
+        for (i, o), bodies in zip(asked, out[2] if asked else (), strict=True):
+            if j is None or i - a <= j:  # the step loop's on_step comes before its fall check
+                o.on_contacts(bodies)
         if j is not None:
             return self._fell(a + j, pos[j])
         self.k, self.end = self.c0 + b - 1, pos[-1]

@@ -327,8 +327,8 @@ class MujocoBackend(BackendCore):
         out["servo"] = "native position actuators (identical to the explicit law with Euler)"
         return out
 
-    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray
-                          ) -> tuple[np.ndarray, np.ndarray] | None:
+    def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray,
+                          contacts_after: np.ndarray | None = None) -> tuple | None:
         """``n`` steps in ``mujoco.rollout``, bit-identical to the step loop (see
         :mod:`locoframe_mujoco.rollout`); None if this MuJoCo has no ``rollout.Rollout``."""
         try:
@@ -339,7 +339,7 @@ class MujocoBackend(BackendCore):
             return None
         from locoframe_mujoco.rollout import open_loop_rollout
 
-        return open_loop_rollout(self, targets, forces)
+        return open_loop_rollout(self, targets, forces, contacts_after)
 
     def engine_joint_torques(self) -> np.ndarray:
         """Joint torques MuJoCo applied during the step just taken: ``qfrc_actuator`` at the

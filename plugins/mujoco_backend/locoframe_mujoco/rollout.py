@@ -34,6 +34,7 @@ from mujoco import rollout as mj_rollout
 from locoframe.backend import ExternalForces
 from locoframe.backend_core import MAX_ROOT_SPEED, MIN_ROOT_Z
 from locoframe.errors import LocoframeError, SimulationDivergedError
+from locoframe_mujoco.contacts import ContactReader
 from locoframe_mujoco.rollout_memo import RolloutMemo, Stretch
 
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -43,10 +44,12 @@ _MARGIN = 1e-6  # relative, on the squared norms: far above the rounding of a do
 _RUNNERS: weakref.WeakKeyDictionary[Any, _Runner] = weakref.WeakKeyDictionary()
 
 
-def open_loop_rollout(backend: Any, targets: np.ndarray, forces: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
+def open_loop_rollout(backend: Any, targets: np.ndarray, forces: np.ndarray,
+                      contacts_after: np.ndarray | None = None) -> tuple:
     """Steps ``targets`` (n, nj) joint-convention servo targets with ``forces`` (n, nb, 3) N at
-    the body COMs (world); base positions (n, 3) and quaternions (n, 4) after each step.
+    the body COMs (world); base positions (n, 3) and quaternions (n, 4) after each step, and,
+    if ``contacts_after`` (k,) step indices are given, the bodies touching the floor after
+    each of those steps (as ``contact_bodies()`` then; :meth:`_Runner.contacts`).
 
     Raises :class:`SimulationDivergedError` as ``step()`` would, with ``step`` (index within
     this call of the step that diverged), ``base_pos`` and ``base_quat`` (the poses of the
@@ -55,7 +58,7 @@ def open_loop_rollout(backend: Any, targets: np.ndarray, forces: np.ndarray
     runner = _RUNNERS.get(backend)
     if runner is None or runner.model is not backend.model:
         runner = _RUNNERS[backend] = _Runner(backend.model)
-    return runner.run(backend, targets, forces)
+    return runner.run(backend, targets, forces, contacts_after)
 
 
 class _Runner:
@@ -72,9 +75,10 @@ class _Runner:
             raise LocoframeError("unexpected mujoco.rollout control layout")
         self.kin = mujoco.MjData(model)  # COMs for the record of the last step's forces
         self.memo = RolloutMemo(model)
+        self._reader = ContactReader(model, self.kin, model.geom("floor").id)
 
-    def run(self, be: Any, targets: np.ndarray, forces: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray]:
+    def run(self, be: Any, targets: np.ndarray, forces: np.ndarray,
+            contacts_after: np.ndarray | None = None) -> tuple:
         m, d = self.model, be.data
         targets = np.asarray(targets, dtype=float)
         forces = np.asarray(forces, dtype=float)
@@ -85,8 +89,9 @@ class _Runner:
         if be._pending:
             raise LocoframeError("open_loop_rollout: forces queued with apply_force() would "
                                  "act in its first step; pass them in `forces` instead")
+        ask = None if contacts_after is None else np.asarray(contacts_after, dtype=int)
         if n == 0:
-            return np.empty((0, 3)), np.empty((0, 4))
+            return (np.empty((0, 3)), np.empty((0, 4))) + (() if ask is None else ([],))
         k0 = be._k
         warnings0 = d.warning.number.copy()  # one array read (a list of structs: 0.3 ms)
         state0 = np.empty((1, self.nstate))
@@ -94,7 +99,7 @@ class _Runner:
         warm0 = d.qacc_warmstart.copy()[None]
         pushed = bool(forces.any())
         # a stretch that may recur (rollout_memo): nothing pushed since the reset, nor in it
-        key = (None if pushed or n < 2 or be._forced or warnings0.any()
+        key = (None if pushed or n < 2 or be._forced or warnings0.any() or ask is not None
                else self.memo.key(d, k0, targets))
         be._forced = be._forced or pushed
         hit = None if key is None else self.memo.get(key)
@@ -117,7 +122,8 @@ class _Runner:
                     forces[-1:])])
             qpos = state[:, self.qpos0:self.qvel0]
             if not self._trusted(d, state, qpos, k0, be.dt):
-                return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces)
+                return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces,
+                                    ask)
             pos, quat = qpos[:, 0:3].copy(), qpos[:, 3:7].copy()
             if key is not None:
                 self.memo.put(key, Stretch(pos.copy(), quat.copy(), before_last))
@@ -131,7 +137,27 @@ class _Runner:
         be._want_pre = False
         if hit is not None:
             be._applied = ExternalForces.empty()  # a stored stretch has no push
-        return pos, quat
+        if ask is None:
+            return pos, quat
+        return pos, quat, self.contacts(state0[0], state, ask)
+
+    def contacts(self, state0: np.ndarray, state: np.ndarray, ask: np.ndarray
+                 ) -> list[frozenset[int]]:
+        """The floor-contact bodies after each step ``ask`` of a stretch that started at
+        ``state0`` (nstate,) and went through ``state`` (n, nstate).
+
+        ``mj_step`` finds the contacts at the positions it starts from, so those after step
+        ``j`` are the contacts at the positions after step ``j - 1``: ``mj_fwdPosition`` (the
+        position stage of a step: kinematics, collision, constraints) on scratch data gives
+        the same contacts with the same constraint rows (tested against ``contact_bodies``
+        after every step of a walk)."""
+        m, k = self.model, self.kin
+        out = []
+        for j in ask:
+            k.qpos[:] = (state0 if j == 0 else state[j - 1])[self.qpos0:self.qvel0]
+            mujoco.mj_fwdPosition(m, k)
+            out.append(self._reader.bodies())
+        return out
 
     def _now(self, d: mujoco.MjData) -> np.ndarray:
         """The full physics state of ``d`` (1, nstate)."""
@@ -172,8 +198,8 @@ class _Runner:
                     and (qpos[:, 2] > MIN_ROOT_Z + _MARGIN).all())
 
     def _replay(self, be: Any, state0: np.ndarray, warm0: np.ndarray, warnings0: np.ndarray,
-                k0: int, targets: np.ndarray, forces: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
+                k0: int, targets: np.ndarray, forces: np.ndarray, ask: np.ndarray | None
+                ) -> tuple:
         """The same steps through the backend's own step loop, from the same start."""
         m, d = self.model, be.data
         mujoco.mj_setState(m, d, state0, _FULL)
@@ -187,6 +213,8 @@ class _Runner:
         pos, quat = np.empty((n, 3)), np.empty((n, 4))
         pushed = np.flatnonzero(forces.any(axis=2).any(axis=1))
         bodies = {int(i): np.flatnonzero(forces[i].any(axis=1)) for i in pushed}
+        wanted = set() if ask is None else {int(j) for j in ask}
+        touching = []
         for i in range(n):
             be.set_targets(targets[i])
             for b in bodies.get(i, ()):
@@ -198,7 +226,9 @@ class _Runner:
                 exc.base_pos, exc.base_quat = pos[:i].copy(), quat[:i].copy()
                 raise
             pos[i], quat[i] = be.base_pose()
-        return pos, quat
+            if i in wanted:
+                touching.append(be.contact_bodies())
+        return (pos, quat) + (() if ask is None else (touching,))
 
     def _applied(self, pre: np.ndarray, force: np.ndarray) -> ExternalForces:
         """The forces of the last step as ``step()`` records them (points: the COMs then)."""

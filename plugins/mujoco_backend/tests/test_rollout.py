@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import ClassVar
 
@@ -199,10 +200,12 @@ def test_replay_path_equals_the_rollout(backend, robot) -> None:
     mujoco.mj_getState(m, d, state0, int(mujoco.mjtState.mjSTATE_FULLPHYSICS))
     warm0, k0 = d.qacc_warmstart.copy(), backend._k
     warnings0 = [w.number for w in d.warning]
-    pos, quat = backend.open_loop_rollout(targets, forces)
+    ask = np.arange(0, n, 7)
+    pos, quat, touching = backend.open_loop_rollout(targets, forces, contacts_after=ask)
     qpos, t = d.qpos.copy(), backend.time
-    pos2, quat2 = _RUNNERS[backend]._replay(backend, state0, warm0, warnings0, k0, targets,
-                                            forces)
+    pos2, quat2, touching2 = _RUNNERS[backend]._replay(backend, state0, warm0, warnings0, k0,
+                                                       targets, forces, ask)
+    assert touching2 == touching and len(touching) == len(ask) and any(touching)
     np.testing.assert_array_equal(pos2, pos)
     np.testing.assert_array_equal(quat2, quat)
     np.testing.assert_array_equal(d.qpos, qpos)
@@ -324,3 +327,32 @@ def test_walk_runs_through_the_rollout_with_the_step_loop_result(backend, robot,
     assert len(calls) > 1  # the probe, then the chunks
     for key in ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps"):
         assert got[key] == want[key], key
+
+
+def test_contacts_after_the_steps_equal_the_step_loops(backend, robot) -> None:
+    """``contacts_after``: the floor-contact bodies after each asked step of a rollout are
+    those ``contact_bodies()`` reads after the same step in the step loop, over a 3 s walk
+    (feet lift and land: the set changes many times), with the same poses."""
+    gait = resolve_gait(robot, None)[1]
+    ctrl = make_controller("sine", robot, gait)
+    place_standing(backend, robot)
+    hold(backend, robot.standing_joints, 0.5)
+    ctrl.reset(robot, np.random.default_rng(0), dt=backend.dt,
+               q0=robot.sign * backend.joint_state()[0])
+    n, nb = 3000, len(backend.body_names)
+    targets = np.array([robot.sign * ctrl.step(i * backend.dt, None) for i in range(n)])
+    want, poses = [], []
+    for q in targets:
+        backend.set_targets(q)
+        backend.step()
+        want.append(backend.contact_bodies())
+        poses.append(backend.base_pose()[0])
+    assert len(set(want)) >= 3 and sum(a != b for a, b in itertools.pairwise(want)) > 10
+    place_standing(backend, robot)
+    hold(backend, robot.standing_joints, 0.5)
+    ask = np.arange(n)
+    pos, _, got = backend.open_loop_rollout(targets, np.zeros((n, nb, 3)), contacts_after=ask)
+    assert got == want
+    assert np.array_equal(pos, np.array(poses))
+    assert backend.open_loop_rollout(targets[:0], np.zeros((0, nb, 3)),
+                                     contacts_after=ask[:0])[2] == []
