@@ -7,8 +7,11 @@ A batch of pushed walks (the default gait, forces 0, 1, ..., 5 N, ``--runs`` see
 runs them) is timed in CPU seconds of this process, each run once through ``pushed_walk`` as the
 sweep calls it and once forced through the step loop; both give the same record (checked here).
 The thesis-size sweep (51 force levels 0:5:0.1 x 100 runs) is extrapolated from the batch's
-mean CPU time per run, on this machine's cores (the execution layer's parallel efficiency,
-0.91 on 2 cores in the README, is not applied: the figure is a lower bound on wall time).
+mean CPU time per pushed run (50 levels) and per 0 N run (one level: its runs are all the same
+walk, computed once and then reused, docs/timing.md §4), on this machine's cores (the execution
+layer's parallel efficiency, 0.91 on 2 cores in the README, is not applied: the figure is a
+lower bound on wall time). As in a sweep, every run after the first reuses the push-free start
+(settle and the 5 s before the pushes) that the first computed.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from locoframe.experiments.stability import pushed_walk
 from locoframe.registry import get_registry
 from locoframe.session import Session
 
-THESIS_RUNS = 51 * 100
+THESIS_LEVELS, THESIS_RUNS_PER_LEVEL = 51, 100  # forces 0:5:0.1, 100 runs each
 
 
 def main() -> None:
@@ -44,6 +47,7 @@ def main() -> None:
                 "cycles": 10, "seed": 0}
         spec["duration_s"] = 5.0 + 10 / _gait_frequency(spec) + 0.5
         cpu = {"loop": 0.0, "sweep": 0.0}
+        unpushed = 0.0  # the sweep's CPU s of the 0 N runs
         falls = 0
         for k, f in enumerate(forces):
             for r in range(a.runs):
@@ -53,15 +57,20 @@ def main() -> None:
                     t = time.process_time()
                     out[mode] = pushed_walk(session, {**job, "step_loop": mode == "loop"})
                     cpu[mode] += time.process_time() - t
+                    if mode == "sweep" and f == 0.0:
+                        unpushed += time.process_time() - t
                 if out["loop"][0] != out["sweep"][0] or not out["loop"][1].equals(
                         out["sweep"][1]):
                     raise SystemExit(f"{name}: the two paths differ at force {f}, run {r}")
                 falls += bool(out["loop"][0]["fell"])
         n = len(forces) * a.runs
         per = {m: c / n for m, c in cpu.items()}
+        # 0 N runs are cheap (all one walk: the memo); the thesis sweep has 1 such level of 51
+        pushed = (cpu["sweep"] - unpushed) / (n - a.runs)
+        thesis = (THESIS_LEVELS - 1) * THESIS_RUNS_PER_LEVEL * pushed + (
+            THESIS_RUNS_PER_LEVEL * unpushed / a.runs)
         print(f"{name:9} {n:4d} {per['loop']:10.3f} {per['sweep']:11.3f} "
-              f"{per['loop'] / per['sweep']:8.2f} {falls:5d} "
-              f"{THESIS_RUNS * per['sweep'] / cores / 60:28.1f}")
+              f"{per['loop'] / per['sweep']:8.2f} {falls:5d} {thesis / cores / 60:28.1f}")
         session.close()
 
 

@@ -99,8 +99,8 @@ class _Runner:
         warm0 = d.qacc_warmstart.copy()[None]
         pushed = bool(forces.any())
         # a stretch that may recur (rollout_memo): nothing pushed since the reset, nor in it
-        key = (None if pushed or n < 2 or be._forced or warnings0.any() or ask is not None
-               else self.memo.key(d, k0, targets))
+        key = (None if pushed or n < 2 or be._forced or warnings0.any()
+               else self.memo.key(d, k0, targets, ask))
         be._forced = be._forced or pushed
         hit = None if key is None else self.memo.get(key)
         if hit is not None:
@@ -111,6 +111,7 @@ class _Runner:
                 raise LocoframeError("rollout memo: the replayed last step differs from the "
                                      "stored one (MuJoCo not deterministic here?)")
             pos, quat = hit.base_pos.copy(), hit.base_quat.copy()
+            touching = None if ask is None else list(hit.contacts)
         else:
             if key is None:
                 state = self._roll(d, state0, warm0, targets, forces)
@@ -125,8 +126,9 @@ class _Runner:
                 return self._replay(be, state0[0], warm0[0], warnings0, k0, targets, forces,
                                     ask)
             pos, quat = qpos[:, 0:3].copy(), qpos[:, 3:7].copy()
+            touching = None if ask is None else self.contacts(state0[0], state, ask)
             if key is not None:
-                self.memo.put(key, Stretch(pos.copy(), quat.copy(), before_last))
+                self.memo.put(key, Stretch(pos.copy(), quat.copy(), before_last, touching))
             be._applied = self._applied(state0[0] if n == 1 else state[-2], forces[-1])
         d.xfrc_applied[:] = 0.0  # the step loop clears them after each step
         d.warning.number[:] = warnings0  # no warning arose (else not trusted): as before
@@ -137,9 +139,7 @@ class _Runner:
         be._want_pre = False
         if hit is not None:
             be._applied = ExternalForces.empty()  # a stored stretch has no push
-        if ask is None:
-            return pos, quat
-        return pos, quat, self.contacts(state0[0], state, ask)
+        return (pos, quat) if ask is None else (pos, quat, touching)
 
     def contacts(self, state0: np.ndarray, state: np.ndarray, ask: np.ndarray
                  ) -> list[frozenset[int]]:

@@ -5,7 +5,8 @@ until ``start_s`` (5 s of a 15 s run): the first third of every run's physics is
 computation. MuJoCo is deterministic: ``mj_step`` from the same model, the same
 ``mjSTATE_INTEGRATION`` state (everything a step reads: time, positions, velocities, controls,
 applied forces, warm start) and the same controls gives the same bits. So a stretch of steps is
-a pure function of (model, start state, step index, targets), and its result can be reused.
+a pure function of (model, start state, step index, targets), and its result can be reused,
+with the floor contacts after the steps asked for (the sampler's windows) when there were.
 
 :class:`RolloutMemo` keys a stretch by a digest of the compiled model (``mj_saveModel``, taken
 at every look-up, so a model changed in place never reuses an old result), of the start state
@@ -39,6 +40,7 @@ class Stretch:
     base_pos: np.ndarray
     base_quat: np.ndarray
     before_last: np.ndarray
+    contacts: list[frozenset[int]] | None = None  # after the asked steps (part of the key)
 
 
 class RolloutMemo:
@@ -52,9 +54,10 @@ class RolloutMemo:
         self._steps = 0
         self.hits = self.misses = 0
 
-    def key(self, data: mujoco.MjData, k0: int, targets: np.ndarray) -> bytes:
-        """Digest of the model, the step index ``k0``, the state of ``data`` and the
-        stretch's ``targets`` (n, nu)."""
+    def key(self, data: mujoco.MjData, k0: int, targets: np.ndarray,
+            ask: np.ndarray | None = None) -> bytes:
+        """Digest of the model, the step index ``k0``, the state of ``data``, the
+        stretch's ``targets`` (n, nu) and the steps ``ask`` whose contacts are wanted."""
         h = hashlib.blake2b(digest_size=20)
         mujoco.mj_saveModel(self.model, None, self._mjb)
         h.update(self._mjb)
@@ -62,6 +65,9 @@ class RolloutMemo:
         h.update(self._state)
         h.update(np.array([k0, *targets.shape], np.int64))
         h.update(np.ascontiguousarray(targets, dtype=float))
+        if ask is not None:
+            h.update(b"ask")
+            h.update(np.ascontiguousarray(ask, dtype=np.int64))
         return h.digest()
 
     def get(self, key: bytes) -> Stretch | None:
