@@ -59,7 +59,10 @@ def convex_hull(points: ArrayLike) -> FloatArray:
         ``COLLINEAR_RTOL`` of the extent) are dropped. Degenerate inputs give h = 0 (no points),
         h = 1 (all points equal) or h = 2 (all points on one line: its two end points).
     """
-    pts = np.unique(_as_points(points, "points"), axis=0)  # sorted by x, then y
+    pts = _as_points(points, "points")
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]  # sorted by x, then y
+    if len(pts) > 1:  # duplicates dropped (np.unique(axis=0) does the same, slower)
+        pts = pts[np.r_[True, (pts[1:] != pts[:-1]).any(axis=1)]]
     if len(pts) <= 2:
         return pts.copy()
     extent = float(np.max(pts.max(axis=0) - pts.min(axis=0)))

@@ -113,12 +113,17 @@ class FRI(Indicator):
 
 
 def sensor_world(snap: Snapshot, body: int, foot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sole frame of a foot: centre (3,), rotation (3, 3) and sensor positions (4, 3), world."""
-    link_rot = snap.link_rot[body]
-    center = snap.link_pos[body] + link_rot @ np.asarray(foot.sole_center)
-    rot = link_rot if not any(foot.sole_rpy) else link_rot @ foot.sole_rot
-    local = np.c_[np.asarray(foot.sensors), np.zeros(4)]
-    return center, rot, center + local @ rot.T
+    """Sole frame of a foot: centre (3,), rotation (3, 3) and sensor positions (4, 3), world
+    (once per snapshot and foot)."""
+    def compute() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        link_rot = snap.link_rot[body]
+        center = snap.link_pos[body] + link_rot @ np.asarray(foot.sole_center)
+        rot = link_rot if not any(foot.sole_rpy) else link_rot @ foot.sole_rot
+        local = np.zeros((len(foot.sensors), 3))
+        local[:, :2] = foot.sensors
+        return center, rot, center + local @ rot.T
+
+    return memo(snap, f"sole{body}", compute)
 
 
 def foot_sensor_loads(snap: Snapshot, body: int, foot) -> np.ndarray:
