@@ -8,7 +8,7 @@ runs them) is timed in CPU seconds of this process, each run once through ``push
 sweep calls it and once forced through the step loop; both give the same record (checked here).
 The thesis-size sweep (51 force levels 0:5:0.1 x 100 runs) is extrapolated from the batch's
 mean CPU time per pushed run (50 levels) and per 0 N run (one level: its runs are all the same
-walk, computed once and then reused, docs/timing.md §4), on this machine's cores (the execution
+walk, computed once and then reused, docs/timing.md §3), on this machine's cores (the execution
 layer's parallel efficiency, 0.91 on 2 cores in the README, is not applied: the figure is a
 lower bound on wall time). As in a sweep, every run after the first reuses the push-free start
 (settle and the 5 s before the pushes) that the first computed.

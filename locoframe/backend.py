@@ -268,7 +268,7 @@ class Backend(ABC):
 
         ``contacts_after`` (k,) step indices of this call: a third item is returned, the list
         of what ``contact_bodies()`` would have returned right after each of those steps (the
-        sampler's contact windows, docs/timing.md §4).
+        sampler's contact windows, docs/timing.md §3).
 
         None (the default): not supported, nothing done. A zero-step call (``n = 0``) returns
         empty arrays if supported, and changes nothing.

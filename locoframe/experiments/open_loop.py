@@ -61,7 +61,9 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
 
     Observers must be *plannable*: ``plan(t, controller) -> bool | None`` says, from the
     controller alone, whether the coming step needs the step loop (then ``before_step_planned
-    (backend)`` and ``on_step`` are called around it) or not (``skip_step()``); e.g.
+    (backend)`` and ``on_step`` are called around it) or not (``skip_step()``), or only the
+    contacts after it (:data:`CONTACTS`: ``contacts_step()``, then ``on_contacts(bodies)``
+    once the rollout has run it; docs/timing.md §3); e.g.
     :class:`~locoframe.analysis.sampler.PoincareSampler`, whose samples and contact windows are
     a few percent of the steps. The steps between run through the rollout.
 

@@ -18,6 +18,10 @@ advance, a non-finite value, or a state past the step loop's own screen (general
 start with the backend's own ``set_targets``/``apply_force``/``step``, which raises exactly the
 error (message, step) the step loop raises. Only states that pass the screen are trusted.
 
+Asked for (``contacts_after``), the floor contacts after given steps are found from the
+returned states (:meth:`_Runner.contacts`). Push-free stretches are stored and reused exactly
+(:mod:`locoframe_mujoco.rollout_memo`; docs/timing.md §3).
+
 One :class:`mujoco.rollout.Rollout` is kept per backend (``nthread=0``: a single trajectory
 always runs on the calling thread; a thread pool only helps a batch of trajectories).
 """

@@ -1,4 +1,4 @@
-"""Exact memoisation of push-free open-loop stretches (docs/timing.md §4).
+"""Exact memoisation of push-free open-loop stretches (docs/timing.md §3).
 
 A sweep's runs all start from the same settled posture and walk the same gait without a push
 until ``start_s`` (5 s of a 15 s run): the first third of every run's physics is the same
