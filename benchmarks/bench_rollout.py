@@ -57,6 +57,7 @@ def main() -> None:
     for _ in range(a.repeats):
         ref = run_episode(backend, robot, make_controller("sine", robot, gait),
                           duration_s=a.duration, seed=0)
+        backend.forget_rollouts()  # timed as computed, not reused (rollout_memo)
         res = run_open_loop(backend, robot, make_controller("sine", robot, gait),
                             duration_s=a.duration, seed=0, chunk_s=a.chunk)
         if res is None:

@@ -341,6 +341,15 @@ class MujocoBackend(BackendCore):
 
         return open_loop_rollout(self, targets, forces, contacts_after)
 
+    def forget_rollouts(self) -> None:
+        """Drop the stored push-free stretches (``rollout_memo``): for benchmarks that time
+        computing them rather than reusing them."""
+        from locoframe_mujoco.rollout import _RUNNERS
+
+        runner = _RUNNERS.get(self)
+        if runner is not None:
+            runner.memo.clear()
+
     def engine_joint_torques(self) -> np.ndarray:
         """Joint torques MuJoCo applied during the step just taken: ``qfrc_actuator`` at the
         joints' dofs, the generalised actuator force of ``mj_fwdActuation`` at the step's

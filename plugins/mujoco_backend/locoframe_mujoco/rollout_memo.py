@@ -91,6 +91,11 @@ class RolloutMemo:
             _, old = self._stretches.popitem(last=False)
             self._steps -= len(old.base_pos)
 
+    def clear(self) -> None:
+        """Forget every stored stretch."""
+        self._stretches.clear()
+        self._steps = 0
+
     def before_last(self, data: mujoco.MjData) -> np.ndarray:
         """The integration state of ``data`` now (a copy)."""
         out = np.empty_like(self._state)

@@ -66,6 +66,9 @@ def test_a_repeated_walk_is_reused_and_ends_in_the_same_data(backend, robot) -> 
     after_second = _data_now(backend)
     for name, value in after_first.items():
         assert np.array_equal(value, after_second[name]), name
+    backend.forget_rollouts()
+    third = _walk(backend, robot)
+    assert memo.hits == 4 and third.forward_m == first.forward_m  # computed afresh
     loop = run_episode(backend, robot, _sine(robot), duration_s=3.0, seed=0)
     for res in (first, second):
         assert (res.forward_m, res.lateral_m, res.steps, res.fell) == (
