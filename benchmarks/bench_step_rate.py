@@ -21,16 +21,14 @@ Ratios are the median over the repeats of the ratio within each repeat (the two 
 side by side), which is steadier on a shared machine than the ratio of medians.
 
 Targets (issue 8): sine/engine >= 0.8 (MuJoCo) or 0.9 (PyBullet, DART); feedback/sine >= 0.7;
-sampling <= 10 % of the loop. The last column extrapolates a thesis-size open-loop sweep
-(51 force levels x 100 runs of 5 s + 10 cycles at 0.75 Hz, every run walked to the end, which
-bounds it from above) to this machine's cores at the measured sine rate.
+sampling <= 10 % of the loop. A sweep's runs do not go through this loop on MuJoCo (the
+open-loop runner): ``bench_sweep.py`` and ``bench_thesis_batch.py`` time those.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import os
 import statistics
 import time
 
@@ -39,9 +37,6 @@ from locoframe.experiments.episode import hold, place_standing, run_episode
 from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.session import make_controller, make_indicators, resolve_gait
-
-SWEEP_RUNS = 51 * 100
-SWEEP_RUN_S = 5.0 + 10 / 0.75  # start-up, then 10 gait cycles at 0.75 Hz
 
 
 def _cpu_rate(steps: int, fn) -> float:
@@ -136,11 +131,9 @@ def main() -> None:
     from locoframe.robot import load_robot
 
     robot = load_robot(reg.robot_path("hoap2"))
-    cores = os.cpu_count() or 1
     print(f"{'backend':9} {'engine/s':>9} {'sine/s':>8} {'sine/eng':>8} {'walk/s':>7} "
           f"{'sine/walk':>9} {'cmd/s':>7} {'cmd/eng':>7} {'fb/s':>7} {'fb/sine':>7} "
-          f"{'ind/s':>7} {'ind/sine':>8} "
-          f"{f'sweep min ({cores} cores)':>20}")
+          f"{'ind/s':>7} {'ind/sine':>8}")
     for name in a.backends.split(","):
         backend = reg.get("backends", name)()
         backend.load(robot)
@@ -162,12 +155,10 @@ def main() -> None:
             x / y for x, y in zip(rates[k], rates[ref], strict=True))
             for k, ref in (("sine", "engine"), ("sine", "walk"), ("cmd", "engine"),
                            ("fb", "sine"), ("ind", "sine"))}
-        sweep_min = SWEEP_RUNS * SWEEP_RUN_S / backend.dt / (med["sine"] * cores) / 60
         print(f"{name:9} {med['engine']:9.0f} {med['sine']:8.0f} {ratio['sine/engine']:8.2f} "
               f"{med['walk']:7.0f} {ratio['sine/walk']:9.2f} {med['cmd']:7.0f} "
               f"{ratio['cmd/engine']:7.2f} {med['fb']:7.0f} "
-              f"{ratio['fb/sine']:7.2f} {med['ind']:7.0f} {ratio['ind/sine']:8.2f} "
-              f"{sweep_min:20.0f}")
+              f"{ratio['fb/sine']:7.2f} {med['ind']:7.0f} {ratio['ind/sine']:8.2f}")
         backend.close()
 
 
