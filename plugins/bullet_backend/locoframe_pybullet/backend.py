@@ -273,6 +273,16 @@ class PybulletBackend(BackendCore):
                                  physicsClientId=self._client)
         return decode_contacts(pts, self._body_of_link)
 
+    def contact_bodies(self) -> frozenset[int]:
+        """Bodies touching the ground in the step just taken: the links of the points with a
+        force, as ``contacts()`` keeps them, without decoding the forces (the sampler's
+        contact windows; conformance suite: equal to ``contacts().body`` every step)."""
+        pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
+                                 physicsClientId=self._client)
+        link = self._body_of_link
+        return frozenset(link[pt[3]] for pt in pts
+                         if pt[9] != 0.0 or pt[10] != 0.0 or pt[12] != 0.0)
+
     def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Contacts on ``bodies`` (one ``getContactPoints`` per link): body (k,), position on the
         robot (k, 3), normal force (k,) N; points without force are dropped, as in
