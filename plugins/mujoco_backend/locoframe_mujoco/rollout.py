@@ -108,13 +108,7 @@ class _Runner:
         be._forced = be._forced or pushed
         hit = None if key is None else self.memo.get(key)
         if hit is not None:
-            self.memo.restore(d, hit)
-            last = self._roll(d, self._now(d), d.qacc_warmstart.copy()[None], targets[-1:],
-                              forces[-1:])
-            if not np.array_equal(last[0, self.qpos0:self.qpos0 + 3], hit.base_pos[-1]):
-                raise LocoframeError("rollout memo: the replayed last step differs from the "
-                                     "stored one (MuJoCo not deterministic here?)")
-            pos, quat = hit.base_pos.copy(), hit.base_quat.copy()
+            pos, quat = self._reuse(d, hit, targets[-1:], forces[-1:])
             touching = None if ask is None else list(hit.contacts)
         else:
             if key is None:
@@ -144,6 +138,19 @@ class _Runner:
         if hit is not None:
             be._applied = ExternalForces.empty()  # a stored stretch has no push
         return (pos, quat) if ask is None else (pos, quat, touching)
+
+    def _reuse(self, d: mujoco.MjData, hit: Stretch, last_target: np.ndarray,
+               last_force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Leave ``d`` as after the stored stretch ``hit``: its state before the last step,
+        then that step (``last_target`` (1, nu), ``last_force`` (1, nb, 3)) run again; its
+        poses (copies)."""
+        self.memo.restore(d, hit)
+        last = self._roll(d, self._now(d), d.qacc_warmstart.copy()[None], last_target,
+                          last_force)
+        if not np.array_equal(last[0, self.qpos0:self.qpos0 + 3], hit.base_pos[-1]):
+            raise LocoframeError("rollout memo: the replayed last step differs from the "
+                                 "stored one (MuJoCo not deterministic here?)")
+        return hit.base_pos.copy(), hit.base_quat.copy()
 
     def contacts(self, state0: np.ndarray, state: np.ndarray, ask: np.ndarray
                  ) -> list[frozenset[int]]:
@@ -218,7 +225,7 @@ class _Runner:
         pushed = np.flatnonzero(forces.any(axis=2).any(axis=1))
         bodies = {int(i): np.flatnonzero(forces[i].any(axis=1)) for i in pushed}
         wanted = set() if ask is None else {int(j) for j in ask}
-        touching = []
+        touching: dict[int, frozenset[int]] = {}
         for i in range(n):
             be.set_targets(targets[i])
             for b in bodies.get(i, ()):
@@ -231,8 +238,8 @@ class _Runner:
                 raise
             pos[i], quat[i] = be.base_pose()
             if i in wanted:
-                touching.append(be.contact_bodies())
-        return (pos, quat) + (() if ask is None else (touching,))
+                touching[i] = be.contact_bodies()
+        return (pos, quat) + (() if ask is None else ([touching[int(j)] for j in ask],))
 
     def _applied(self, pre: np.ndarray, force: np.ndarray) -> ExternalForces:
         """The forces of the last step as ``step()`` records them (points: the COMs then)."""

@@ -200,7 +200,7 @@ def test_replay_path_equals_the_rollout(backend, robot) -> None:
     mujoco.mj_getState(m, d, state0, int(mujoco.mjtState.mjSTATE_FULLPHYSICS))
     warm0, k0 = d.qacc_warmstart.copy(), backend._k
     warnings0 = [w.number for w in d.warning]
-    ask = np.arange(0, n, 7)
+    ask = np.r_[np.arange(0, n, 7), 14]  # a step asked twice (two observers): two answers
     pos, quat, touching = backend.open_loop_rollout(targets, forces, contacts_after=ask)
     qpos, t = d.qpos.copy(), backend.time
     pos2, quat2, touching2 = _RUNNERS[backend]._replay(backend, state0, warm0, warnings0, k0,
