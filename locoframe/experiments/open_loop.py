@@ -47,9 +47,6 @@ from locoframe.robot import Robot
 from locoframe.servo import TargetFilter
 
 CONTACTS = "contacts"  # an observer's plan: only the contacts after this step (planned)
-# a stretch this long before a contact window runs on its own: without asked contacts it may
-# be one the backend has stored (a sweep's push-free start: rollout_memo in the MuJoCo plugin)
-LONG_STRETCH = 500
 
 
 def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
@@ -255,8 +252,6 @@ class _Segments:
             if not w:
                 o.skip_step()
             elif w == CONTACTS and not loop:
-                if not self.asked and i - self.done >= LONG_STRETCH and self.rollout(i):
-                    return True
                 o.contacts_step()
                 self.asked.append((i, o))
         return loop and (self.rollout(i) or self.loop_step(i, t, controller, wants))

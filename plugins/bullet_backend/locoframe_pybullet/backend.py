@@ -37,7 +37,7 @@ from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
 from locoframe_pybullet.bodies import read_bodies, write_forces
-from locoframe_pybullet.contacts import decode_contacts
+from locoframe_pybullet.contacts import decode_contacts, has_force
 from locoframe_pybullet.engine import p
 from locoframe_pybullet.kinematics import link_from_com, root_from_com
 from locoframe_pybullet.quaternions import (
@@ -280,8 +280,7 @@ class PybulletBackend(BackendCore):
         pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
                                  physicsClientId=self._client)
         link = self._body_of_link
-        return frozenset(link[pt[3]] for pt in pts
-                         if pt[9] != 0.0 or pt[10] != 0.0 or pt[12] != 0.0)
+        return frozenset(link[pt[3]] for pt in pts if has_force(pt))
 
     def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Contacts on ``bodies`` (one ``getContactPoints`` per link): body (k,), position on the
@@ -291,8 +290,7 @@ class PybulletBackend(BackendCore):
         for b in bodies:
             pts = p.getContactPoints(bodyA=self._rid, bodyB=self._ground,
                                      linkIndexA=self._links[b], physicsClientId=self._client)
-            rows += [(b, *pt[5], pt[9]) for pt in pts
-                     if pt[9] != 0.0 or pt[10] != 0.0 or pt[12] != 0.0]
+            rows += [(b, *pt[5], pt[9]) for pt in pts if has_force(pt)]
         if not rows:
             return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0)
         a = np.array(rows)

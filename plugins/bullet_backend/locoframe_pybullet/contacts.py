@@ -9,6 +9,11 @@ import numpy as np
 from locoframe.backend import Contacts
 
 
+def has_force(pt: tuple) -> bool:
+    """Whether a ``getContactPoints`` point carries a force (normal or either friction)."""
+    return pt[9] != 0.0 or pt[10] != 0.0 or pt[12] != 0.0
+
+
 def decode_contacts(pts: Sequence[tuple], body_of_link: dict[int, int]) -> Contacts:
     """Robot–ground contacts from ``getContactPoints(bodyA=robot, bodyB=ground)``.
 

@@ -98,8 +98,7 @@ class _Runner:
             return (np.empty((0, 3)), np.empty((0, 4))) + (() if ask is None else ([],))
         k0 = be._k
         warnings0 = d.warning.number.copy()  # one array read (a list of structs: 0.3 ms)
-        state0 = np.empty((1, self.nstate))
-        mujoco.mj_getState(m, d, state0[0], _FULL)
+        state0 = self._now(d)
         warm0 = d.qacc_warmstart.copy()[None]
         pushed = bool(forces.any())
         # a stretch that may recur (rollout_memo): nothing pushed since the reset, nor in it
