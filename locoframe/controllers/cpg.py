@@ -238,9 +238,11 @@ class CpgController(Controller):
                 self._feedback(obs, h)
             if h > 0.0:
                 n = max(1, math.ceil(h / self._dt - 1e-9))  # sub-steps if t jumped ahead
-                for _ in range(n):
+                for _ in range(n - 1):
                     self._net.step(h / n)
-            q[self._idx] = self._net.outputs()
+                self._net.step_into(h / n, q, self._idx)  # the last, with the outputs
+            else:
+                q[self._idx] = self._net.outputs()
         return q
 
     def _feedback(self, obs: Observation, h: float) -> None:

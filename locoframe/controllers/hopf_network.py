@@ -164,6 +164,12 @@ class HopfNetwork(ABC):
         self._step(dt)
         self.time += dt
 
+    def step_into(self, dt: float, q: FloatArray, idx: NDArray[np.intp]) -> None:
+        """:meth:`step` by ``dt`` (s), then the outputs written into ``q[idx]`` (the CPG
+        controller's per-step path; ``idx`` (N,) indexes ``q``)."""
+        self.step(dt)
+        q[idx] = self.outputs()
+
     def _euler(self, dt: float) -> None:
         k = self._k[0]
         self._derivative(self._s, k)

@@ -39,6 +39,18 @@ class PhaseHopfNetwork(HopfNetwork):
         p = self.params
         _phase_euler(self._s, dt, self._B, p.omega, self._mu2, p.gamma_r, p.gamma_c, self._C)
 
+    def step_into(self, dt: float, q: FloatArray, idx: np.ndarray) -> None:
+        """The Euler step and the outputs ``r sin φ + c`` into ``q[idx]`` in one compiled call
+        (the same operations as ``step`` then ``outputs``, so the same bits; tests/controllers/
+        test_hopf.py); RK4 through the base class."""
+        if self.integrator != "euler":
+            super().step_into(dt, q, idx)
+            return
+        p = self.params
+        _phase_euler(self._s, dt, self._B, p.omega, self._mu2, p.gamma_r, p.gamma_c, self._C)
+        _outputs_into(self._s, q, idx)
+        self.time += dt
+
     @property
     def state(self) -> FloatArray:
         """A copy of the (3, N) state (r, φ, c); φ is not wrapped."""
@@ -83,3 +95,10 @@ def _phase_euler(s: FloatArray, dt: float, B: np.ndarray, omega: FloatArray, mu2
         s[0, i] = r + dr * dt
         s[1, i] += dphi * dt
         s[2, i] += dc * dt
+
+
+@numba.njit(cache=True, nogil=True)
+def _outputs_into(s: FloatArray, q: FloatArray, idx: np.ndarray) -> None:  # pragma: no cover
+    """q[idx[i]] = r_i sin φ_i + c_i for the (3, N) state (r, φ, c)."""
+    for i in range(s.shape[1]):
+        q[idx[i]] = s[0, i] * math.sin(s[1, i]) + s[2, i]

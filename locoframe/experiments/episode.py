@@ -140,40 +140,20 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
     if failed is not None:
         return failed
     start, quat0 = backend.base_pose()
-    obs = Observation(RobotSensors(backend, robot))
-    dt = backend.dt
-    targets = TargetFilter(robot, dt, backend.joint_state()[0])
-    fallen = FallCheck(robot)
-    # bound methods looked up once: the loop is a handful of plain calls (docs/timing.md §3)
-    ctrl_step, set_targets, step, base_pose = (controller.step, backend.set_targets,
-                                               backend.step, backend.base_pose)
-    target_observers = [o for o in observers if hasattr(o, "on_targets")]
-    n = round(duration_s / dt)
-    fell_at, diverged, k = None, None, 0
+    loop = _StepLoop(backend, robot, controller, perturbations, observers)
+    n = round(duration_s / backend.dt)
+    diverged = None
     wall, cpu = time.perf_counter(), time.process_time()
     try:
-        for k in range(n):
-            t = k * dt
-            obs.advance(t)
-            q_target = targets(ctrl_step(t, obs))
-            set_targets(q_target)
-            for o in target_observers:
-                o.on_targets(t, q_target)
-            for p in perturbations:
-                p.apply(t, backend)
-            for o in observers:
-                o.before_step(t, backend, controller)
-            step()
-            for o in observers:
-                o.on_step(t, backend, controller)
-            if observers and any(getattr(o, "finished", False) for o in observers):
-                break  # an observer has all it needs (e.g. check's static window)
-            pos, quat = base_pose()
-            if fallen(pos, quat):
-                fell_at = t + dt
-                break
+        if loop.blocks_apply():
+            loop.run_blocks(n)
+        else:
+            loop.run_steps(n)
     except SimulationDivergedError as exc:
         diverged = str(exc)
+    if loop.blocks_apply() and n:
+        loop.leave_controller_at_last_step()
+    k, fell_at = loop.k, loop.fell_at
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     steps = k + 1 if n else 0
     forward, lateral = _displacement(start, quat0, backend.base_pose()[0])
@@ -184,6 +164,125 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
         fall_time_s=fell_at if not diverged else (k * backend.dt), forward_m=forward,
         lateral_m=lateral, steps=steps, wall_time_s=wall, diverged=diverged, cpu_time_s=cpu,
         perturbation_log=[e for p in perturbations for e in p.log()])
+
+
+#: Controller time whose targets the step loop draws at once for an open-loop controller, s.
+BLOCK_S = 1.0
+
+
+class _StepLoop:
+    """The per-step path of :func:`run_episode`: a handful of plain calls a step (bound
+    methods looked up once; docs/timing.md §3). ``k``: the last step begun; ``fell_at``."""
+
+    def __init__(self, backend: Backend, robot: Robot, controller: Controller,
+                 perturbations: Sequence[Perturbation], observers: Sequence[Observer]):
+        self.backend, self.controller = backend, controller
+        self.perturbations, self.observers = list(perturbations), list(observers)
+        self.obs = Observation(RobotSensors(backend, robot))
+        self.dt = backend.dt
+        self.targets = TargetFilter(robot, self.dt, backend.joint_state()[0])
+        self.fallen = FallCheck(robot)
+        self.nj = len(robot.joint_names)
+        self.target_observers = [o for o in observers if hasattr(o, "on_targets")]
+        self.k, self.fell_at = 0, None
+
+    def blocks_apply(self) -> bool:
+        """Whether the targets can be drawn a block at a time (:meth:`run_blocks`): the
+        controller is open loop and gives them for many times at once (``open_loop_block``),
+        every observer says how many coming steps it has nothing to do (``quiet``), none
+        watches the targets."""
+        return (self.controller.open_loop and hasattr(self.controller, "open_loop_block")
+                and not self.target_observers
+                and all(hasattr(o, "quiet") for o in self.observers))
+
+    def run_steps(self, n: int) -> None:
+        """Steps 0..n-1, each from the controller's ``step``; stops at a fall or when an
+        observer has finished."""
+        obs, ctrl_step, filt = self.obs, self.controller.step, self.targets
+        for k in range(n):
+            t = k * self.dt
+            obs.advance(t)
+            if self._observed_step(k, t, filt(ctrl_step(t, obs))):
+                return
+
+    def run_blocks(self, n: int) -> None:
+        """Steps 0..n-1 with the targets and phases drawn ``BLOCK_S`` at a time (the same
+        bits as ``step`` and ``phase`` one by one, tests/test_open_loop_block.py): the steps
+        every observer calls quiet run with no Python but the engine step and the fall check,
+        and are handed to the observers in bulk (``skip_quiet``); the others are observed as
+        in :meth:`run_steps`, after the controller's ``step`` has set its time."""
+        dt, ctrl, observers = self.dt, self.controller, self.observers
+        chunk = max(1, round(BLOCK_S / dt))
+        tgt = np.empty((min(chunk, n), self.nj))
+        for c0 in range(0, n, chunk):
+            m = min(chunk, n - c0)
+            ts = (c0 + np.arange(m)) * dt
+            role, phases = ctrl.open_loop_block(ts)  # type: ignore[attr-defined]
+            self.targets.block(role, tgt[:m])
+            i = 0
+            while i < m:
+                q = min((o.quiet(ts[i:], phases[i:]) for o in observers), default=m - i)
+                if q:
+                    ran = self._plain_steps(c0 + i, tgt[i:i + q])
+                    for o in observers:
+                        o.skip_quiet(ts[i:i + ran], phases[i:i + ran])
+                    if ran < q:
+                        return
+                    i += q
+                    continue
+                t = (c0 + i) * dt
+                self.obs.advance(t)
+                ctrl.step(t, self.obs)  # its time, for the observers; the targets are tgt[i]
+                if self._observed_step(c0 + i, t, tgt[i]):
+                    return
+                i += 1
+
+    def leave_controller_at_last_step(self) -> None:
+        """The controller's time as :meth:`run_steps` leaves it (quiet steps skip ``step``)."""
+        t = self.k * self.dt
+        self.obs.advance(t)
+        self.controller.step(t, self.obs)
+
+    def _plain_steps(self, k0: int, rows: np.ndarray) -> int:
+        """Unobserved steps from ``k0`` with targets ``rows`` (m, nj); how many ran (fewer
+        than m: the robot fell)."""
+        be, dt, perturbations = self.backend, self.dt, self.perturbations
+        set_targets, step, base_pose, fallen = be.set_targets, be.step, be.base_pose, self.fallen
+        for j, q in enumerate(rows):
+            self.k = k = k0 + j
+            t = k * dt
+            set_targets(q)
+            for p in perturbations:
+                p.apply(t, be)
+            step()
+            pos, quat = base_pose()
+            if fallen(pos, quat):
+                self.fell_at = t + dt
+                return j + 1
+        return len(rows)
+
+    def _observed_step(self, k: int, t: float, q_target: np.ndarray) -> bool:
+        """Step ``k`` at time ``t`` with targets ``q_target`` (nj,), every observer called;
+        True if the run ended (a fall, or an observer has all it needs)."""
+        be, controller, observers = self.backend, self.controller, self.observers
+        self.k = k
+        be.set_targets(q_target)
+        for o in self.target_observers:
+            o.on_targets(t, q_target)
+        for p in self.perturbations:
+            p.apply(t, be)
+        for o in observers:
+            o.before_step(t, be, controller)
+        be.step()
+        for o in observers:
+            o.on_step(t, be, controller)
+        if observers and any(getattr(o, "finished", False) for o in observers):
+            return True  # an observer has all it needs (e.g. check's static window)
+        pos, quat = be.base_pose()
+        if self.fallen(pos, quat):
+            self.fell_at = t + self.dt
+            return True
+        return False
 
 
 def _displacement(start: np.ndarray, quat0: np.ndarray, end: np.ndarray) -> tuple[float, float]:

@@ -384,3 +384,20 @@ def test_compiled_phase_euler_is_the_numpy_derivative() -> None:
         net.step(dt)
     assert np.abs(net.state - ref).max() < 1e-12
     assert np.abs(net.state - arbitrary_start(PhaseHopfNetwork, "euler")[0].state).max() > 0.1
+
+
+@pytest.mark.parametrize("form", [PhaseHopfNetwork, CartesianHopfNetwork])
+@pytest.mark.parametrize("integrator", ["euler", "rk4"])
+def test_step_into_is_step_then_outputs(form: type[HopfNetwork], integrator: str) -> None:
+    """The controller's per-step call (compiled for the phase form with Euler) gives the
+    outputs of ``step`` then ``outputs``, bit for bit, written at ``idx`` only."""
+    a, _ = arbitrary_start(form, integrator)
+    b, _ = arbitrary_start(form, integrator)
+    idx = np.arange(a.n)[::-1] * 2 + 1  # a permutation into every other slot of q
+    q = np.full(2 * a.n + 1, 7.0)
+    for i in range(1500):
+        a.step(1e-3)
+        b.step_into(1e-3, q, idx)
+        assert np.array_equal(q[idx], a.outputs()), i
+    assert np.array_equal(a.state, b.state) and a.time == b.time
+    assert np.all(q[::2] == 7.0)

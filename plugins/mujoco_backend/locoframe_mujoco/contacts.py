@@ -25,6 +25,7 @@ class ContactReader:
         self._pyramidal = model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
         self._edges = np.arange(4)
         self._f6 = np.zeros(6)
+        self._owner, self._pos, self._fn = np.empty(0, np.int64), np.empty((0, 3)), np.empty(0)
 
     def all(self) -> Contacts:
         """Every robot–floor contact: body, position, normal (into the robot), force."""
@@ -74,10 +75,13 @@ class ContactReader:
         con = d.contact
         mask = self._mask(bodies)
         if self._pyramidal:
-            owner, pos, fn = _select(n, con.geom, con.efc_address, con.dim, con.pos,
-                                     d.efc_force, self.floor, mask, self._geom_body)
-            if len(fn) == 0 or fn[0] == fn[0]:  # NaN first: a contact with dim != 3
-                return owner, pos, fn
+            if len(self._fn) < n:  # room for every contact
+                self._owner = np.empty(n, np.int64)
+                self._pos, self._fn = np.empty((n, 3)), np.empty(n)
+            k = _select(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force, self.floor,
+                        mask, self._geom_body, self._owner, self._pos, self._fn)
+            if k >= 0:  # else a contact with dim != 3
+                return self._owner[:k].copy(), self._pos[:k].copy(), self._fn[:k].copy()
         geom, adr = con.geom[:n], con.efc_address[:n]
         g1, g2 = geom[:, 0], geom[:, 1]
         other = np.where(g1 == self.floor, g2, g1)  # the robot's geom if the floor is one
@@ -124,30 +128,23 @@ def _touching(n: int, geom: np.ndarray, adr: np.ndarray, floor: int, geom_body: 
 
 @numba.njit(cache=True, nogil=True)
 def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
-            efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """The active floor contacts of geoms in ``mask``: body, position, normal force (the
-    pyramidal cone's four edge forces summed). A contact with ``dim != 3`` makes the first
-    normal force NaN (the caller then decodes with ``mj_contactForce``)."""
-    keep = np.empty(n, np.int64)
+            efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray,
+            owner: np.ndarray, pos: np.ndarray, fn: np.ndarray) -> int:  # pragma: no cover
+    """The active floor contacts of geoms in ``mask`` written into the first k rows of
+    ``owner`` (body), ``pos`` and ``fn`` (normal force: the pyramidal cone's four edge forces
+    summed); returns k, or -1 at a contact with ``dim != 3`` (the caller then decodes with
+    ``mj_contactForce``). Writing into the caller's buffers keeps the call cheap: no arrays
+    are made and boxed here (docs/timing.md §3)."""
     k = 0
     for i in range(n):
         g1, g2 = geom[i, 0], geom[i, 1]
         g = g2 if g1 == floor else g1 if g2 == floor else -1
         if g >= 0 and adr[i] >= 0 and mask[g]:
-            keep[k] = i
+            if dim[i] != 3:
+                return -1
+            owner[k] = geom_body[g]
+            pos[k, 0], pos[k, 1], pos[k, 2] = cpos[i, 0], cpos[i, 1], cpos[i, 2]
+            a = adr[i]
+            fn[k] = efc_force[a] + efc_force[a + 1] + efc_force[a + 2] + efc_force[a + 3]
             k += 1
-    owner = np.empty(k, np.int64)
-    pos = np.empty((k, 3))
-    fn = np.empty(k)
-    for r in range(k):
-        i = keep[r]
-        g = geom[i, 1] if geom[i, 0] == floor else geom[i, 0]
-        owner[r] = geom_body[g]
-        pos[r, 0], pos[r, 1], pos[r, 2] = cpos[i, 0], cpos[i, 1], cpos[i, 2]
-        if dim[i] != 3:
-            fn[0] = np.nan
-            return owner, pos, fn
-        a = adr[i]
-        fn[r] = efc_force[a] + efc_force[a + 1] + efc_force[a + 2] + efc_force[a + 3]
-    return owner, pos, fn
+    return k
