@@ -104,3 +104,22 @@ class Controller(ABC):
     def describe(self) -> dict[str, Any]:
         """Name and parameters, recorded with every result."""
         return {"controller": self.name, "params": self.params.model_dump()}
+
+
+#: The methods an ``open_loop_block`` stands for (it gives ``step``'s targets and ``phase``'s
+#: phases for many times at once; ``step`` may compute them through ``targets``).
+BLOCK_STANDS_FOR = ("step", "phase", "targets", "reset")
+
+
+def draws_blocks(controller: Controller) -> bool:
+    """Whether ``controller.open_loop_block`` can stand in for its ``step`` and ``phase``: the
+    controller is open loop, has the method, and no subclass below the class that defines it
+    overrides what the block reproduces (:data:`BLOCK_STANDS_FOR`; e.g. a sine controller
+    whose ``phase`` is NaN, so that the phase comes from the contacts, must be stepped)."""
+    if not controller.open_loop:
+        return False
+    mro = type(controller).__mro__
+    owner = next((i for i, c in enumerate(mro) if "open_loop_block" in vars(c)), None)
+    if owner is None:
+        return False
+    return not any(name in vars(c) for c in mro[:owner] for name in BLOCK_STANDS_FOR)

@@ -62,3 +62,32 @@ def test_block_path_is_the_step_by_step_loop(session, monkeypatch, push) -> None
     assert ca.phase() == cb.phase()  # the controller is left at the last step's time
     for u, v in zip(xa, xb, strict=True):
         np.testing.assert_array_equal(u, v)
+
+
+def test_a_subclass_that_changes_what_the_block_gives_is_stepped(session) -> None:
+    """A sine controller whose phase is NaN (the sampler then finds it from the contacts)
+    or whose targets differ must not be run from ``open_loop_block``, which gives the sine's
+    own phases and targets; a subclass that changes neither may be."""
+    from locoframe.controller import draws_blocks
+    from locoframe.controllers.sine import SineController
+
+    class NoPhase(SineController):
+        name = "no_phase"
+
+        def phase(self) -> float:
+            return float("nan")
+
+    class Louder(SineController):
+        name = "louder"
+
+        def targets(self, t: float) -> np.ndarray:
+            return 1.1 * super().targets(t)
+
+    class Renamed(SineController):
+        name = "renamed"
+
+    gait = resolve_gait(session.robot, None)[1]
+    assert not draws_blocks(NoPhase({"gait": gait}))
+    assert not draws_blocks(Louder({"gait": gait}))
+    assert draws_blocks(Renamed({"gait": gait}))
+    assert not draws_blocks(make_controller("cpg", session.robot, gait))

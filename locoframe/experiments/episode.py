@@ -16,7 +16,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from locoframe.backend import Backend
-from locoframe.controller import Controller, Observation
+from locoframe.controller import Controller, Observation, draws_blocks
 from locoframe.errors import SimulationDivergedError
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
@@ -188,11 +188,10 @@ class _StepLoop:
 
     def blocks_apply(self) -> bool:
         """Whether the targets can be drawn a block at a time (:meth:`run_blocks`): the
-        controller is open loop and gives them for many times at once (``open_loop_block``),
-        every observer says how many coming steps it has nothing to do (``quiet``), none
-        watches the targets."""
-        return (self.controller.open_loop and hasattr(self.controller, "open_loop_block")
-                and not self.target_observers
+        controller gives them for many times at once (``open_loop_block``, where
+        :func:`~locoframe.controller.draws_blocks`), every observer says how many coming
+        steps it has nothing to do (``quiet``), none watches the targets."""
+        return (draws_blocks(self.controller) and not self.target_observers
                 and all(hasattr(o, "quiet") for o in self.observers))
 
     def run_steps(self, n: int) -> None:

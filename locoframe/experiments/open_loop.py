@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from locoframe.backend import Backend
-from locoframe.controller import Controller, Observation
+from locoframe.controller import Controller, Observation, draws_blocks
 from locoframe.errors import LocoframeError, SimulationDivergedError
 from locoframe.experiments.episode import (
     EpisodeResult,
@@ -168,11 +168,12 @@ def _hold_rollout(backend: Backend, q_target: np.ndarray, seconds: float) -> Non
 def _blocks_apply(controller: Controller, perturbations: Sequence[Perturbation],
                   observers: Sequence[Any], target_observers: Sequence[Any]) -> bool:
     """Whether a chunk's inputs can be drawn as whole arrays (:func:`_block_chunk`): the
-    controller gives its targets and phases for many times at once (``open_loop_block``),
-    every perturbation can draw a block (``apply_block``; one that cannot, e.g. a push
-    perpendicular to the torso, says so and the run is not open loop), every observer says how
-    many coming steps it has nothing to do (``quiet``), none watches the targets."""
-    return (hasattr(controller, "open_loop_block") and not target_observers
+    controller gives its targets and phases for many times at once (``open_loop_block``, where
+    :func:`~locoframe.controller.draws_blocks`), every perturbation can draw a block
+    (``apply_block``; one that cannot, e.g. a push perpendicular to the torso, says so and the
+    run is not open loop), every observer says how many coming steps it has nothing to do
+    (``quiet``), none watches the targets."""
+    return (draws_blocks(controller) and not target_observers
             and all(hasattr(o, "quiet") for o in observers)
             and all(hasattr(p, "apply_block") for p in perturbations))
 
