@@ -91,3 +91,31 @@ def test_a_subclass_that_changes_what_the_block_gives_is_stepped(session) -> Non
     assert not draws_blocks(Louder({"gait": gait}))
     assert draws_blocks(Renamed({"gait": gait}))
     assert not draws_blocks(make_controller("cpg", session.robot, gait))
+
+
+def test_the_collector_is_paused_during_a_run_and_restored_after(session) -> None:
+    """Both loops step with the cyclic collector off and give it back as they found it."""
+    import gc
+
+    from locoframe.experiments.open_loop import run_unobserved
+
+    seen: list[bool] = []
+
+    class Watch:
+        def before_step(self, t, backend, controller) -> None:
+            seen.append(gc.isenabled())
+
+        def on_step(self, t, backend, controller) -> None: ...
+
+    robot = session.robot
+    ctrl = make_controller("sine", robot, resolve_gait(robot, None)[1])
+    assert gc.isenabled()
+    episode.run_episode(session.backend, robot, ctrl, duration_s=0.05, seed=0,
+                        observers=[Watch()])
+    assert seen and not any(seen) and gc.isenabled()
+    gc.disable()
+    try:
+        run_unobserved(session.backend, robot, ctrl, duration_s=0.05, seed=0)
+        assert not gc.isenabled()  # left off when it was off
+    finally:
+        gc.enable()

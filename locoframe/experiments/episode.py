@@ -18,6 +18,7 @@ import numpy as np
 from locoframe.backend import Backend
 from locoframe.controller import Controller, Observation, draws_blocks
 from locoframe.errors import SimulationDivergedError
+from locoframe.hot_loop import gc_paused
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.rotations import yaw
@@ -127,13 +128,15 @@ def start_episode(backend: Backend, robot: Robot, controller: Controller, *, see
     return None
 
 
+@gc_paused()
 def run_episode(backend: Backend, robot: Robot, controller: Controller, *, duration_s: float,
                 seed: int, settle_s: float = 0.5, perturbations: Sequence[Perturbation] = (),
                 observers: Sequence[Observer] = ()) -> EpisodeResult:
     """One seeded run on a loaded backend; the same seed gives identical results.
 
     A diverging engine ends the run: the result has ``diverged`` set (and ``fell``), never
-    numbers from a state the engine has lost.
+    numbers from a state the engine has lost. The cyclic garbage collector is paused
+    meanwhile (:mod:`locoframe.hot_loop`).
     """
     failed = start_episode(backend, robot, controller, seed=seed, settle_s=settle_s,
                            perturbations=perturbations)

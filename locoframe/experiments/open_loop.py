@@ -42,6 +42,7 @@ from locoframe.experiments.episode import (
     run_episode,
     start_episode,
 )
+from locoframe.hot_loop import gc_paused
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.servo import TargetFilter
@@ -49,6 +50,7 @@ from locoframe.servo import TargetFilter
 CONTACTS = "contacts"  # an observer's plan: only the contacts after this step (planned)
 
 
+@gc_paused()
 def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
                   duration_s: float, seed: int, settle_s: float = 0.5,
                   perturbations: Sequence[Perturbation] = (),
