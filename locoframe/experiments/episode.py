@@ -187,6 +187,8 @@ class _StepLoop:
         self.fallen = FallCheck(robot)
         self.nj = len(robot.joint_names)
         self.target_observers = [o for o in observers if hasattr(o, "on_targets")]
+        self._set_targets, self._step, self._base_pose = (backend.set_targets, backend.step,
+                                                          backend.base_pose)
         self.k, self.fell_at = 0, None
 
     def blocks_apply(self) -> bool:
@@ -249,7 +251,8 @@ class _StepLoop:
         """Unobserved steps from ``k0`` with targets ``rows`` (m, nj); how many ran (fewer
         than m: the robot fell)."""
         be, dt, perturbations = self.backend, self.dt, self.perturbations
-        set_targets, step, base_pose, fallen = be.set_targets, be.step, be.base_pose, self.fallen
+        set_targets, step, base_pose, fallen = (self._set_targets, self._step, self._base_pose,
+                                                self.fallen)
         for j, q in enumerate(rows):
             self.k = k = k0 + j
             t = k * dt
@@ -266,21 +269,25 @@ class _StepLoop:
     def _observed_step(self, k: int, t: float, q_target: np.ndarray) -> bool:
         """Step ``k`` at time ``t`` with targets ``q_target`` (nj,), every observer called;
         True if the run ended (a fall, or an observer has all it needs)."""
-        be, controller, observers = self.backend, self.controller, self.observers
+        be, observers = self.backend, self.observers
         self.k = k
-        be.set_targets(q_target)
+        self._set_targets(q_target)
         for o in self.target_observers:
             o.on_targets(t, q_target)
         for p in self.perturbations:
             p.apply(t, be)
-        for o in observers:
-            o.before_step(t, be, controller)
-        be.step()
-        for o in observers:
-            o.on_step(t, be, controller)
-        if observers and any(getattr(o, "finished", False) for o in observers):
-            return True  # an observer has all it needs (e.g. check's static window)
-        pos, quat = be.base_pose()
+        if observers:
+            controller = self.controller
+            for o in observers:
+                o.before_step(t, be, controller)
+            self._step()
+            for o in observers:
+                o.on_step(t, be, controller)
+            if any(getattr(o, "finished", False) for o in observers):
+                return True  # an observer has all it needs (e.g. check's static window)
+        else:
+            self._step()
+        pos, quat = self._base_pose()
         if self.fallen(pos, quat):
             self.fell_at = t + self.dt
             return True
