@@ -206,6 +206,15 @@ class Backend(ABC):
         keep = (c.body[:, None] == np.asarray(bodies)[None, :]).any(axis=1)  # not np.isin: slow
         return c.body[keep], c.position[keep], (c.force[keep] * c.normal[keep]).sum(axis=1)
 
+    def foot_sensor_loads(self, feet: tuple[int, int], sensors: np.ndarray, tol: float,
+                          out: np.ndarray) -> bool:
+        """Optional: the foot load sensors (corrected eq. 5.6, :mod:`locoframe.sensor_kernels`)
+        straight from the engine's contact arrays into ``out`` (2, S) N, for ``feet`` (left,
+        right) with ``sensors`` (2, S, 2) in the link frames; False: not here (then
+        :class:`~locoframe.sensors.RobotSensors` uses ``foot_contacts`` and ``link_frames``,
+        which it must equal bit for bit; tested in the engine's plugin)."""
+        return False
+
     def render_scene(self, colours: dict[str, tuple[float, float, float, float]],
                      body: tuple[float, float, float, float]) -> Any:
         """Optional: the engine's own renderer for videos (the interface of

@@ -287,6 +287,12 @@ class MujocoBackend(BackendCore):
         """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N."""
         return self._contacts.on(bodies)
 
+    def foot_sensor_loads(self, feet: tuple[int, int], sensors: np.ndarray, tol: float,
+                          out: np.ndarray) -> bool:
+        """The load sensors from the contact arrays and the link frames in one compiled call
+        (``ContactReader.sensor_loads``; docs/timing.md §3)."""
+        return self._contacts.sensor_loads(feet, self._xpos, self._xmat, sensors, tol, out)
+
     # -- kinematics ----------------------------------------------------------------------
     def _kinematics_at(self, qpos: np.ndarray, qvel: np.ndarray) -> mujoco.MjData:
         """The auxiliary data with positions and velocities computed at (qpos, qvel)."""

@@ -12,6 +12,7 @@ import numba
 import numpy as np
 
 from locoframe.backend import Contacts
+from locoframe.sensor_kernels import foot_loads
 
 
 class ContactReader:
@@ -21,6 +22,7 @@ class ContactReader:
         self.model, self.data, self.floor = model, data, floor
         self._geom_body = model.geom_bodyid - 1
         self._mask_for: tuple[int, ...] | None = None
+        self._mask_ids = np.zeros(0, np.int64)
         self._geom_mask = np.zeros(model.ngeom, bool)
         self._pyramidal = model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
         self._edges = np.arange(4)
@@ -90,10 +92,32 @@ class ContactReader:
         fn = self._local_forces(idx, adr[idx], con.dim[idx], con.friction[idx])[:, 0]
         return self._geom_body[other[idx]], con.pos[idx], fn
 
+    def sensor_loads(self, feet: tuple[int, int], xpos: np.ndarray, xmat: np.ndarray,
+                     sensors: np.ndarray, tol: float, out: np.ndarray) -> bool:
+        """The foot load sensors from the contact arrays in one compiled call (pyramidal cone):
+        :func:`_select`'s contacts on ``feet`` (left, right) and their link frames from
+        ``xpos`` (nb, 3) and ``xmat`` (nb, 3, 3) handed to
+        :func:`locoframe.sensor_kernels.foot_loads`, the same arguments as
+        ``RobotSensors.foot_loads`` builds (so the same bits); False where the cone is not
+        pyramidal or a contact has ``dim != 3``."""
+        if not self._pyramidal:
+            return False
+        d = self.data
+        n = d.ncon
+        if n == 0:
+            out[:, :] = 0.0
+            return True
+        con, mask = d.contact, self._mask(feet)  # sets _mask_ids
+        return _sensor_loads(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force,
+                             self.floor, mask, self._geom_body, self._mask_ids, xpos, xmat,
+                             sensors, tol, out)
+
     def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
-        """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple)."""
+        """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple, with
+        the bodies as an array, ``_mask_ids``)."""
         if self._mask_for != bodies:
-            self._geom_mask = np.isin(self._geom_body, np.asarray(bodies, dtype=int))
+            self._mask_ids = np.asarray(bodies, dtype=np.int64)
+            self._geom_mask = np.isin(self._geom_body, self._mask_ids)
             self._mask_for = bodies
         return self._geom_mask
 
@@ -148,3 +172,25 @@ def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np
             fn[k] = efc_force[a] + efc_force[a + 1] + efc_force[a + 2] + efc_force[a + 3]
             k += 1
     return k
+
+
+@numba.njit(cache=True, nogil=True)
+def _sensor_loads(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
+                  efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray,
+                  feet: np.ndarray, xpos: np.ndarray, xmat: np.ndarray, sensors: np.ndarray,
+                  tol: float, out: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """:func:`_select` then the load-sensor kernel on the feet's link frames (see
+    ``ContactReader.sensor_loads``); False at a contact with ``dim != 3``."""
+    owner, pos, fn = np.empty(n, np.int64), np.empty((n, 3)), np.empty(n)
+    k = _select(n, geom, adr, dim, cpos, efc_force, floor, mask, geom_body, owner, pos, fn)
+    if k < 0:
+        return False
+    origin, rot = np.empty((2, 3)), np.empty((2, 3, 3))
+    for s in range(2):
+        origin[s] = xpos[feet[s]]
+        rot[s] = xmat[feet[s]]
+    if k == 0:
+        out[:, :] = 0.0
+    else:
+        foot_loads(owner[:k], feet[1], pos[:k], fn[:k], origin, rot, sensors, tol, out)
+    return True
