@@ -251,7 +251,8 @@ class CpgController(Controller):
         Scalar arithmetic (it runs every step); :func:`~locoframe.analysis.load_sensors.
         load_errors` is the reference it is tested against."""
         loads = obs.foot_loads
-        s1, s2, s3, s4 = (loads[0] + loads[1]).tolist()  # both feet, FL, FR, BL, BR
+        (l1, l2, l3, l4), (r1, r2, r3, r4) = loads.tolist()  # per foot: FL, FR, BL, BR
+        s1, s2, s3, s4 = l1 + r1, l2 + r2, l3 + r3, l4 + r4  # both feet
         w = self._weight
         eps = ((s1 + s3 - s2 - s4) / w, (s1 + s2 - s3 - s4) / w)  # eq. 5.8: (ε_l, ε_f)
         prev = eps if self._eps_prev is None else self._eps_prev

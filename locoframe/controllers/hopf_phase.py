@@ -43,12 +43,12 @@ class PhaseHopfNetwork(HopfNetwork):
         """The Euler step and the outputs ``r sin φ + c`` into ``q[idx]`` in one compiled call
         (the same operations as ``step`` then ``outputs``, so the same bits; tests/controllers/
         test_hopf.py); RK4 through the base class."""
-        if self.integrator != "euler":
+        if self._integrator != "euler":
             super().step_into(dt, q, idx)
             return
         p = self.params
-        _phase_euler(self._s, dt, self._B, p.omega, self._mu2, p.gamma_r, p.gamma_c, self._C)
-        _outputs_into(self._s, q, idx)
+        _phase_euler_into(self._s, dt, self._B, p.omega, self._mu2, p.gamma_r, p.gamma_c,
+                          self._C, q, idx)
         self.time += dt
 
     @property
@@ -98,7 +98,10 @@ def _phase_euler(s: FloatArray, dt: float, B: np.ndarray, omega: FloatArray, mu2
 
 
 @numba.njit(cache=True, nogil=True)
-def _outputs_into(s: FloatArray, q: FloatArray, idx: np.ndarray) -> None:  # pragma: no cover
-    """q[idx[i]] = r_i sin φ_i + c_i for the (3, N) state (r, φ, c)."""
+def _phase_euler_into(s: FloatArray, dt: float, B: np.ndarray, omega: FloatArray,
+                      mu2: FloatArray, gamma_r: FloatArray, gamma_c: FloatArray, C: FloatArray,
+                      q: FloatArray, idx: np.ndarray) -> None:  # pragma: no cover - compiled
+    """:func:`_phase_euler`, then q[idx[i]] = r_i sin φ_i + c_i for the new state."""
+    _phase_euler(s, dt, B, omega, mu2, gamma_r, gamma_c, C)
     for i in range(s.shape[1]):
         q[idx[i]] = s[0, i] * math.sin(s[1, i]) + s[2, i]
