@@ -147,14 +147,15 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
     n = round(duration_s / backend.dt)
     diverged = None
     wall, cpu = time.perf_counter(), time.process_time()
+    blocks = loop.blocks_apply()
     try:
-        if loop.blocks_apply():
+        if blocks:
             loop.run_blocks(n)
         else:
             loop.run_steps(n)
     except SimulationDivergedError as exc:
         diverged = str(exc)
-    if loop.blocks_apply() and n:
+    if blocks and n:
         loop.leave_controller_at_last_step()
     k, fell_at = loop.k, loop.fell_at
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
@@ -171,6 +172,15 @@ def run_episode(backend: Backend, robot: Robot, controller: Controller, *, durat
 
 #: Controller time whose targets the step loop draws at once for an open-loop controller, s.
 BLOCK_S = 1.0
+
+
+def targets_in_blocks(controller: Controller, observers: Sequence[Any]) -> bool:
+    """Whether a run's targets and phases can be drawn many steps at once: the controller
+    gives them so (``open_loop_block``, where :func:`~locoframe.controller.draws_blocks`),
+    every observer says how many coming steps it has nothing to do (``quiet``), none watches
+    the targets (``on_targets``). The step loop's and the open-loop runner's rule."""
+    return (draws_blocks(controller) and not any(hasattr(o, "on_targets") for o in observers)
+            and all(hasattr(o, "quiet") for o in observers))
 
 
 class _StepLoop:
@@ -192,12 +202,8 @@ class _StepLoop:
         self.k, self.fell_at = 0, None
 
     def blocks_apply(self) -> bool:
-        """Whether the targets can be drawn a block at a time (:meth:`run_blocks`): the
-        controller gives them for many times at once (``open_loop_block``, where
-        :func:`~locoframe.controller.draws_blocks`), every observer says how many coming
-        steps it has nothing to do (``quiet``), none watches the targets."""
-        return (draws_blocks(self.controller) and not self.target_observers
-                and all(hasattr(o, "quiet") for o in self.observers))
+        """Whether the targets can be drawn a block at a time (:meth:`run_blocks`)."""
+        return targets_in_blocks(self.controller, self.observers)
 
     def run_steps(self, n: int) -> None:
         """Steps 0..n-1, each from the controller's ``step``; stops at a fall or when an

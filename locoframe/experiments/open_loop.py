@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from locoframe.backend import Backend
-from locoframe.controller import Controller, Observation, draws_blocks
+from locoframe.controller import Controller, Observation
 from locoframe.errors import LocoframeError, SimulationDivergedError
 from locoframe.experiments.episode import (
     EpisodeResult,
@@ -41,6 +41,7 @@ from locoframe.experiments.episode import (
     _displacement,
     run_episode,
     start_episode,
+    targets_in_blocks,
 )
 from locoframe.hot_loop import gc_paused
 from locoframe.perturbation import Perturbation
@@ -91,7 +92,7 @@ def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
     memo = {id(backend): backend, id(robot): robot}  # perturbations may hold these: not copied
     n = round(duration_s / dt)
     chunk = max(1, round(chunk_s / dt))
-    blocks = _blocks_apply(controller, perturbations, observers, target_observers)
+    blocks = _blocks_apply(controller, perturbations, observers)
     wall, cpu = time.perf_counter(), time.process_time()
     for c0 in range(0, n, chunk):
         m = min(chunk, n - c0)
@@ -168,15 +169,12 @@ def _hold_rollout(backend: Backend, q_target: np.ndarray, seconds: float) -> Non
 
 
 def _blocks_apply(controller: Controller, perturbations: Sequence[Perturbation],
-                  observers: Sequence[Any], target_observers: Sequence[Any]) -> bool:
+                  observers: Sequence[Any]) -> bool:
     """Whether a chunk's inputs can be drawn as whole arrays (:func:`_block_chunk`): the
-    controller gives its targets and phases for many times at once (``open_loop_block``, where
-    :func:`~locoframe.controller.draws_blocks`), every perturbation can draw a block
-    (``apply_block``; one that cannot, e.g. a push perpendicular to the torso, says so and the
-    run is not open loop), every observer says how many coming steps it has nothing to do
-    (``quiet``), none watches the targets."""
-    return (draws_blocks(controller) and not target_observers
-            and all(hasattr(o, "quiet") for o in observers)
+    targets and phases (:func:`~locoframe.experiments.episode.targets_in_blocks`) and every
+    perturbation's pushes (``apply_block``; one that cannot, e.g. a push perpendicular to the
+    torso, says so and the run is not open loop)."""
+    return (targets_in_blocks(controller, observers)
             and all(hasattr(p, "apply_block") for p in perturbations))
 
 

@@ -17,24 +17,11 @@ from locoframe.experiments.episode import EpisodeResult, hold, place_standing, r
 from locoframe.experiments.open_loop import run_open_loop
 from locoframe.perturbation import Perturbation
 from locoframe.perturbations.push import RandomPush
-from locoframe.registry import get_registry
-from locoframe.robot import Robot, load_robot
+from locoframe.robot import Robot
 from locoframe.session import make_controller, resolve_gait
 
 FIELDS = ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps", "diverged",
           "perturbation_log")
-
-
-@pytest.fixture(scope="module")
-def robot() -> Robot:
-    return load_robot(get_registry().robot_path("hoap2"))
-
-
-@pytest.fixture(scope="module")
-def backend(robot: Robot) -> MujocoBackend:
-    be = MujocoBackend()
-    be.load(robot)
-    return be
 
 
 def _sine(robot: Robot) -> Controller:

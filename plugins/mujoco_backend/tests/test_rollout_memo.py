@@ -13,14 +13,8 @@ from locoframe.analysis.sampler import PoincareSampler
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
 from locoframe.perturbations.push import RandomPush
-from locoframe.registry import get_registry
-from locoframe.robot import Robot, load_robot
+from locoframe.robot import Robot
 from locoframe.session import make_controller, make_indicators, resolve_gait
-
-
-@pytest.fixture(scope="module")
-def robot() -> Robot:
-    return load_robot(get_registry().robot_path("hoap2"))
 
 
 @pytest.fixture()

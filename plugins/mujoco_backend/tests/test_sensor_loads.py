@@ -5,27 +5,13 @@ walk, and the feedback controller's run is unchanged by it (real MuJoCo)."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from locoframe_mujoco.backend import MujocoBackend
 
 from locoframe.experiments.episode import run_episode
 from locoframe.perturbations.push import RandomPush
-from locoframe.registry import get_registry
-from locoframe.robot import Robot, load_robot
+from locoframe.robot import Robot
 from locoframe.sensors import RobotSensors
 from locoframe.session import make_controller, resolve_gait
-
-
-@pytest.fixture(scope="module")
-def robot() -> Robot:
-    return load_robot(get_registry().robot_path("hoap2"))
-
-
-@pytest.fixture(scope="module")
-def backend(robot: Robot) -> MujocoBackend:
-    be = MujocoBackend()
-    be.load(robot)
-    return be
 
 
 class _Compare:
