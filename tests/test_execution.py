@@ -137,6 +137,37 @@ def test_a_corrupt_config_is_one_clear_error(tmp_path) -> None:
         run_stability(tmp_path, **SWEEP)
 
 
+_FORKING_WRITER = """
+import os, sys, time
+from locoframe.execution import RunStore
+with RunStore(sys.argv[1], {"a": 1}):
+    child = os.fork()
+    if child == 0:  # a worker that outlives its parent
+        time.sleep(60)
+        os._exit(0)
+    print(child, flush=True)
+    time.sleep(60)
+"""
+
+
+def test_a_killed_writers_lock_is_free_while_its_forked_worker_lives(tmp_path) -> None:
+    """Only the writing process holds the lock: once it is killed the folder can be resumed,
+    even while a worker it forked is still alive (the processes executor forks)."""
+    proc = subprocess.Popen([sys.executable, "-c", _FORKING_WRITER, str(tmp_path)],
+                            stdout=subprocess.PIPE, text=True)
+    child = int(proc.stdout.readline())
+    try:
+        with pytest.raises(StoreLockedError):
+            RunStore(tmp_path, {"a": 1}).__enter__()
+        proc.kill()
+        proc.wait()
+        os.kill(child, 0)  # the worker is still alive
+        with RunStore(tmp_path, {"a": 1}):
+            pass
+    finally:
+        os.kill(child, signal.SIGKILL)
+
+
 def test_a_second_writer_is_refused_naming_the_holder(tmp_path) -> None:
     with RunStore(tmp_path, {"a": 1}):
         other = subprocess.run(

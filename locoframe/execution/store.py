@@ -18,6 +18,7 @@ is an error naming the file.
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import os
@@ -36,6 +37,23 @@ from locoframe.json_safe import json_safe
 
 class StoreLockedError(LocoframeError):
     """Another process is writing into the same folder."""
+
+
+#: Lock descriptors of the stores open in this process.
+_HELD_LOCKS: set[int] = set()
+
+
+def _drop_locks_in_child() -> None:
+    """A forked worker (the processes executor forks) closes its copies of the store locks:
+    a flock lives while any copy is open, so a worker still exiting after its parent was
+    killed would otherwise keep the folder locked against the resume."""
+    for fd in _HELD_LOCKS:
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _HELD_LOCKS.clear()
+
+
+os.register_at_fork(after_in_child=_drop_locks_in_child)
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -86,12 +104,14 @@ class RunStore:
 
     def __exit__(self, *exc: object) -> None:
         if self._lock_fd is not None:
+            _HELD_LOCKS.discard(self._lock_fd)
             os.close(self._lock_fd)  # releases the flock
             self._lock_fd = None
 
     def _lock(self) -> None:
         """Take the folder's lock, or refuse naming the process that holds it. The kernel
-        drops a flock when its process dies, so a killed run's lock is taken over."""
+        drops a flock when its process dies, so a killed run's lock is taken over (forked
+        workers do not hold it: :func:`_drop_locks_in_child`)."""
         path = self.out / ".lock"
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
         try:
@@ -104,6 +124,7 @@ class RunStore:
         os.ftruncate(fd, 0)
         os.write(fd, f"pid {os.getpid()} on {socket.gethostname()}".encode())
         self._lock_fd = fd
+        _HELD_LOCKS.add(fd)
 
     def _recover(self) -> dict[str, dict[str, Any]]:
         """Finished runs (id -> record) from the run files; repairs the index."""
