@@ -176,6 +176,7 @@ class PickConfig(CommandConfig):
     out: str | None = Field(None, description="gait file (default DIR/picked-<duration>s.toml)")
     name: str | None = Field(None, description="the gait's name (default: the file's stem)")
     workers: int | None = Field(None, ge=1)
+    force: bool = Field(False, description="replace an existing gait file")
 
 
 class CpgPlotConfig(CommandConfig):
@@ -232,6 +233,8 @@ class RobotCommandConfig(CommandConfig):
     name: str | None = None
     visual_meshes: bool = True
     verify: bool = True
+    force: bool = False
+    asset_root: list[str] = Field(default_factory=list)
     target: str | None = None
     backends: list[str] | None = Field(None, min_length=1)
 
@@ -353,6 +356,8 @@ def _parser() -> argparse.ArgumentParser:
     pick.add_argument("--out", help="gait file to write (default DIR/picked-<duration>s.toml)")
     pick.add_argument("--name", help="the gait's name (default: the file's stem)")
     pick.add_argument("--workers", type=int, help="processes (default: one per core)")
+    pick.add_argument("--force", action="store_const", const=True,
+                      help="replace the gait file if it exists")
     rep = sub.add_parser("report", parents=[common],
                          help="report.html and report.md of a stability sweep folder, or "
                               "several sweeps side by side (--out)")
@@ -405,6 +410,11 @@ def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
                       const=False, default=None, help="leave visual meshes out of the copy")
     init.add_argument("--no-verify", dest="verify", action="store_const", const=False,
                       default=None, help="do not stand the draft on MuJoCo")
+    init.add_argument("--force", action="store_const", const=True,
+                      help="write into a non-empty --out, replacing files of the same names")
+    init.add_argument("--asset-root", action="append", metavar="DIR",
+                      help="a folder the model's meshes, textures and includes may also come "
+                           "from (default: only the model's folder; repeatable)")
     chk = rsub.add_parser("check", parents=[common],
                           help="stand and check on every installed engine")
     chk.add_argument("target", help="robot name or path to a robot.toml")
@@ -418,7 +428,8 @@ def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
         from locoframe.robot_init import robot_init
 
         result = robot_init(cfg.model, cfg.out, name=cfg.name,
-                            visual_meshes=cfg.visual_meshes, verify=cfg.verify)
+                            visual_meshes=cfg.visual_meshes, verify=cfg.verify,
+                            force=cfg.force, asset_roots=cfg.asset_root)
         if not cfg.json_output:
             print(f"robot {result['robot']!r}: package in {result['package']}, spec "
                   f"{result['spec']}")
@@ -689,7 +700,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
 
         result = pick_gait(Path(cfg.dir), duration_s=cfg.duration, top=cfg.top, seed=cfg.seed,
                            out=Path(cfg.out) if cfg.out else None, name=cfg.name,
-                           workers=cfg.workers, command="locoframe " + " ".join(args.argv))
+                           workers=cfg.workers, command="locoframe " + " ".join(args.argv),
+                           force=cfg.force)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "report":

@@ -33,11 +33,8 @@ What it cannot decide it says (``undecided``), and the spec gets a comment there
 
 from __future__ import annotations
 
-import json
 import math
-import re
-import shutil
-import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,9 +44,13 @@ import numpy as np
 from locoframe.backend import GRAVITY
 from locoframe.errors import ConfigError
 from locoframe.model import read_model
+from locoframe.model.assets import AssetRoots
 from locoframe.model.dynamics import free_joint_inertia, mass_matrix
 from locoframe.model.tree import RobotModel
+from locoframe.robot_package import check_out, slug, spec_text, write_package
 from locoframe.urdf import Joint
+
+__all__ = ["Draft", "draft", "robot_init", "spec_text", "write_package"]
 
 DT = 1e-3
 SOLE_BAND_M = 5e-4  # footprint: geometry points this close to the lowest point, m
@@ -78,6 +79,7 @@ class Draft:
     standing_height: float
     undecided: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    roots: AssetRoots | None = None  # where the model's files may come from
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -89,8 +91,14 @@ class Draft:
                 "undecided": self.undecided, "notes": self.notes}
 
 
-def _slug(text: str) -> str:
-    return re.sub(r"[^a-z0-9_]+", "_", text.lower()).strip("_") or "robot"
+def _free_key(taken: dict[str, Any], key: str) -> str:
+    """``key``, or ``key_2``, ``key_3`` ... if taken (two joints whose names give one slug keep
+    a role each)."""
+    k, n = key, 1
+    while k in taken:
+        n += 1
+        k = f"{key}_{n}"
+    return k
 
 
 def _world_axis(model: RobotModel, poses: dict, j: Joint) -> np.ndarray:
@@ -179,7 +187,7 @@ def _leg_roles(model: RobotModel, q: dict[str, float], leg: list[Joint], prefix:
         out["hip_yaw"] = yaw[0][0], yaw[0][2]
         extra += yaw[1:]
     for j, kind, sign in extra:
-        out[f"extra_{_slug(j.name)}"] = j, sign
+        out[_free_key(out, f"extra_{slug(j.name)}")] = j, sign
         undecided.append(f"{prefix} leg: joint {j.name!r} ({kind}) has no standard role")
     return {(f"{prefix}_{r}" if not r.startswith("extra_") else r[6:]): v
             for r, v in out.items()}
@@ -228,9 +236,13 @@ def _sole(model: RobotModel, q: dict[str, float], link: str, undecided: list[str
             "_world_rect": (lo, hi)}
 
 
-def draft(model_path: str | Path, name: str | None = None) -> Draft:
-    """Decide everything ``robot init`` can from the model; see the module docstring."""
-    model = read_model(model_path)
+def draft(model_path: str | Path, name: str | None = None,
+          asset_roots: Iterable[str | Path] = ()) -> Draft:
+    """Decide everything ``robot init`` can from the model; see the module docstring. The
+    model may read files only inside its folder (its ROS package for ``package://`` paths)
+    and ``asset_roots`` (:mod:`locoframe.model.assets`)."""
+    roots = AssetRoots.of(model_path, asset_roots)
+    model = read_model(model_path, roots)
     undecided: list[str] = []
     notes = list(model.notes)
     movable = [j for j in model.joints if j.type in ("revolute", "continuous")]
@@ -251,16 +263,17 @@ def draft(model_path: str | Path, name: str | None = None) -> Draft:
         kind = ("roll", "pitch", "yaw")[int(np.argmax(np.abs(a)))]
         role = f"torso_{kind}"
         if role in roles:
-            role = _slug(j.name)
-        roles[role] = j, 1 if a[BODY_AXES[kind]] > 0 else -1
+            role = slug(j.name)
+        roles[_free_key(roles, role)] = j, 1 if a[BODY_AXES[kind]] > 0 else -1
     for side, prefix in (("left", "l"), ("right", "r")):
         own = [j for j in chains[side] if j not in shared and j.type in ("revolute",
                                                                          "continuous")]
-        roles.update(_leg_roles(model, zero, own, prefix, undecided))
+        for role, v in _leg_roles(model, zero, own, prefix, undecided).items():
+            roles[_free_key(roles, role)] = v
     used = {j.name for j, _ in roles.values()}
     for j in movable:
         if j.name not in used:
-            roles[_slug(j.name)] = j, 1
+            roles[_free_key(roles, slug(j.name))] = j, 1
     # standing posture and height
     standing: dict[str, float] = {}
     q = dict(zero)
@@ -331,9 +344,13 @@ def draft(model_path: str | Path, name: str | None = None) -> Draft:
     for f in soles.values():
         f.pop("_world_rect")
     fall = {"min_torso_height_m": _sig(0.5 * height), "max_tilt_rad": 1.0}
-    return Draft(model=model, name=_slug(name or model.name), torso=model.root, feet=soles,
-                 roles=role_out, standing=standing, fall=fall, standing_height=height,
-                 undecided=undecided, notes=notes)
+    robot = slug(name or model.name)
+    if robot != (name or model.name):
+        notes.append(f"robot name {name or model.name!r} written as {robot!r} (lower-case "
+                     "letters, digits and _)")
+    return Draft(model=model, name=robot, torso=model.root, feet=soles, roles=role_out,
+                 standing=standing, fall=fall, standing_height=height, undecided=undecided,
+                 notes=notes, roots=roots)
 
 
 def _sig(v: float, digits: int = 4) -> float:
@@ -342,146 +359,15 @@ def _sig(v: float, digits: int = 4) -> float:
     return float(f"{v:.{digits}g}")
 
 
-def _toml_value(v: Any) -> str:
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    return repr(v)
-
-
-def spec_text(d: Draft, model_ref: str) -> str:
-    """The drafted ``robot.toml``."""
-    m = d.model
-    desc = f"{m.name}: {len(d.roles)} joints, {m.total_mass:.3f} kg (drafted by robot init)"
-    lines = [f"# Robot spec drafted by `locoframe robot init` from {m.path.name}; the rules are "
-             "in docs/robots.md.",
-             *(f"# NOT DECIDED: {u}" for u in d.undecided),
-             f"name = {_toml_value(d.name)}",
-             f"description = {_toml_value(desc)}",
-             f"model = {_toml_value(model_ref)}",
-             f"torso_link = {_toml_value(d.torso)}", "",
-             "# torso origin below half its standing height, or tilted more than 1 rad",
-             "[fall]", *(f"{k} = {_toml_value(v)}" for k, v in d.fall.items()), ""]
-    for side in ("left", "right"):
-        f = d.feet[side]
-        lines += ["# sole: the footprint of the foot's lowest collision geometry, sole frame = "
-                  "world axes standing", "[[feet]]", f"side = {_toml_value(side)}"]
-        lines += [f"{k} = {_toml_value(f[k])}" for k in ("link", "sole_center", "sole_size",
-                                                        "sole_rpy", "sensors")]
-        lines.append("")
-    lines += ["[standing]", *(f"{k} = {_toml_value(v)}" for k, v in d.standing.items()), ""]
-    lines += ["# gains: I = 1/(M^-1)_ii standing, kp = min(kp_max, 0.3 I/dt^2), "
-              "kd = min(kd_max, 0.6 I/dt), dt = 1 ms"]
-    for role, v in d.roles.items():
-        lines += [f"[joints.{role}]", *(f"{k} = {_toml_value(x)}" for k, x in v.items()), ""]
-    return "\n".join(lines)
-
-
-def _copy_model(model: RobotModel, dest: Path, visual_meshes: bool) -> str:
-    """Copy the model file and its meshes into ``dest``; the model's path relative to it."""
-    from locoframe.model.urdf_reader import mujoco_meshdir, resolve_mesh
-
-    dest.mkdir(parents=True, exist_ok=True)
-    copied: dict[Path, str] = {}  # source mesh -> its name in model/meshes/
-
-    def copy_mesh(src: Path) -> str:
-        if src not in copied:
-            copied[src] = _mesh_name(src, set(copied.values()))
-            (dest / "meshes").mkdir(exist_ok=True)
-            shutil.copy2(src, dest / "meshes" / copied[src])
-        return f"meshes/{copied[src]}"
-
-    if model.format == "mjcf":  # one file (includes inlined), its assets in meshes/
-        from locoframe.model.mjcf_reader import self_contained
-
-        self_contained(model.path, copy_mesh).write(dest / model.path.name, encoding="unicode",
-                                                    xml_declaration=True)
-        return f"model/{model.path.name}"
-    tree = ET.parse(model.path)
-    root = tree.getroot()
-    meshdir = mujoco_meshdir(root)
-    for comp in root.findall("mujoco/compiler"):
-        for key in ("meshdir", "assetdir"):
-            comp.attrib.pop(key, None)
-    for link in root.findall("link"):
-        for vis in link.findall("visual"):
-            if not visual_meshes and vis.find("geometry/mesh") is not None:
-                link.remove(vis)
-        for mesh in link.iter("mesh"):
-            mesh.set("filename", copy_mesh(resolve_mesh(mesh.get("filename"), model.path,
-                                                        meshdir)))
-    tree.write(dest / model.path.name, encoding="unicode", xml_declaration=True)
-    return f"model/{model.path.name}"
-
-
-def _mesh_name(src: Path, taken: set[str]) -> str:
-    """A file name in the flat ``model/meshes/`` for ``src``, unique among ``taken``: its own
-    name, else prefixed with its folders (two meshes called ``base_link.STL`` in ``torso/`` and
-    ``gripper/`` become ``base_link.STL`` and ``gripper_base_link.STL``), else numbered."""
-    name = src.name
-    for folder in src.parents:
-        if name.lower() not in {t.lower() for t in taken}:
-            return name
-        if not folder.name:
-            break
-        name = f"{_slug(folder.name)}_{name}"
-    k = 2
-    while f"{k}_{src.name}".lower() in {t.lower() for t in taken}:
-        k += 1
-    return f"{k}_{src.name}"
-
-
-def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
-                  license_file: str | Path | None = None) -> Path:
-    """Write the installable robot package into ``out``; returns the spec path."""
-    out = Path(out)
-    pkg = f"locoframe_robot_{d.name}"
-    root = out / pkg
-    if (root / "robot.toml").exists():
-        raise ConfigError(f"{root / 'robot.toml'} exists; robot init does not overwrite a "
-                          "package (remove it or choose another --out)")
-    root.mkdir(parents=True, exist_ok=True)
-    ref = _copy_model(d.model, root / "model", visual_meshes)
-    (root / "gaits").mkdir(exist_ok=True)
-    (root / "gaits" / ".keep").write_text("")
-    spec = root / "robot.toml"
-    spec.write_text(spec_text(d, ref) + "\n")
-    (root / "__init__.py").write_text(f'"""The {d.name} robot for locoframe."""\n')
-    (root / "plugin.py").write_text(
-        f'"""Registers the {d.name} robot spec with locoframe."""\n\n'
-        "from pathlib import Path\n\nfrom locoframe.hookspecs import hookimpl\n\n\n"
-        "@hookimpl\ndef locoframe_register_robots() -> list[Path]:\n"
-        f'    """The {d.name} robot spec."""\n'
-        '    return [Path(__file__).parent / "robot.toml"]\n')
-    (out / "pyproject.toml").write_text(
-        '[build-system]\nrequires = ["setuptools>=77"]\nbuild-backend = "setuptools.build_meta"\n'
-        f'\n[project]\nname = "{pkg.replace("_", "-")}"\nversion = "0.1.0"\n'
-        f'description = "The {d.name} robot for locoframe (drafted by robot init)"\n'
-        'requires-python = ">=3.10"\ndependencies = ["locoframe"]\n\n'
-        f'[project.entry-points.locoframe]\n{d.name} = "{pkg}.plugin"\n\n'
-        f'[tool.setuptools]\npackages = ["{pkg}"]\n\n'
-        f'[tool.setuptools.package-data]\n{pkg} = ["robot.toml", "model/*", "model/meshes/*", '
-        '"gaits/*", "*.md", "LICENSE*"]\n')
-    if license_file:
-        shutil.copy2(license_file, root / Path(license_file).name)
-    readme = [f"# {d.name} for locoframe", "",
-              f"Drafted by `locoframe robot init {d.model.path.name}`. Install with "
-              f"`pip install {out}`; then `locoframe robot check {d.name}`.", "",
-              "## What robot init could not decide", "",
-              *(f"- {u}" for u in d.undecided or ["(nothing)"]), "", "## Notes", "",
-              *(f"- {n}" for n in d.notes or ["(none)"]), ""]
-    (root / "README.md").write_text("\n".join(readme))
-    return spec
-
-
 def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
-               visual_meshes: bool = True, verify: bool = True) -> dict[str, Any]:
-    """Draft, write, and (if MuJoCo is installed) stand the robot on MuJoCo for 3 s."""
-    d = draft(model, name)
-    spec = write_package(d, out, visual_meshes=visual_meshes)
+               visual_meshes: bool = True, verify: bool = True, force: bool = False,
+               asset_roots: Iterable[str | Path] = ()) -> dict[str, Any]:
+    """Draft, write, and (if MuJoCo is installed) stand the robot on MuJoCo for 3 s. ``out``
+    must be new or empty unless ``force``; the model's files must lie inside its roots
+    (:func:`draft`). Every check comes before anything is written."""
+    check_out(Path(out), force)
+    d = draft(model, name, asset_roots)
+    spec = write_package(d, out, visual_meshes=visual_meshes, force=force)
     result = d.summary() | {"spec": str(spec), "package": str(Path(out))}
     if verify:
         result["mujoco_stand"] = _verify_stand(spec)

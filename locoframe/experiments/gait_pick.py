@@ -7,23 +7,26 @@ minimum over its engines), walks each for ``duration_s`` on every engine of the 
 the one that falls on none of them with the largest forward distance (the minimum over the
 engines). The gait file it writes carries its provenance as comments: the search's configuration
 and engine versions, the candidate's iteration, particle and fitness, the re-check and the
-command. When no candidate walks the horizon, nothing is written and the result says so.
+command. When no candidate walks the horizon, nothing is written and the result says so. An
+existing gait file is never replaced unless ``force`` (checked before anything is walked).
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
 from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
 from locoframe.errors import ConfigError
 from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
-from locoframe.execution.store import read_json
-from locoframe.experiments.gait_search import write_gait
+from locoframe.execution.store import read_json, write_atomic
+from locoframe.experiments.gait_search import gait_text
 from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import Session
+from locoframe.toml_text import toml_comment
 
 
 def walk_vector(session: Session, job: dict[str, Any]) -> dict[str, Any]:
@@ -62,12 +65,15 @@ def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, A
 
 def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: int = 0,
               out: Path | None = None, name: str | None = None, executor: str = "processes",
-              workers: int | None = None, command: str | None = None) -> dict[str, Any]:
+              workers: int | None = None, command: str | None = None,
+              force: bool = False) -> dict[str, Any]:
     """Re-check the best candidates over ``duration_s`` and write the winner (module doc)."""
     config, cands = candidates(search, top)
     if not cands:
         raise ConfigError("the search has no finished evaluation yet", file=str(search),
                           field="dir")
+    path = out or search / f"picked-{duration_s:g}s.toml"
+    check_new_file(path, force)
     engines = config.get("backends") or [config["backend"]]
     settings = config.get("settings") or {}
     multi = "backends" in config
@@ -95,16 +101,16 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
                           f"on {', '.join(engines)} without a fall")
         return result
     win = max(good, key=lambda c: c["recheck_forward_m"])
-    path = out or search / f"picked-{duration_s:g}s.toml"
     gait_name = name or path.stem
     robot = load_robot(get_registry().robot_path(config["robot"]))
     gait = SineGait.from_vector(win["x"], frequency_hz=config["frequency_hz"], name=gait_name,
                                 **robot_gait_defaults(robot))
-    write_gait(path, gait, f"{'+'.join(engines)} {config['frequency_hz']:g} Hz: search "
-               f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
+    text = gait_text(gait, f"{'+'.join(engines)} {config['frequency_hz']:g} Hz: search "
+                     f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
     command = command or f"pick_gait({str(search)!r}, duration_s={duration_s!r}, top={top})"
-    path.write_text(_provenance(search, config, win, engines, duration_s, seed, command)
-                    + path.read_text())
+    check_new_file(path, force)
+    write_atomic(path, _provenance(search, config, win, engines, duration_s, seed, command)
+                 + text)
     result["picked"] = {**win, "file": str(path)}
     return result
 
@@ -128,4 +134,17 @@ def _provenance(search: Path, config: dict[str, Any], win: dict[str, Any],
         f"re-checked: {duration_s:g} s, seed {seed}, no fall: {walks} forward",
         f"command: {command}",
     ]
-    return "".join(f"# {line}\n" for line in lines)
+    return "".join(toml_comment(line) + "\n" for line in lines)
+
+
+def check_new_file(path: Path, force: bool) -> None:
+    """Refuse to write ``path`` if it exists (a symlink too) unless ``force``, or if it is a
+    folder or its folder does not exist."""
+    if path.is_dir():
+        raise ConfigError(f"{path} is a folder; expected the gait file to write", field="out")
+    if os.path.lexists(path) and not force:
+        raise ConfigError(f"{path} exists; pick does not overwrite a file (--force replaces "
+                          "it)", field="out")
+    if not path.parent.is_dir():
+        raise ConfigError(f"{path.parent} is not a folder; the gait file goes into an "
+                          "existing one", field="out")

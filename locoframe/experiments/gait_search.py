@@ -33,6 +33,7 @@ from locoframe.execution.store import read_json, write_atomic
 from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
 from locoframe.session import Session
+from locoframe.toml_text import toml_pair
 
 
 def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]] | None = None
@@ -271,11 +272,16 @@ def run_search(out: Path, *, workers: int | None = None, executor: str | Executo
 
 def write_gait(path: Path, gait: SineGait, description: str) -> None:
     """Write a gait file, parameters at full precision (repr of the floats)."""
-    lines = [f'name = "{gait.name}"', f'description = "{description}"',
+    path.write_text(gait_text(gait, description))
+
+
+def gait_text(gait: SineGait, description: str) -> str:
+    """The gait file's text (names and description escaped: :mod:`locoframe.toml_text`)."""
+    lines = [toml_pair("name", gait.name), toml_pair("description", description),
              f"frequency_hz = {gait.frequency_hz!r}", f"startup_s = {gait.startup_s!r}",
              f"torso_pitch_rad = {gait.torso_pitch_rad!r}", ""]
     for joint in ("hip_roll", "hip_pitch", "knee", "ankle_pitch"):
         s = getattr(gait, joint)
         lines += [f"[{joint}]", f"amplitude = {s.amplitude!r}", f"phase = {s.phase!r}",
                   f"offset = {s.offset!r}", ""]
-    path.write_text("\n".join(lines))
+    return "\n".join(lines)

@@ -11,6 +11,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from locoframe.errors import ModelLoadError
+from locoframe.model.assets import AssetRoots
 from locoframe.model.geometry import Geom
 from locoframe.model.tree import MASSLESS_KG, RobotModel
 
@@ -29,17 +30,19 @@ def model_format(path: str | Path) -> str:
     raise ModelLoadError(f"{path}: empty model file")
 
 
-def read_model(path: str | Path) -> RobotModel:
-    """A URDF (``<robot>``) or MJCF (``<mujoco>``) file as a :class:`RobotModel`."""
+def read_model(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
+    """A URDF (``<robot>``) or MJCF (``<mujoco>``) file as a :class:`RobotModel`; with
+    ``roots`` (``robot init``), every file it reads must lie inside them
+    (:mod:`locoframe.model.assets`)."""
     fmt = model_format(path)
     if fmt == "urdf":
         from locoframe.model.urdf_reader import read_urdf
 
-        return read_urdf(path)
+        return read_urdf(path, roots)
     if fmt == "mjcf":
         from locoframe.model.mjcf_reader import read_mjcf
 
-        return read_mjcf(path)
+        return read_mjcf(path, roots)
     raise ModelLoadError(f"{path}: root element is <{fmt}>, expected <robot> (URDF) or "
                          "<mujoco> (MJCF)")
 

@@ -1,13 +1,14 @@
 """Reading MJCF (MuJoCo XML) robots into a :class:`~locoframe.model.tree.RobotModel`.
 
-No engine is imported: the XML is read here, with what robot files use: ``<include>``,
-``<default>`` classes (``class``, ``childclass``, inheritance), ``<compiler angle eulerseq
-meshdir assetdir autolimits>``, body orientations as ``quat``, ``axisangle``, ``euler``,
-``xyaxes`` or ``zaxis``, ``hinge`` joints (several per body, away from the body origin),
-a ``freejoint`` on the root body, geoms (box, sphere, cylinder, capsule, mesh; ``fromto``),
-explicit inertials (``diaginertia`` or ``fullinertia``) or, without one, the inertia of the
-body's geoms as MuJoCo computes it for primitive shapes, and torque limits from the joint's
-``actuatorfrcrange`` or its actuator (``forcerange``, or a motor's ``ctrlrange`` × ``gear``).
+No engine is imported: the XML is read here, with what robot files use: ``<include>`` (a
+cycle of includes is an error), ``<default>`` classes (``class``, ``childclass``,
+inheritance), ``<compiler angle eulerseq meshdir assetdir autolimits>``, body orientations
+as ``quat``, ``axisangle``, ``euler``, ``xyaxes`` or ``zaxis``, ``hinge`` joints (several
+per body, away from the body origin), a ``freejoint`` on the root body, geoms (box, sphere,
+cylinder, capsule, mesh; ``fromto``), explicit inertials (``diaginertia`` or
+``fullinertia``) or, without one, the inertia of the body's geoms as MuJoCo computes it for
+primitive shapes, and torque limits from the joint's ``actuatorfrcrange`` or its actuator
+(``forcerange``, or a motor's ``ctrlrange`` × ``gear``).
 
 A body with several joints becomes a chain of links named ``<body>`` for the last joint and
 ``<body>::<joint>`` before it (massless, geometry-free), so each link has one joint.
@@ -26,10 +27,13 @@ from pathlib import Path
 import numpy as np
 
 from locoframe.errors import ModelLoadError
+from locoframe.model.assets import AssetRoots
 from locoframe.model.geometry import Geom
 from locoframe.model.tree import RobotModel, massless_inertial, topological
 from locoframe.urdf import Box, Inertial, Joint, axis_rotation
 
+#: Most ``<include>``s one model may inline (each file may be included more than once).
+MAX_INCLUDES = 1000
 _DEFAULTABLE = ("geom", "joint", "motor", "position", "general", "velocity", "mesh")
 
 
@@ -47,12 +51,14 @@ def _quat_matrix(q: np.ndarray) -> np.ndarray:
 
 
 class _Reader:
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, roots: AssetRoots | None = None):
         self.path = path
+        self.roots = roots
         root = self._parse(path)
         if root.tag != "mujoco":
             raise ModelLoadError(f"{path}: root element is <{root.tag}>, expected <mujoco>")
-        self._inline_includes(root, path.parent)
+        self._included = 0
+        self._inline_includes(root, (path.resolve(),))
         self.root = root
         comp: dict[str, str] = {}
         for c in root.findall("compiler"):
@@ -60,7 +66,7 @@ class _Reader:
         self.degrees = comp.get("angle", "degree") == "degree"
         self.eulerseq = comp.get("eulerseq", "xyz")
         self.autolimits = comp.get("autolimits", "true") == "true"
-        self.meshdir = path.parent / (comp.get("meshdir") or comp.get("assetdir") or "")
+        self.comp = comp
         self.defaults: dict[str, dict[str, dict[str, str]]] = {}
         self.parent_class: dict[str, str | None] = {}
         for d in root.findall("default"):
@@ -71,11 +77,23 @@ class _Reader:
             if "file" not in a:
                 raise ModelLoadError(f"{path}: <mesh {a.get('name')!r}> has no file (only "
                                      "mesh files are supported)")
-            file = self.meshdir / a["file"]
-            if not file.is_file():
-                raise ModelLoadError(f"{path}: mesh file {str(file)!r} not found")
+            file = self.asset_file("mesh", "file", a["file"])
             name = a.get("name") or Path(a["file"]).stem
-            self.meshes[name] = (file.resolve(), _floats(a.get("scale", "1 1 1")))
+            self.meshes[name] = (file, _floats(a.get("scale", "1 1 1")))
+
+    def asset_file(self, tag: str, attr: str, file: str) -> Path:
+        """The file an asset's ``attr`` names, resolved as MuJoCo does (under the compiler's
+        ``meshdir``/``texturedir``, else ``assetdir``, else beside the model), inside the
+        roots if there are any; it must exist."""
+        folder = self.comp.get(_ASSET_DIRS[tag]) or self.comp.get("assetdir") or ""
+        ref = str(Path(folder) / file)
+        src = self.path.parent / ref
+        if self.roots is not None:
+            src = self.roots.check(src, f"<{tag} {attr}>", ref, source=self.path)
+        if not src.is_file():
+            raise ModelLoadError(f"{self.path}: <{tag} {attr}> {ref!r} not found (looked for "
+                                 f"{src})")
+        return src.resolve()
 
     def _parse(self, path: Path) -> ET.Element:
         try:
@@ -83,16 +101,31 @@ class _Reader:
         except (OSError, ET.ParseError) as exc:
             raise ModelLoadError(f"{path}: cannot read MJCF: {exc}") from exc
 
-    def _inline_includes(self, el: ET.Element, base: Path) -> None:
-        for i, child in enumerate(list(el)):
-            if child.tag == "include":
-                sub = self._parse(base / child.get("file", ""))
-                el.remove(child)
-                for k, s in enumerate(list(sub)):
-                    el.insert(i + k, s)
-                self._inline_includes(el, base)
-                return
-            self._inline_includes(child, base)
+    def _inline_includes(self, el: ET.Element, chain: tuple[Path, ...]) -> None:
+        """Replace every ``<include file>`` below ``el`` by the children of that file's root
+        (its own includes first), files relative to the main model's folder as in MuJoCo;
+        ``chain``: the files being inlined, outermost first (a file in it is a cycle)."""
+        for child in list(el):
+            if child.tag != "include":
+                self._inline_includes(child, chain)
+                continue
+            ref = child.get("file", "")
+            file = self.path.parent / ref
+            if self.roots is not None:
+                file = self.roots.check(file, "<include file>", ref, source=chain[-1])
+            if file.resolve() in chain:
+                names = " -> ".join(p.name for p in (*chain, file.resolve()))
+                raise ModelLoadError(f"{chain[-1]}: <include file={ref!r}> includes itself "
+                                     f"({names}); an MJCF include may not form a cycle")
+            self._included += 1
+            if self._included > MAX_INCLUDES:
+                raise ModelLoadError(f"{self.path}: more than {MAX_INCLUDES} <include>s")
+            sub = self._parse(file)
+            self._inline_includes(sub, (*chain, file.resolve()))
+            i = list(el).index(child)
+            el.remove(child)
+            for k, s in enumerate(list(sub)):
+                el.insert(i + k, s)
 
     def _read_default(self, d: ET.Element, parent: str | None) -> None:
         name = d.get("class", "main")
@@ -239,41 +272,48 @@ def _inertial_of(rd: _Reader, body: ET.Element, geoms: list[tuple[Geom, dict]], 
     return Inertial(total, com, inertia)
 
 
-#: The asset elements that name a file, and the compiler directory MuJoCo resolves each in.
+#: The elements that name a file, and the compiler directory MuJoCo resolves each in.
 _ASSET_DIRS = {"mesh": "meshdir", "hfield": "meshdir", "skin": "meshdir",
                "texture": "texturedir"}
+#: Their attributes that name a file (a cube texture may take its six faces from six files).
+_FILE_ATTRS = {"file", "fileright", "fileleft", "fileup", "filedown", "filefront", "fileback"}
 
 
-def self_contained(path: str | Path, rename: Callable[[Path], str]) -> ET.ElementTree:
+def self_contained(path: str | Path, rename: Callable[[Path], str],
+                   roots: AssetRoots | None = None) -> ET.ElementTree:
     """The MJCF at ``path`` as one tree that needs no other XML: includes inlined, the
-    compiler's asset directories dropped, every asset file (mesh, height field, skin,
+    compiler's asset directories dropped, every file it names (mesh, height field, skin,
     texture) resolved as MuJoCo does and renamed to ``rename(source)`` (a path relative to
     where the tree will be written). An asset without a name keeps the one MuJoCo gave it,
-    its file's stem, so the geoms that refer to it still find it."""
+    its file's stem, so the geoms that refer to it still find it. With ``roots``, a file
+    outside them is an error; so is any other element naming a file (``<model file>``,
+    ``<flexcomp file>``: not copied)."""
     path = Path(path)
-    rd = _Reader(path)
-    comp: dict[str, str] = {}
+    rd = _Reader(path, roots)
     for c in rd.root.findall("compiler"):
-        comp.update(c.attrib)
         for key in ("meshdir", "texturedir", "assetdir"):
             c.attrib.pop(key, None)
-    for asset in rd.root.iter("asset"):
-        for el in asset:
-            if el.tag not in _ASSET_DIRS or "file" not in el.attrib:
-                continue
-            folder = comp.get(_ASSET_DIRS[el.tag]) or comp.get("assetdir") or ""
-            src = (path.parent / folder / el.get("file", "")).resolve()
-            if not src.is_file():
-                raise ModelLoadError(f"{path}: <{el.tag}> file {str(src)!r} not found")
+    for el in rd.root.iter():
+        attrs = [a for a in el.attrib if a.startswith("file")]
+        if not attrs:
+            continue
+        if el.tag not in _ASSET_DIRS or not set(attrs) <= _FILE_ATTRS:
+            raise ModelLoadError(f"{path}: <{el.tag} {' '.join(attrs)}>: a file robot init "
+                                 "does not copy (it copies mesh, height-field, skin and "
+                                 "texture files)")
+        if "file" in el.attrib:
             el.set("name", el.get("name") or Path(el.get("file", "")).stem)
-            el.set("file", rename(src))
+        for a in attrs:
+            el.set(a, rename(rd.asset_file(el.tag, a, el.get(a, ""))))
     return ET.ElementTree(rd.root)
 
 
-def read_mjcf(path: str | Path) -> RobotModel:
-    """Parse an MJCF robot; anything unsupported raises :class:`ModelLoadError` naming it."""
+def read_mjcf(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
+    """Parse an MJCF robot; anything unsupported raises :class:`ModelLoadError` naming it.
+    With ``roots``, an include or mesh outside them is an error
+    (:mod:`locoframe.model.assets`)."""
     path = Path(path)
-    rd = _Reader(path)
+    rd = _Reader(path, roots)
     wb = rd.root.find("worldbody")
     bodies = [] if wb is None else wb.findall("body")
     if len(bodies) != 1:

@@ -11,7 +11,8 @@ On top of :mod:`locoframe.urdf` (whose inertial and joint checks it reuses), thi
   looked for);
 * mesh file names relative to the URDF, to the ``meshdir`` of the ``<mujoco>`` block, absolute,
   ``file://`` or ``package://pkg/...`` (found in a folder ``pkg`` next to or above the URDF, on
-  ``ROS_PACKAGE_PATH``, or ``pkg`` being the URDF's own folder or one above it);
+  ``ROS_PACKAGE_PATH``, or ``pkg`` being the URDF's own folder or one above it); given
+  :class:`~locoframe.model.assets.AssetRoots` (``robot init``), only files inside them;
 * links without ``<inertial>``, or with an all-zero one (``<mass value="0">`` and a zero
   ``<inertia>``: the way many URDFs mark a frame-only link) (listed in ``massless``; given
   :data:`MASSLESS_KG` everywhere);
@@ -29,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from locoframe.errors import ModelLoadError
+from locoframe.model.assets import AssetRoots
 from locoframe.model.geometry import Geom
 from locoframe.model.tree import RobotModel, massless_inertial, topological
 from locoframe.urdf import Box, Joint, _inertial, _joint, _vec, parse_urdf_root, rpy_matrix
@@ -45,34 +47,40 @@ def mujoco_meshdir(root: ET.Element) -> str | None:
     return None
 
 
-def resolve_mesh(filename: str, urdf: Path, meshdir: str | None = None) -> Path:
-    """The mesh file a URDF ``<mesh filename>`` means (see the module docstring)."""
+def resolve_mesh(filename: str, urdf: Path, meshdir: str | None = None,
+                 roots: AssetRoots | None = None, what: str = "<mesh filename>") -> Path:
+    """The file a URDF ``<mesh filename>`` (or ``<texture filename>``) means (see the module
+    docstring), resolved. With ``roots`` (``robot init``), a file outside them is a
+    :class:`~locoframe.errors.ConfigError` naming ``what`` and ``filename``."""
     base = urdf.parent
-    tried: list[Path] = []
+    tried: list[tuple[Path, Path | None]] = []  # candidate, the ROS package folder it is in
+    ref = filename
     if filename.startswith("file://"):
         filename = filename[len("file://"):]
     if filename.startswith("package://"):
         pkg, _, rest = filename[len("package://"):].partition("/")
-        roots = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+        ros = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
         for folder in (base, *base.parents):
             if folder.name == pkg:
-                tried.append(folder / rest)
-            tried.append(folder / pkg / rest)
-        tried += [r / pkg / rest for r in roots] + [base / rest]
+                tried.append((folder / rest, folder))
+            tried.append((folder / pkg / rest, folder / pkg))
+        tried += [(r / pkg / rest, r / pkg) for r in ros] + [(base / rest, None)]
     else:
         p = Path(filename)
         if p.is_absolute():
-            tried.append(p)
+            tried.append((p, None))
         else:
-            tried.append(base / p)
+            tried.append((base / p, None))
             if meshdir:
-                tried.append(base / meshdir / p)
-                tried.append(base / meshdir / p.name)
-    for cand in tried:
+                tried.append((base / meshdir / p, None))
+                tried.append((base / meshdir / p.name, None))
+    for cand, package in tried:
         if cand.is_file():
+            if roots is not None:
+                return roots.check(cand, what, ref, source=urdf, package=package)
             return cand.resolve()
-    raise ModelLoadError(f"{urdf}: mesh {filename!r} not found; looked in "
-                         f"{', '.join(str(t) for t in tried[:6])}")
+    raise ModelLoadError(f"{urdf}: {what} {ref!r} not found; looked in "
+                         f"{', '.join(str(t) for t, _ in tried[:6])}")
 
 
 def _zero_inertial(link: ET.Element) -> bool:
@@ -104,8 +112,8 @@ def _read_joint(path: Path, el: ET.Element) -> Joint:
     return _joint(path, el)
 
 
-def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collision"
-           ) -> tuple[Geom, ...]:
+def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collision",
+           roots: AssetRoots | None = None) -> tuple[Geom, ...]:
     out = []
     for k, col in enumerate(link.findall(tag)):
         geo = col.find("geometry")
@@ -132,7 +140,8 @@ def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collis
                     size = np.repeat(size, 3)
                 ok = size.shape == (3,) and bool(shape.get("filename"))
                 if ok:
-                    mesh = resolve_mesh(shape.get("filename"), path, meshdir)
+                    mesh = resolve_mesh(shape.get("filename"), path, meshdir, roots,
+                                        f"link {link.get('name')!r} <{tag}> <mesh filename>")
             else:
                 raise ModelLoadError(f"{where}: unknown geometry <{shape.tag}>; known: box, "
                                      "sphere, cylinder, capsule, mesh")
@@ -151,8 +160,9 @@ def _geoms(path: Path, link: ET.Element, meshdir: str | None, tag: str = "collis
     return tuple(out)
 
 
-def read_urdf(path: str | Path) -> RobotModel:
-    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`."""
+def read_urdf(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
+    """Parse a URDF file; a file that does not parse raises :class:`ModelLoadError`. With
+    ``roots``, a mesh outside them is an error (:mod:`locoframe.model.assets`)."""
     path = Path(path)
     root = parse_urdf_root(path)
     meshdir = mujoco_meshdir(root)
@@ -203,7 +213,7 @@ def read_urdf(path: str | Path) -> RobotModel:
                      + (f" (or with mass 0 and inertia 0: {len(zero_mass)})" if zero_mass else "")
                      + f" get {massless_inertial().mass} kg on every engine: "
                      f"{', '.join(massless[:8])}" + (" ..." if len(massless) > 8 else ""))
-    geoms = {el.get("name"): _geoms(path, el, meshdir) for el in link_els}
+    geoms = {el.get("name"): _geoms(path, el, meshdir, roots=roots) for el in link_els}
     boxes = {n: tuple(Box(g.xyz, g.size) for g in gs
                       if g.kind == "box" and np.array_equal(g.rot, np.eye(3)))
              for n, gs in geoms.items()}

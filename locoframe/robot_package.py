@@ -1,0 +1,282 @@
+"""The installable robot package ``robot init`` writes (docs/robots.md §2).
+
+``DIR/pyproject.toml`` and ``DIR/locoframe_robot_<name>/`` with ``robot.toml``, ``model/``
+(the model file and the files it names, flat in ``model/meshes/``), ``plugin.py``,
+``__init__.py``, ``gaits/`` and ``README.md``. What it guarantees (docs/security.md):
+
+* every file the model names is resolved and checked against the model's roots
+  (:mod:`locoframe.model.assets`) before anything is written;
+* ``DIR`` must be new or empty, unless ``force`` (then files of the same names are replaced);
+* nothing is written through a symlink, and a failure removes what this call created;
+* every name written into TOML goes through :mod:`locoframe.toml_text`; the Python package and
+  entry point use the robot's name only as a slug (lower-case letters, digits, ``_``), and the
+  copied files' names keep only letters, digits, ``.``, ``_`` and ``-``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import xml.etree.ElementTree as ET
+from contextlib import suppress
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, BinaryIO
+
+from locoframe.errors import ConfigError
+from locoframe.model.assets import AssetRoots
+from locoframe.model.tree import RobotModel
+from locoframe.toml_text import toml_comment, toml_key, toml_pair
+
+if TYPE_CHECKING:
+    from locoframe.robot_init import Draft
+
+_SLUG = re.compile(r"[a-z0-9_]+")
+_UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")
+
+
+def slug(text: str) -> str:
+    """``text`` as a name of lower-case letters, digits and ``_`` (never empty)."""
+    return re.sub(r"[^a-z0-9_]+", "_", text.lower()).strip("_") or "robot"
+
+
+def safe_file_name(name: str) -> str:
+    """``name`` with every character but letters, digits, ``.``, ``_`` and ``-`` replaced by
+    ``_``, no leading dot (never a path, a quote or a newline)."""
+    return _UNSAFE_FILE_CHAR.sub("_", name).lstrip(".") or "file"
+
+
+def check_out(out: Path, force: bool) -> None:
+    """Refuse an ``--out`` that is not a folder, or one that holds files (unless ``force``)."""
+    if os.path.lexists(out) and not out.is_dir():
+        raise ConfigError(f"{out} is not a folder; expected a new or empty folder for the "
+                          "package", field="out")
+    if out.is_dir() and any(out.iterdir()) and not force:
+        raise ConfigError(f"{out} is not empty; robot init writes a package only into a new "
+                          "or empty folder (--force writes into it, replacing files of the "
+                          "same names)", field="out")
+
+
+@dataclass
+class ModelCopy:
+    """The package's copy of the model: its tree, file name, and the files it names
+    (source -> name in ``model/meshes/``)."""
+
+    tree: ET.ElementTree
+    name: str
+    files: dict[Path, str]
+
+
+def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool) -> ModelCopy:
+    """Resolve and check every file the model names (nothing is written); the copy's tree
+    names each by its place in ``model/meshes/``."""
+    from locoframe.model.mjcf_reader import self_contained
+    from locoframe.model.urdf_reader import mujoco_meshdir, resolve_mesh
+
+    files: dict[Path, str] = {}
+
+    def rename(src: Path) -> str:
+        if src not in files:
+            files[src] = _mesh_name(src, set(files.values()))
+        return f"meshes/{files[src]}"
+
+    name = safe_file_name(model.path.name)
+    if model.format == "mjcf":  # one file (includes inlined), its assets in meshes/
+        return ModelCopy(self_contained(model.path, rename, roots), name, files)
+    tree = ET.parse(model.path)
+    root = tree.getroot()
+    meshdir = mujoco_meshdir(root)
+    for comp in root.findall("mujoco/compiler"):
+        for key in ("meshdir", "assetdir", "texturedir"):
+            comp.attrib.pop(key, None)
+    places = [(f"link {link.get('name')!r} ", link) for link in root.findall("link")]
+    for link in root.findall("link"):
+        for vis in link.findall("visual"):
+            if not visual_meshes and vis.find("geometry/mesh") is not None:
+                link.remove(vis)
+    places += [("", mat) for mat in root.findall("material")]
+    for where, el in places:
+        for ref in el.iter():
+            if ref.tag in ("mesh", "texture") and "filename" in ref.attrib:
+                src = resolve_mesh(ref.get("filename"), model.path, meshdir, roots,
+                                   f"{where}<{ref.tag} filename>")
+                ref.set("filename", rename(src))
+    return ModelCopy(tree, name, files)
+
+
+def _mesh_name(src: Path, taken: set[str]) -> str:
+    """A file name in the flat ``model/meshes/`` for ``src``, unique among ``taken``: its own
+    (safe) name, else prefixed with its folders (two meshes called ``base_link.STL`` in
+    ``torso/`` and ``gripper/`` become ``base_link.STL`` and ``gripper_base_link.STL``), else
+    numbered."""
+    lower = {t.lower() for t in taken}
+    own = name = safe_file_name(src.name)
+    for folder in src.parents:
+        if name.lower() not in lower:
+            return name
+        if not folder.name:
+            break
+        name = f"{slug(folder.name)}_{name}"
+    k = 2
+    while f"{k}_{own}".lower() in lower:
+        k += 1
+    return f"{k}_{own}"
+
+
+class _NewFiles:
+    """Creates folders and files, never through a symlink, and remembers what it created so
+    that a failure removes exactly that. An existing file is replaced only with ``force``."""
+
+    def __init__(self, force: bool):
+        self.force = force
+        self.created: list[Path] = []
+
+    def folders(self, path: Path) -> None:
+        """``path`` and its missing parents (``path`` itself may be a symlink to a folder:
+        the ``--out`` the user named)."""
+        missing = []
+        while not os.path.lexists(path):
+            missing.append(path)
+            path = path.parent
+        for p in reversed(missing):
+            self.folder(p)
+
+    def folder(self, path: Path) -> None:
+        """A folder inside the package (an existing one must not be a symlink)."""
+        if path.is_symlink():
+            raise ConfigError(f"{path} is a symlink; robot init writes only inside --out",
+                              field="out")
+        if path.is_dir():
+            return
+        path.mkdir()
+        self.created.append(path)
+
+    def open(self, path: Path) -> BinaryIO:
+        """A new file at ``path`` (with ``force``, an existing file or symlink is removed
+        first, so the write never reaches a link's target)."""
+        if os.path.lexists(path):
+            if not self.force or (path.is_dir() and not path.is_symlink()):
+                raise ConfigError(f"{path} exists; robot init does not overwrite it",
+                                  field="out")
+            path.unlink()
+        fh = open(path, "xb")  # noqa: SIM115 - the caller closes it
+        self.created.append(path)
+        return fh
+
+    def write(self, path: Path, text: str) -> None:
+        with self.open(path) as fh:
+            fh.write(text.encode())
+
+    def copy(self, src: Path, path: Path) -> None:
+        with open(src, "rb") as fin, self.open(path) as fout:
+            shutil.copyfileobj(fin, fout)
+
+    def remove(self) -> None:
+        """Remove what was created, newest first."""
+        for p in reversed(self.created):
+            with suppress(OSError):
+                p.rmdir() if p.is_dir() and not p.is_symlink() else p.unlink()
+
+
+def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
+                  license_file: str | Path | None = None, force: bool = False) -> Path:
+    """Write the installable robot package into ``out`` (module docstring); returns the spec
+    path. An error before or while writing leaves nothing of it behind."""
+    out = Path(out)
+    if not _SLUG.fullmatch(d.name):
+        raise ConfigError(f"robot name {d.name!r}: expected lower-case letters, digits and _",
+                          field="name")
+    check_out(out, force)
+    copy = plan_model_copy(d.model, d.roots or AssetRoots.of(d.model.path), visual_meshes)
+    pkg = f"locoframe_robot_{d.name}"
+    root = out / pkg
+    files = _NewFiles(force)
+    try:
+        files.folders(out)
+        for folder in (root, root / "model", root / "gaits"):
+            files.folder(folder)
+        if copy.files:
+            files.folder(root / "model" / "meshes")
+        for src, name in copy.files.items():
+            files.copy(src, root / "model" / "meshes" / name)
+        files.write(root / "model" / copy.name, ET.tostring(
+            copy.tree.getroot(), encoding="unicode", xml_declaration=True))
+        files.write(root / "gaits" / ".keep", "")
+        spec = root / "robot.toml"
+        files.write(spec, spec_text(d, f"model/{copy.name}") + "\n")
+        files.write(root / "__init__.py", f'"""The {d.name} robot for locoframe."""\n')
+        files.write(root / "plugin.py", _plugin_text(d.name))
+        files.write(out / "pyproject.toml", _pyproject_text(d.name, pkg))
+        if license_file:
+            files.copy(Path(license_file), root / safe_file_name(Path(license_file).name))
+        files.write(root / "README.md", _readme_text(d, out))
+    except BaseException as exc:
+        files.remove()
+        if isinstance(exc, OSError):
+            raise ConfigError(f"cannot write the package into {out}: {exc}",
+                              field="out") from exc
+        raise
+    return spec
+
+
+def spec_text(d: Draft, model_ref: str) -> str:
+    """The drafted ``robot.toml``."""
+    m = d.model
+    desc = f"{m.name}: {len(d.roles)} joints, {m.total_mass:.3f} kg (drafted by robot init)"
+    lines = [toml_comment(f"Robot spec drafted by `locoframe robot init` from {m.path.name}; "
+                          "the rules are in docs/robots.md."),
+             *(toml_comment(f"NOT DECIDED: {u}") for u in d.undecided),
+             toml_pair("name", d.name), toml_pair("description", desc),
+             toml_pair("model", model_ref), toml_pair("torso_link", d.torso), "",
+             "# torso origin below half its standing height, or tilted more than 1 rad",
+             "[fall]", *(toml_pair(k, v) for k, v in d.fall.items()), ""]
+    for side in ("left", "right"):
+        f = d.feet[side]
+        lines += ["# sole: the footprint of the foot's lowest collision geometry, sole frame = "
+                  "world axes standing", "[[feet]]", toml_pair("side", side)]
+        lines += [toml_pair(k, f[k]) for k in ("link", "sole_center", "sole_size", "sole_rpy",
+                                               "sensors")]
+        lines.append("")
+    lines += ["[standing]", *(toml_pair(k, v) for k, v in d.standing.items()), ""]
+    lines += ["# gains: I = 1/(M^-1)_ii standing, kp = min(kp_max, 0.3 I/dt^2), "
+              "kd = min(kd_max, 0.6 I/dt), dt = 1 ms"]
+    for role, v in d.roles.items():
+        lines += [f"[joints.{toml_key(role)}]", *(toml_pair(k, x) for k, x in v.items()), ""]
+    return "\n".join(lines)
+
+
+def _plugin_text(name: str) -> str:
+    return (f'"""Registers the {name} robot spec with locoframe."""\n\n'
+            "from pathlib import Path\n\nfrom locoframe.hookspecs import hookimpl\n\n\n"
+            "@hookimpl\ndef locoframe_register_robots() -> list[Path]:\n"
+            f'    """The {name} robot spec."""\n'
+            '    return [Path(__file__).parent / "robot.toml"]\n')
+
+
+def _pyproject_text(name: str, pkg: str) -> str:
+    data: list[tuple[str, dict[str, Any]]] = [
+        ("build-system", {"requires": ["setuptools>=77"],
+                          "build-backend": "setuptools.build_meta"}),
+        ("project", {"name": pkg.replace("_", "-"), "version": "0.1.0",
+                     "description": f"The {name} robot for locoframe (drafted by robot init)",
+                     "requires-python": ">=3.10", "dependencies": ["locoframe"]}),
+        ("project.entry-points.locoframe", {name: f"{pkg}.plugin"}),
+        ("tool.setuptools", {"packages": [pkg]}),
+        ("tool.setuptools.package-data", {pkg: ["robot.toml", "model/*", "model/meshes/*",
+                                                "gaits/*", "*.md", "LICENSE*"]})]
+    return "\n".join(f"[{table}]\n" + "".join(toml_pair(k, v) + "\n" for k, v in kv.items())
+                     for table, kv in data)
+
+
+def _readme_text(d: Draft, out: Path) -> str:
+    def line(text: str) -> str:
+        return " ".join(str(text).splitlines())
+
+    return "\n".join([
+        f"# {d.name} for locoframe", "",
+        line(f"Drafted by `locoframe robot init {d.model.path.name}`. Install with "
+             f"`pip install {out}`; then `locoframe robot check {d.name}`."), "",
+        "## What robot init could not decide", "",
+        *(f"- {line(u)}" for u in d.undecided or ["(nothing)"]), "", "## Notes", "",
+        *(f"- {line(n)}" for n in d.notes or ["(none)"]), ""])
