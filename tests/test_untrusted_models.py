@@ -54,9 +54,10 @@ def outside_files(tmp_path: Path) -> Path:
 
 
 def urdf(src: Path, *, mesh: str | None = None, meshdir: str | None = None,
-         visual: str | None = None, texture: str | None = None) -> Path:
+         visual: str | None = None, texture: str | None = None,
+         material: str | None = None) -> Path:
     """The biped URDF in ``src``: feet of mesh ``mesh``, a visual mesh or a texture on the
-    torso."""
+    torso, a top-level material with a texture."""
     path = biped_urdf(src / "b.urdf", foot="mesh" if mesh else "box", mesh=mesh,
                       meshdir=meshdir)
     extra = ""
@@ -65,8 +66,11 @@ def urdf(src: Path, *, mesh: str | None = None, meshdir: str | None = None,
     if texture:
         extra += ('<visual><geometry><box size="0.1 0.1 0.1"/></geometry><material name="m">'
                   f'<texture filename="{texture}"/></material></visual>')
-    path.write_text(path.read_text().replace('<link name="torso">',
-                                             f'<link name="torso">{extra}'))
+    text = path.read_text().replace('<link name="torso">', f'<link name="torso">{extra}')
+    if material:
+        text = text.replace('<robot name="b">', '<robot name="b"><material name="skin">'
+                            f'<texture filename="{material}"/></material>')
+    path.write_text(text)
     return path
 
 
@@ -102,6 +106,8 @@ OUTSIDE = {
                                           "<mesh filename>", "package://outside/secret.stl"),
     "urdf-texture": lambda s, o: (urdf(s, texture="../outside/secret.png"),
                                   "<texture filename>", "../outside/secret.png"),
+    "urdf-material": lambda s, o: (urdf(s, material=f"{o}/secret.png"), "<texture filename>",
+                                   f"{o}/secret.png"),
     "urdf-visual-mesh": lambda s, o: (urdf(s, visual=f"{o}/secret.stl"), "<mesh filename>",
                                       f"{o}/secret.stl"),
     "mjcf-mesh-absolute": lambda s, o: (
@@ -156,7 +162,7 @@ def test_a_file_outside_the_model_is_refused(tmp_path, capsys, case) -> None:
                         "--no-verify")
     assert code == 2, err
     assert len(err) == 1 and err[0].startswith("locoframe: error: "), err
-    assert element in err[0] and ref in err[0] and "outside" in err[0], err
+    assert element in err[0] and ref in err[0] and ", outside " in err[0], err
     assert not (tmp_path / "out").exists()
     assert _marker_under(tmp_path, outside) == []
 
@@ -188,8 +194,9 @@ def _assert_self_contained(copy: Path) -> None:
         import xml.etree.ElementTree as ET
 
         engine = ET.parse(engine_urdf(model)).getroot()
-        for mesh in engine.iter("mesh"):
-            assert Path(mesh.get("filename")).is_relative_to(copy.parent.resolve())
+        for el in engine.iter():  # the engine file lies elsewhere: only absolute names
+            if "filename" in el.attrib:
+                assert Path(el.get("filename")).is_relative_to(copy.parent.resolve()), el.tag
 
 
 def test_package_paths_stay_in_their_ros_package(tmp_path, capsys) -> None:
@@ -203,7 +210,7 @@ def test_package_paths_stay_in_their_ros_package(tmp_path, capsys) -> None:
     ref = "package://outside/../elsewhere/secret.stl"
     code, err = run_cli(capsys, "robot", "init", urdf(tmp_path / "src", mesh=ref), "--out",
                         tmp_path / "out", "--no-verify")
-    assert code == 2 and len(err) == 1 and ref in err[0] and "outside" in err[0], err
+    assert code == 2 and len(err) == 1 and ref in err[0] and ", outside " in err[0], err
     assert not (tmp_path / "out").exists()
     code, err = run_cli(capsys, "robot", "init",
                         urdf(tmp_path / "src", mesh="package://outside/secret.stl"), "--out",
@@ -432,3 +439,49 @@ def test_pick_does_not_replace_a_gait_file_unless_force(search, tmp_path, capsys
     assert not target.is_symlink() and not (tmp_path / "nowhere").exists()
     assert "frequency_hz" in target.read_text()
     target.unlink()
+
+
+#: Strings that could end a TOML string or line, start a table, set a key or be invalid TOML.
+TEXTS = {
+    "quote-newline-table": HOSTILE,
+    "control-chars": "".join(chr(c) for c in range(0x20)) + "\x7f",
+    "backslashes": "\\\\n \\u0041 \\",
+    "non-ascii": "Ünïcode ✓ 𝄞 (astral)",
+    "brackets-equals": "]]\n[[feet]]\nside = 'x'",
+    "triple-quotes": '"""\n\'\'\'',
+}
+
+
+@pytest.mark.parametrize("case", sorted(TEXTS))
+def test_toml_text_keeps_any_text_one_value(tmp_path, case) -> None:
+    """A key and a value of any text, and a comment: the file holds exactly that one pair."""
+    from locoframe.toml_text import toml_comment, toml_pair
+
+    text = TEXTS[case]
+    (tmp_path / "a.toml").write_text(f"{toml_comment(text)}\n{toml_pair(text, text)}\n"
+                                     f"{toml_pair('k', [text, 1, 2.5, True])}\n")
+    assert load_toml(tmp_path / "a.toml") == {text: text, "k": [text, 1, 2.5, True]}
+
+
+def test_a_gait_name_stays_a_value(tmp_path) -> None:
+    """``pick --name`` becomes the gait's name: written as one value, read back as given."""
+    from locoframe.controllers.sine_gait import load_gait
+    from locoframe.experiments.gait_search import write_gait
+    from locoframe.robot import load_robot
+    from locoframe.session import resolve_gait
+
+    robot = load_robot(get_registry().robot_path("hoap2"))
+    gait = resolve_gait(robot, "robust-0.75hz")[1].model_copy(update={"name": HOSTILE})
+    write_gait(tmp_path / "g.toml", gait, HOSTILE)
+    assert set(load_toml(tmp_path / "g.toml")) == {"name", "description", "frequency_hz",
+                                                  "startup_s", "torso_pitch_rad", "hip_roll",
+                                                  "hip_pitch", "knee", "ankle_pitch"}
+    assert load_gait(tmp_path / "g.toml").name == HOSTILE
+
+
+def test_asset_root_must_be_a_folder(tmp_path, capsys) -> None:
+    code, err = run_cli(capsys, "robot", "init", _model(tmp_path), "--out", tmp_path / "out",
+                        "--no-verify", "--asset-root", tmp_path / "missing")
+    assert code == 2 and len(err) == 1, err
+    assert f"field 'asset_root': '{tmp_path / 'missing'}' is not a folder" in err[0], err
+    assert not (tmp_path / "out").exists()

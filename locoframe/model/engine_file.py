@@ -11,8 +11,9 @@ atomically, so parallel workers share it) in which:
 * joints are listed parent-first;
 * every link has an ``<inertial>`` (:data:`~locoframe.model.tree.MASSLESS_KG` where it had
   none or an all-zero one), so per-body and total masses agree on every engine;
-* ``<visual>`` elements are dropped (nothing renders from this copy, and visual geometry must
-  never collide);
+* ``<visual>`` and top-level ``<material>`` elements are dropped (nothing renders from this
+  copy, visual geometry must never collide, and a texture path relative to the model would
+  mean another file beside the copy);
 * mesh file names are absolute; the ``<mujoco><compiler>`` block loses ``meshdir`` and
   ``assetdir`` and gains ``strippath="false"`` and ``fusestatic="false"`` (one MuJoCo body per
   URDF link, like the other engines).
@@ -103,7 +104,7 @@ def engine_urdf(model: RobotModel) -> Path:
     for j in model.joints:
         out.append(copy.deepcopy(joints[j.name]))
     for extra in root:
-        if extra.tag not in ("link", "joint", "mujoco"):
+        if extra.tag not in ("link", "joint", "mujoco", "material"):
             out.append(copy.deepcopy(extra))
     ET.indent(out)
     text = ET.tostring(out, encoding="unicode") + "\n"
