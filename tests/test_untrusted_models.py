@@ -485,3 +485,20 @@ def test_asset_root_must_be_a_folder(tmp_path, capsys) -> None:
     assert code == 2 and len(err) == 1, err
     assert f"field 'asset_root': '{tmp_path / 'missing'}' is not a folder" in err[0], err
     assert not (tmp_path / "out").exists()
+
+
+def test_joints_whose_names_give_one_key_keep_a_role_each(tmp_path) -> None:
+    """``arm-1``, ``arm_1`` and ``Arm 1`` all sanitise to ``arm_1``: three roles, not one."""
+    from locoframe.robot_init import draft
+
+    path = _model(tmp_path)
+    arms = "".join(
+        f'<link name="arm{k}"><inertial><mass value="0.01"/><inertia ixx="1e-6" iyy="1e-6" '
+        f'izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link><joint name="{name}" '
+        f'type="revolute"><parent link="torso"/><child link="arm{k}"/><axis xyz="0 1 0"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        for k, name in enumerate(["arm-1", "arm_1", "Arm 1"]))
+    path.write_text(path.read_text().replace("</robot>", f"{arms}</robot>"))
+    roles = draft(path).roles
+    assert {r: v["joint"] for r, v in roles.items() if r.startswith("arm")} == {
+        "arm_1": "arm-1", "arm_1_2": "arm_1", "arm_1_3": "Arm 1"}
