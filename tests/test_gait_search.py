@@ -92,6 +92,11 @@ def test_cma_es_search_resumes_identically(tmp_path) -> None:
     np.testing.assert_array_equal(resumed.g_best, straight.g_best)
     assert resumed.g_fit == straight.g_fit and resumed.name == "cma"
 
+    def candidates(folder):
+        return {r["run_id"]: (r["x"], r["fitness"]) for r in _index(folder)}
+
+    assert candidates(tmp_path / "b") == candidates(tmp_path / "a")  # every one, bit for bit
+
 
 def test_convergence_is_logged_and_plotted(tmp_path) -> None:
     """One row per iteration: best so far = the running max of the iteration bests, and each

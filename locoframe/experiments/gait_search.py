@@ -156,7 +156,11 @@ class SearchRun:
         self.store.__enter__()
         state = self.out / "state.json"
         if state.exists():
-            self.pso.restore(read_json(state))
+            try:
+                self.pso.restore(read_json(state))
+            except ConfigError as exc:
+                self.store.__exit__(None, None, None)
+                raise ConfigError(exc.reason, file=str(state), field=exc.field) from None
         return self
 
     def __exit__(self, *exc: object) -> None:
