@@ -82,8 +82,6 @@ CRAFTED = [
      ["field 'asked_sha256'", "asks other candidates"]),
 ]
 
-pytestmark = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
-                                reason="the search runs on MuJoCo")
 
 
 def _search(out: Path, iterations: int) -> list[str]:
@@ -92,6 +90,8 @@ def _search(out: Path, iterations: int) -> list[str]:
             "--executor", "serial"]
 
 
+@pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
+                    reason="the search runs on MuJoCo")
 @pytest.mark.parametrize(("alter", "words"), [c[1:] for c in CRAFTED],
                          ids=[c[0] for c in CRAFTED])
 def test_crafted_cma_state_is_refused_and_runs_nothing(tmp_path, capsys, alter, words) -> None:
