@@ -4,6 +4,7 @@ entry-point group ``locoframe``::
     # pyproject.toml of your distribution
     [project.entry-points.locoframe]
     my_plugin = "my_package.plugin"
+    "backends.my_engine" = "my_engine.plugin"   # imported only when that backend is used
 
     # my_package/plugin.py
     from locoframe.hookspecs import hookimpl

@@ -6,12 +6,14 @@ One broken plugin never blocks the others. Whatever a plugin gets wrong is recor
 name is an error, :class:`~locoframe.errors.BrokenPluginError` ("plugin X is broken: <reason>",
 exit status 2). Broken are:
 
-- an entry point whose module fails to import (any exception, SyntaxError included), that
-  implements no locoframe hook, or that pluggy refuses (kind ``"plugin"``, named after the entry
-  point: the names it would have registered are unknown). An implementation of a hook this
-  locoframe does not have is listed the same way, but the plugin's other hooks keep working;
-- a hook that raises or returns something other than a list (kind: the hook's, name: the entry
-  point); an item of the list that is not a class (robots: not a path);
+- an entry point whose module fails to import (anything it raises: SyntaxError, ``sys.exit()``,
+  a KeyboardInterrupt of its own; the user's Ctrl-C still stops the command:
+  :mod:`locoframe.plugin_guard`), that implements no locoframe hook, or that pluggy refuses
+  (kind ``"plugin"``, named after the entry point: the names it would have registered are
+  unknown). An implementation of a hook this locoframe does not have is listed the same way, but
+  the plugin's other hooks keep working;
+- a hook that raises (anything) or returns something other than a list (kind: the hook's, name:
+  the entry point); an item of the list that is not a class (robots: not a path);
 - a class without a non-empty string ``name``, not a subclass of its kind's base class
   (:data:`BASES`; a kind not listed there, like ``optimizers``, only needs the ``name``), or
   still abstract;
@@ -23,10 +25,14 @@ exit status 2). Broken are:
   installs, so **every claimant is broken** and the name is unusable until all but one are
   uninstalled. The reason names every class (spec file) and its distribution.
 
-All of this is lazy and done once per process: entry points are imported when the registry is
-made; a kind's hooks are called and its classes (robot specs) checked the first time the kind is
-looked up or listed, so ``locoframe walk`` checks no optimizer and ``locoframe plugins`` pays
-one :func:`~locoframe.robot.load_robot` per robot spec.
+All of this is lazy and done once per process. An entry point named ``<kind>.<name>`` (the
+engine plugins': ``backends.mujoco``) registers that one name of that kind and is imported only
+when the name is looked up or its kind listed, so ``locoframe walk --backend mujoco`` never
+imports PyBullet or DART, and a plugin that fails or hangs at import affects only the commands
+that use it. Names its other hooks or items claim are broken. Every other entry point is imported
+when the registry is made. A kind's hooks are called and its classes (robot specs) checked the
+first time the kind is looked up or listed, so ``locoframe walk`` checks no optimizer and
+``locoframe plugins`` pays one :func:`~locoframe.robot.load_robot` per robot spec.
 
 Unknown names are answered with the known ones and the closest match; a backend whose plugin or
 engine is missing names the package to install.
@@ -55,6 +61,8 @@ from locoframe.errors import (
     LocoframeError,
     UnknownNameError,
 )
+from locoframe.plugin_guard import describe as _why
+from locoframe.plugin_guard import run_plugin_code
 
 KINDS = ("backends", "controllers", "indicators", "perturbations", "robots", "optimizers",
          "executors")
@@ -83,10 +91,6 @@ BUILTINS = "locoframe.builtins"
 
 def _class_id(cls: type) -> str:
     return f"{cls.__module__}.{cls.__qualname__}"
-
-
-def _why(exc: BaseException) -> str:
-    return f"{type(exc).__name__}: {exc}"
 
 
 def _short(obj: Any) -> str:
@@ -218,7 +222,9 @@ class Registry:
         self._dist: dict[str, tuple[str, str]] = {}  # plugin name -> (distribution, version)
         self._label: dict[str, str] = {}  # plugin name -> entry-point name (for broken rows)
         self._plugin_broken: list[BrokenPlugin] = []  # whole entry points (kind "plugin")
-        self._kinds: dict[str, _Kind] = {}  # kinds checked so far; emptied by register()
+        self._kinds: dict[str, _Kind] = {}  # kinds checked so far; a registration redoes its own
+        self._lazy: dict[tuple[str, str], list[md.EntryPoint]] = {}  # (kind, name): not imported
+        self._owns: dict[str, tuple[str, str]] = {}  # plugin -> the only (kind, name) it may have
         from locoframe import builtins
 
         self.register(builtins, name=BUILTINS, label="locoframe", distribution="locoframe",
@@ -227,30 +233,47 @@ class Registry:
             self.add_entry_points(md.entry_points(group="locoframe"))
 
     def add_entry_points(self, entry_points: Iterable[md.EntryPoint]) -> None:
-        """Import and register entry points; one that fails is recorded as broken, not raised."""
+        """Import and register entry points, except those named ``<kind>.<name>``: kept until
+        that name is looked up or the kind listed (module doc). One that fails is recorded as
+        broken, not raised."""
         for ep in entry_points:
-            dist = ep.dist.name if ep.dist else "?"
-            try:
-                plugin = ep.load()
-            except Exception as exc:  # SyntaxError too: a broken plugin must not break the others
-                self._plugin_broken.append(BrokenPlugin(
-                    ep.name, "plugin", dist, f"entry point {ep.name!r} = {ep.value!r} of "
-                                             f"{_of(dist)} failed to import: {_why(exc)}"))
-                continue
-            if self.pm.is_registered(plugin):
-                continue
-            self.register(plugin, name=ep.value, label=ep.name, distribution=dist,
-                          version=ep.dist.version if ep.dist else "?")
+            kind, _, name = ep.name.partition(".")
+            if kind in KINDS and name:
+                self._lazy.setdefault((kind, name), []).append(ep)
+            else:
+                self._load(ep)
+
+    def _load(self, ep: md.EntryPoint, owns: tuple[str, str] | None = None) -> None:
+        """Import and register one entry point (``owns``: the one name it may register)."""
+        dist = ep.dist.name if ep.dist else "?"
+        label = owns[1] if owns else ep.name
+        plugin, exc = run_plugin_code(ep.load)
+        if exc is not None:  # SyntaxError, sys.exit(): a broken plugin must not break the others
+            self._plugin_broken.append(BrokenPlugin(
+                label, "plugin", dist, f"entry point {ep.name!r} = {ep.value!r} of "
+                                       f"{_of(dist)} failed to import: {_why(exc)}"))
+            return
+        if self.pm.is_registered(plugin):
+            return
+        self.register(plugin, name=ep.value, label=label, distribution=dist,
+                      version=ep.dist.version if ep.dist else "?", owns=owns)
+
+    def _load_lazy(self, kind: str, name: str | None = None) -> None:
+        """Import the ``<kind>.<name>`` entry points (``name`` None: all of the kind)."""
+        for key in [k for k in self._lazy if k[0] == kind and name in (None, k[1])]:
+            for ep in self._lazy.pop(key):
+                self._load(ep, owns=key)
 
     def register(self, plugin: object, *, name: str | None = None, label: str | None = None,
-                 distribution: str = "?", version: str = "?") -> None:
+                 distribution: str = "?", version: str = "?",
+                 owns: tuple[str, str] | None = None) -> None:
         """Register a module or object with hook implementations, as an entry point does
-        (``label``: the entry point's name). Whatever is wrong is recorded, never raised."""
+        (``label``: the entry point's name; ``owns``: the one (kind, name) it may register).
+        Whatever is wrong is recorded, never raised."""
         name = (name or getattr(plugin, "__name__", None)
                 or f"{type(plugin).__name__}@{id(plugin):x}")
         label = label or name
         where = f"plugin {name} of {_of(distribution)}"
-        self._kinds.clear()
         try:
             self.pm.register(plugin, name=name)
         except Exception as exc:
@@ -260,12 +283,20 @@ class Registry:
         self._dist[name] = (distribution, version)
         self._label[name] = label
         callers = self.pm.get_hookcallers(plugin) or []
-        if not callers:
+        for caller in callers:  # those kinds are checked again
+            self._kinds.pop(caller.name.removeprefix("locoframe_register_"), None)
+        hook = f"locoframe_register_{owns[0]}" if owns else None
+        if not callers or (owns and any(c.name != hook for c in callers)):
             self.pm.unregister(plugin)
             self._plugin_broken.append(BrokenPlugin(
-                label, "plugin", distribution, f"{where} implements no locoframe hook (the entry "
-                                               f"point must name the module with the "
-                                               f"@hookimpl functions: {_hooks()})"))
+                label, "plugin", distribution,
+                f"{where} implements no locoframe hook (the entry point must name the module "
+                f"with the @hookimpl functions: {_hooks()})" if not callers else
+                f"{where}, entry point {owns[0]}.{owns[1]}, implements hooks other than {hook} "
+                f"(register those under an entry point of another name)"))
+            return
+        if owns:
+            self._owns[name] = owns
         for caller in callers:
             if not caller.has_spec() and not all(
                     i.optionalhook for i in caller.get_hookimpls() if i.plugin is plugin):
@@ -291,9 +322,8 @@ class Registry:
             dist = self._dist.get(plugin, ("?", "?"))[0]
             label = self._label.get(plugin, plugin)
             where = f"{hook_name} of plugin {plugin} ({_of(dist)})"
-            try:
-                items = impl.function()
-            except Exception as exc:
+            items, exc = run_plugin_code(impl.function)
+            if exc is not None:
                 out.broken.append(BrokenPlugin(label, kind, dist, f"{where} raised {_why(exc)}"))
                 continue
             if not isinstance(items, (list, tuple)):
@@ -308,6 +338,12 @@ class Registry:
                     name = check(item, where, _of(dist))
                 except _ItemError as bad:
                     out.broken.append(BrokenPlugin(bad.name, kind, dist, bad.reason))
+                    continue
+                owns = self._owns.get(plugin)
+                if owns and owns[1] != name:
+                    out.broken.append(BrokenPlugin(owns[1], kind, dist, (
+                        f"{where} registers {name!r}, but its entry point {kind}.{owns[1]} "
+                        f"may register only {owns[1]!r}")))
                     continue
                 claims.setdefault(name, []).append((item, plugin))
         for name, claimants in claims.items():
@@ -344,15 +380,26 @@ class Registry:
         return self._dist.get(plugin, ("?", "?"))[0]
 
     def classes(self, kind: str) -> dict[str, type]:
-        """Name -> class for one kind (not ``robots``); broken ones are left out."""
+        """Name -> class for one kind (not ``robots``); broken ones are left out. Imports every
+        entry point of the kind."""
+        self._load_lazy(kind)
         return self._kind(kind).found
 
     def robots(self) -> dict[str, Path]:
         """Robot name -> spec path, for the specs that load."""
+        self._load_lazy("robots")
         return self._kind("robots").found
+
+    def _names(self, kind: str, name: str) -> dict[str, Any]:
+        """Name -> class (robots: path) of ``kind``, importing only what may register ``name``;
+        the names of entry points not imported are listed with ``None``."""
+        self._load_lazy(kind, name)
+        return {**{n: None for k, n in self._lazy if k == kind}, **self._kind(kind).found}
 
     def broken(self) -> list[BrokenPlugin]:
         """Everything registered that cannot be used, and why (checks every kind), sorted."""
+        for kind in KINDS:
+            self._load_lazy(kind)
         rows = [*self._plugin_broken, *(b for kind in KINDS for b in self._kind(kind).broken)]
         return sorted(rows, key=lambda b: (b.kind, b.name, b.distribution, b.error))
 
@@ -370,7 +417,7 @@ class Registry:
     def get(self, kind: str, name: str) -> type:
         """The class registered as ``name``; a broken name raises :class:`BrokenPluginError`
         with the reason, an unknown one raises with the known ones."""
-        known = self.classes(kind)
+        known = self._names(kind, name)
         if name in known:
             return known[name]
         self._raise_broken(self._kind(kind).broken, kind, name)
@@ -393,7 +440,7 @@ class Registry:
 
     def robot_path(self, name: str) -> Path:
         """Spec path of the robot ``name``, or of ``name`` itself if it is a spec file."""
-        robots = self.robots()
+        robots = self._names("robots", name)
         if name in robots:
             return robots[name]
         if name.endswith(".toml") and Path(name).is_file():

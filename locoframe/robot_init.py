@@ -492,9 +492,12 @@ def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
 
 
 def _verify_stand(spec: Path) -> dict[str, Any]:
+    from locoframe.errors import LocoframeError
     from locoframe.registry import get_registry
 
-    if "mujoco" not in get_registry().classes("backends"):
+    try:
+        get_registry().get("backends", "mujoco")
+    except LocoframeError:
         return {"skipped": "the mujoco backend is not installed"}
     from locoframe.experiments.stand import run_stand
     from locoframe.session import Session

@@ -16,6 +16,7 @@ from locoframe.controllers.gait_bounds import gait_bounds
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError, UnknownNameError
 from locoframe.indicator import Indicator
+from locoframe.plugin_guard import describe, run_plugin_code
 from locoframe.registry import KINDS, get_registry
 from locoframe.robot import Robot, load_robot
 
@@ -106,11 +107,10 @@ def plugin_table() -> dict[str, list[dict[str, Any]]]:
             for name, cls in sorted(reg.classes(kind).items()):
                 dist, version = reg.distribution(cls)
                 row = {"name": name, "distribution": dist, "version": version}
-                if kind == "backends":
-                    try:
-                        row["engine_version"] = cls.engine_version()
-                    except Exception as exc:  # listing must not fail on one backend
-                        row["engine_version"] = f"unavailable ({type(exc).__name__}: {exc})"
+                if kind == "backends":  # listing must not fail on one backend
+                    engine, exc = run_plugin_code(cls.engine_version)
+                    row["engine_version"] = (engine if exc is None
+                                             else f"unavailable ({describe(exc)})")
                 rows.append(row)
         out[kind] = rows
     out["broken"] = [b.row() for b in reg.broken()]  # {name, kind, distribution, error}

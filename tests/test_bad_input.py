@@ -440,14 +440,15 @@ def test_parse_forces_rejects(text, needle) -> None:
 
 def test_compare_backend_not_installed(monkeypatch, capsys, no_simulation) -> None:
     """A known engine whose plugin is missing names the package to install."""
-    reg = get_registry()
-    classes = reg.classes
+    import importlib.metadata as md
 
-    def without_dart(kind: str) -> dict:
-        found = classes(kind)
-        return {k: v for k, v in found.items() if k != "dart"} if kind == "backends" else found
+    from locoframe import preflight
+    from locoframe.registry import Registry
 
-    monkeypatch.setattr(reg, "classes", without_dart)
+    reg = Registry(load_entry_points=False)  # the installed plugins but DART's
+    reg.add_entry_points(ep for ep in md.entry_points(group="locoframe")
+                         if not ep.dist or ep.dist.name != "locoframe-dart")
+    monkeypatch.setattr(preflight, "get_registry", lambda: reg)
     with pytest.raises(SystemExit) as exit_:
         cli.main(["compare", "--backends", "mujoco,dart"])
     err = capsys.readouterr().err

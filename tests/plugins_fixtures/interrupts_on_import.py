@@ -1,0 +1,3 @@
+"""Its import raises KeyboardInterrupt, with no Ctrl-C pressed."""
+
+raise KeyboardInterrupt
