@@ -68,8 +68,9 @@ class CMAES:
 
         self._np_state = np.random.RandomState(self.seed).get_state()
         with self._own_random():  # cma seeds numpy's global generator: only ours
-            self.es = cma.CMAEvolutionStrategy(self._x0.tolist(), self.sigma0, {
-                "bounds": [0.0, 1.0], "popsize": self.population, "seed": self.seed,
+            # numbers only: cma evaluates options given as strings (its defaults are expressions)
+            self.es = cma.CMAEvolutionStrategy(self._x0.tolist(), float(self.sigma0), {
+                "bounds": [0.0, 1.0], "popsize": int(self.population), "seed": self.seed,
                 "verbose": -9})
         self._asked: list[np.ndarray] | None = None
         self._digest = hashlib.sha256()
