@@ -29,16 +29,19 @@ class StandAverages:
         self.points: dict[str, list[np.ndarray]] = {"cop": [], "gcom": [], "zmp": []}
 
     def before_step(self, t: float, backend: Backend, controller: Controller) -> None:
-        """Ask for the snapshot of the steps averaged."""
-        if t >= self.from_s:
+        """Ask for the snapshot of the first step (the mass: a robot may fall before the
+        averaged steps) and of the steps averaged."""
+        if t >= self.from_s or self.mass == 0.0:
             backend.prepare_snapshot()
 
     def on_step(self, t: float, backend: Backend, controller: Controller) -> None:
         """Accumulate one step."""
-        if t < self.from_s:
+        if t < self.from_s and self.mass != 0.0:
             return
         snap = backend.snapshot()
         self.mass = float(snap.bodies.mass.sum())
+        if t < self.from_s:
+            return
         self.normal.append(float(snap.contacts.force[:, 2].sum()))
         self.points["cop"].append(cop(snap))
         self.points["gcom"].append(com(snap)[:2])

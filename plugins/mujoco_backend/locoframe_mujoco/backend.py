@@ -18,7 +18,7 @@ from typing import Any, Literal
 
 import mujoco
 import numpy as np
-from pydantic import Field, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from locoframe.backend import GRAVITY, BackendSettings, Contacts
 from locoframe.backend_core import MAX_TARGET, BackendCore, PreStep, rotation_inertia
@@ -35,6 +35,12 @@ _SOLVERS = {"Newton": mujoco.mjtSolver.mjSOL_NEWTON, "CG": mujoco.mjtSolver.mjSO
             "PGS": mujoco.mjtSolver.mjSOL_PGS}
 
 
+#: Largest friction coefficient with the pyramidal cone. Its contacts soften as friction grows
+#: (google-deepmind/mujoco#449, #1649): standing, the HOAP-2 sinks 0.4 mm deeper at 2 than
+#: at 1, 2 mm at 4.5, and through the floor at 5 (docs/engines.md §2).
+PYRAMIDAL_MAX_FRICTION = 2.0
+
+
 class MujocoSettings(BackendSettings):
     """MuJoCo settings that change results."""
 
@@ -46,12 +52,24 @@ class MujocoSettings(BackendSettings):
         (0.9, 0.95, 0.001, 0.5, 2.0), description="contact impedance: dmin, dmax, width (m), "
         "midpoint, power (MuJoCo's ranges: 0 < dmin <= dmax < 1, width > 0, "
         "0 < midpoint < 1, power >= 1)")
-    friction: float = Field(1.0, ge=0, description="sliding friction coefficient")
     cone: Literal["pyramidal", "elliptic"] = "pyramidal"
+    friction: float = Field(1.0, ge=0, description="sliding friction coefficient (at most "
+                            f"{PYRAMIDAL_MAX_FRICTION:g} with the pyramidal cone)")
     solver: Literal["Newton", "CG", "PGS"] = "Newton"
     iterations: int = Field(100, gt=0)
     tolerance: float = Field(1e-8, gt=0)
     self_collision: bool = Field(False, description="robot links collide with each other")
+
+    @field_validator("friction")
+    @classmethod
+    def _friction_fits_the_cone(cls, v: float, info: ValidationInfo) -> float:
+        if info.data.get("cone") == "pyramidal" and v > PYRAMIDAL_MAX_FRICTION:
+            raise ValueError(
+                "too large for MuJoCo's pyramidal cone, whose contacts "
+                "soften as friction grows (the robot sinks into the floor; docs/engines.md "
+                f"§2); allowed: 0 <= friction <= {PYRAMIDAL_MAX_FRICTION:g}, or cone = "
+                "\"elliptic\" for larger coefficients")
+        return v
 
     @field_validator("solimp")
     @classmethod
