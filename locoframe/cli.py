@@ -592,8 +592,8 @@ def run(argv: list[str] | None = None) -> int:
     args.argv = list(sys.argv[1:] if argv is None else argv)  # for provenance records
     if getattr(cfg, "renderer", None) == "mujoco":  # before mujoco is imported (docs/engines.md)
         os.environ.setdefault("MUJOCO_GL", "egl")
-    if args.command not in ("robot", "report", "pick"):  # robot init/check read and check the
-        # model themselves; report and pick read a folder and say what is missing
+    if args.command != "pick":  # pick and report read a folder and say what is missing
+        # (report: its --out is checked); robot init reads and checks its model itself
         check_command(args.command, cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)
@@ -756,6 +756,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         return 1
     if args.command in ("walk", "stand") and result.get("failed"):
         return 1
+    if args.command == "stability" and result.get("runs") and result["failed"] == result["runs"]:
+        return 1  # every run failed: the summary's first note says so
     return 0
 
 

@@ -32,6 +32,9 @@ def load_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"cannot be read: {exc.strerror or exc}", file=str(path)) from exc
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"not valid TOML: {exc}", file=str(path)) from exc
+    except UnicodeDecodeError as exc:  # TOML is UTF-8 text
+        raise ConfigError(f"not a TOML file: byte {exc.start} is not UTF-8 text (a binary "
+                          "file?)", file=str(path)) from exc
 
 
 def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = None,
@@ -47,7 +50,8 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
         err = exc.errors()[0]
         field = ".".join(str(p) for p in err["loc"]) or None
         value = err.get("input")
-        shown = "" if err["type"] == "missing" else f" (got {value!r})"
+        # a whole table's check (a model validator) names its own values in its message
+        shown = "" if err["type"] == "missing" or isinstance(value, dict) else f" (got {value!r})"
         allowed = ""
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":

@@ -134,7 +134,7 @@ def _print_stability(result: dict[str, Any]) -> None:
                   _num(row.get("no_fall", row.get("success"))), _interval(row.get("no_fall_ci")))
     console.print(t)
     detail = result.get("success_levels_detail")
-    if detail:
+    if detail and result.get("failed", 0) < result["runs"]:  # all failed: no levels (notes)
         below = f"<{min(result['forces']):g}"  # None: not reached even at the smallest force
         t = Table(title="success levels (steps walked; Table 5.1): largest force, N")
         t.add_column("level")

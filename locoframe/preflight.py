@@ -25,6 +25,7 @@ from locoframe.config import validate
 from locoframe.controller import Controller
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError, LocoframeError
+from locoframe.perturbations.push import PushParams
 from locoframe.registry import Registry, get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.session import resolve_gait
@@ -50,9 +51,13 @@ def check_command(command: str, cfg: Any) -> None:
     dt = 0.001
     if hasattr(cfg, "backend"):
         dt = _backend_settings(reg, cfg).timestep
-    if getattr(cfg, "backends", None) is not None:  # compare, search, transfer
+    if getattr(cfg, "backends", None) is not None:  # compare, search, transfer, robot check
         _backends(reg, cfg)
-    if not hasattr(cfg, "robot"):  # robot init / check: their own loading
+    if getattr(cfg, "video", None) is not None:  # walk, render
+        _video_file(cfg)
+    if getattr(cfg, "robot_command", None) == "check":  # the robot, not yet its engines
+        _named(cfg, "target", lambda: load_robot(reg.robot_path(cfg.target)))
+    if not hasattr(cfg, "robot"):  # robot init: its own loading
         if getattr(cfg, "out", None) is not None:
             _out_folder(cfg)
         return
@@ -76,12 +81,28 @@ def check_command(command: str, cfg: Any) -> None:
                 f"{cfg.sample_after!r} s is not before the end of the walk ({cfg.duration!r} s, "
                 "duration): nothing would be sampled; allowed: 0 <= sample_after < duration",
                 file=cfg.file_of("sample_after"), field="sample_after")
+        if command == "walk":
+            _pushes_start(cfg)
         if command == "stability":
             _run_length(cfg, gait)
     if command == "search":
         _search_task(cfg, robot)
     if getattr(cfg, "out", None) is not None:
         _out_folder(cfg)
+
+
+def _pushes_start(cfg: Any) -> None:
+    """``walk --push``: the walk must last past the earliest start of a push."""
+    if cfg.push <= 0:
+        return
+    params = PushParams()
+    first = params.start_s + params.pause_s[0]
+    if cfg.duration <= first:
+        raise ConfigError(
+            f"--push {cfg.push!r} N: no push can start within the walk ({cfg.duration!r} s, "
+            f"duration): pushes start at {params.start_s:g} s of walking, after a pause of "
+            f"{params.pause_s[0]:g} to {params.pause_s[1]:g} s; allowed: duration > {first:g} s "
+            "with --push", file=cfg.file_of("push"), field="push")
 
 
 def _search_task(cfg: Any, robot: Any) -> None:
@@ -198,6 +219,15 @@ def _run_length(cfg: Any, gait: SineGait) -> None:
             "cycles", file=cfg.file_of("cycles"), field="cycles")
 
 
+def _video_file(cfg: Any) -> None:
+    """``video`` is a file that can be written (nothing is created here)."""
+    path = Path(cfg.video).absolute()
+    if path.is_dir():
+        raise ConfigError(f"{cfg.video!r} is a folder; expected the video file to write "
+                          "(e.g. walk.mp4)", file=cfg.file_of("video"), field="video")
+    _writable_parent(cfg, "video", path.parent, f"the video {cfg.video!r}")
+
+
 def _out_folder(cfg: Any) -> None:
     """``out`` is a folder, or one that can be created (nothing is created here)."""
     path = Path(cfg.out).absolute()
@@ -205,10 +235,17 @@ def _out_folder(cfg: Any) -> None:
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{cfg.out!r} is a file; expected a folder (existing, or one that can "
                           "be created)", file=file, field="out")
-    existing = next(p for p in (path, *path.parents) if p.exists())
+    _writable_parent(cfg, "out", path, f"the folder {cfg.out!r}")
+
+
+def _writable_parent(cfg: Any, key: str, folder: Path, what: str) -> None:
+    """``folder`` (absolute), which holds ``what`` (option ``key``), exists and is writable,
+    or can be created."""
+    existing = next(p for p in (folder, *folder.parents) if p.exists())
+    file = cfg.file_of(key)
     if not existing.is_dir():
-        raise ConfigError(f"cannot create the folder {cfg.out!r}: {str(existing)!r} is a file",
-                          file=file, field="out")
+        raise ConfigError(f"cannot create {what}: {str(existing)!r} is a file", file=file,
+                          field=key)
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise ConfigError(f"cannot write the folder {cfg.out!r}: {str(existing)!r} is not "
-                          "writable", file=file, field="out")
+        raise ConfigError(f"cannot write {what}: {str(existing)!r} is not writable", file=file,
+                          field=key)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from locoframe.config import load_model
 
@@ -47,6 +47,9 @@ BOUNDS: dict[str, tuple[float, float]] = {
 }
 #: Largest |hip_pitch.offset| a gait may set (not searched: a robot's spec gives it), rad.
 HIP_PITCH_OFFSET_MAX = 30 * DEG
+#: Largest |torso_pitch_rad| a gait may set, rad: the torso upright to horizontal; more is a
+#: typo (degrees for radians), not a posture.
+TORSO_PITCH_MAX = math.pi / 2
 #: Order of the search vector (PSO): BOUNDS' keys, then the start-up fraction of a period.
 SEARCH_KEYS = (*BOUNDS, "startup_fraction")
 
@@ -84,11 +87,20 @@ class SineGait(BaseModel):
     description: str = ""
     frequency_hz: float = Field(gt=0, le=5)
     startup_s: float = Field(ge=0, description="linear ramp from standing, at most one period")
-    torso_pitch_rad: float = Field(20 * DEG, description="fixed forward torso pitch")
+    torso_pitch_rad: float = Field(20 * DEG, description="fixed forward torso pitch, within "
+                                   "±TORSO_PITCH_MAX")
     hip_roll: HipRollSine = Field(description="lateral hip: amplitude only (phase, offset fixed)")
     hip_pitch: HipPitchSine = Field(description="frontal hip: amplitude and phase (offset fixed 0)")
     knee: Sine
     ankle_pitch: Sine
+
+    @field_validator("torso_pitch_rad")
+    @classmethod
+    def _torso_pitch_in_range(cls, v: float) -> float:
+        if abs(v) > TORSO_PITCH_MAX:
+            raise ValueError(f"outside [-{TORSO_PITCH_MAX:.6g}, {TORSO_PITCH_MAX:.6g}] rad (a lean "
+                             "of at most 90 degrees forward or back)")
+        return v
 
     @model_validator(mode="after")
     def _in_bounds(self, info: ValidationInfo) -> SineGait:

@@ -259,7 +259,11 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
         notes.append("no run produced samples (every run fell or failed before sampling "
                      "began, or none ran): no spread table")
     failed_total = int(success["failed"].sum())
-    if failed_total:
+    if records and failed_total == len(records):
+        notes.insert(0, f"every run failed ({failed_total} of {len(records)}: the engine "
+                        "diverged or the job raised): no success measure, level or ranking; "
+                        "the runs' records in runs/ give the reasons")
+    elif failed_total:
         notes.append(f"{failed_total} run(s) failed (engine diverged or the job raised); see "
                      "their records in runs/ and the 'failed' column of success.csv")
     if _rises(success["steps_fraction"].to_numpy(dtype=float)):
