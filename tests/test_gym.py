@@ -119,6 +119,45 @@ def test_rgb_array_frames_follow_the_robot() -> None:
         env.close()
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("mode", [None, "sine"])
+def test_nan_action_terminates_with_a_finite_penalty(backend: str, mode: str | None) -> None:
+    """A NaN entry ends the episode before the engine sees it: finite reward (the fall term,
+    the action term at |a| = 1), ``info["diverged"]`` naming the role, the state unchanged."""
+    env = WalkEnv(backend, controller=mode, settle_s=0.05)
+    try:
+        obs0, _ = env.reset(seed=0)
+        action = np.zeros(env.action_space.shape, np.float32)
+        action[2] = np.nan
+        obs, reward, terminated, truncated, info = env.step(action)
+        assert terminated and not truncated and np.isfinite(reward)
+        assert reward == pytest.approx(-env.weights.fall - env.weights.action / len(action))
+        assert env.robot.roles[2] in info["diverged"] and "NaN or Inf" in info["diverged"]
+        assert np.array_equal(obs, obs0) and info["t"] == 0.0
+        with pytest.raises(gymnasium.error.ResetNeeded):
+            env.step(np.zeros(env.action_space.shape, np.float32))
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize(("kwargs", "needles"), [
+    ({"control_dt": float("nan")}, ["field 'control_dt'", "finite", "nan", "allowed: "]),
+    ({"control_dt": float("inf")}, ["field 'control_dt'", "inf", "allowed: "]),
+    ({"control_dt": 1e-5}, ["field 'control_dt'", "below the physics step", "allowed: "]),
+    ({"duration_s": float("nan")}, ["field 'duration_s'", "nan", "allowed: "]),
+    ({"settle_s": -1.0}, ["field 'settle_s'", "greater than or equal to 0", "allowed: "]),
+    ({"residual_scale": float("inf")}, ["field 'residual_scale'", "allowed: "]),
+    ({"indicator_every": 1.5}, ["field 'indicator_every'", "integer", "allowed: "]),
+], ids=lambda v: " ".join(f"{k}={x}" for k, x in v.items()) if isinstance(v, dict) else "")
+def test_bad_numbers_are_config_errors_naming_field_and_range(kwargs, needles) -> None:
+    from locoframe.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        gymnasium.make("locoframe/Walk-v0", backend=BACKENDS[0], **kwargs)
+    for needle in needles:
+        assert needle in str(info.value)
+
+
 def test_bad_arguments_are_config_errors() -> None:
     from locoframe.errors import ConfigError
 

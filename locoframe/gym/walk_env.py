@@ -27,8 +27,10 @@ root's displacement along the initial heading over the step divided by ``control
 ``info["reward_terms"]`` has each term.
 
 Termination: the robot's fall criterion (:class:`~locoframe.experiments.episode.FallCheck`,
-checked after every physics step), or the engine diverging (``info["diverged"]``). Truncation:
-``duration_s`` of controller time.
+checked after every physics step), the engine diverging, or an action with a NaN or Inf entry
+(not stepped: the engine never sees it); the last two set ``info["diverged"]`` (the reason)
+and pay the fall term, the action term counting a non-finite entry as |a| = 1, so the reward
+stays finite. Truncation: ``duration_s`` of controller time.
 
 ``info``: ``t`` (controller time, s), ``forward_m``, ``lateral_m`` (from the start),
 ``pushes`` (the perturbations' log so far), ``reward_terms``; after ``reset`` also
@@ -57,11 +59,12 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.analysis.support_polygon import signed_distances, support_polygon
 from locoframe.backend import GRAVITY
 from locoframe.backend_core import MAX_ROOT_SPEED, MAX_SPEED
+from locoframe.config import validate
 from locoframe.controller import Observation
 from locoframe.errors import ConfigError, SimulationDivergedError
 from locoframe.experiments.episode import FallCheck, hold, place_standing
@@ -80,6 +83,30 @@ from locoframe.session import Session, make_controller, resolve_gait
 OBS_LIMITS = {"q": (-2 * math.pi, 2 * math.pi), "qd": (-MAX_SPEED, MAX_SPEED),
               "foot_loads": (0.0, 1.0e4), "orientation": (-1.0, 1.0),
               "gyro": (-MAX_ROOT_SPEED, MAX_ROOT_SPEED), "accel": (-1.0e4, 1.0e4)}
+
+
+class EnvOptions(BaseModel):
+    """The env's numbers; each field's description says what is allowed."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    control_dt: float = Field(gt=0, description="a finite number of seconds, at least the "
+                              "physics step")
+    duration_s: float = Field(gt=0, description="a finite number of seconds > 0 (controller "
+                              "time)")
+    settle_s: float = Field(ge=0, description="a finite number of seconds >= 0")
+    residual_scale: float = Field(ge=0, description="a finite number >= 0")
+    indicator_every: int = Field(ge=0, strict=True, description="an integer >= 0 (env steps "
+                                 "between indicator readings; 0: none)")
+
+
+def _options(**values: Any) -> EnvOptions:
+    """The env's numbers validated; an error names the field, the value and what is allowed."""
+    try:
+        return validate(EnvOptions, values)
+    except ConfigError as exc:
+        allowed = EnvOptions.model_fields[exc.field].description if exc.field else None
+        raise ConfigError(f"{exc.reason}; allowed: {allowed}", field=exc.field) from None
 
 
 class RewardWeights(BaseModel):
@@ -127,27 +154,23 @@ class WalkEnv(gym.Env):
             raise ConfigError(f"render_mode {render_mode!r}; allowed: None or 'rgb_array'",
                               field="render_mode")
         self.render_mode = render_mode
+        opts = _options(control_dt=control_dt, duration_s=duration_s, settle_s=settle_s,
+                        residual_scale=residual_scale, indicator_every=indicator_every)
         self.session = Session(backend, robot, backend_settings)
         self.robot, self.backend = self.session.robot, self.session.backend
         r, b = self.robot, self.backend
         self.dt = b.dt
-        self.frame_skip = round(control_dt / self.dt)
-        if self.frame_skip < 1 or not math.isfinite(control_dt):
+        self.frame_skip = round(opts.control_dt / self.dt)
+        if self.frame_skip < 1:
+            self.session.close()
             raise ConfigError(f"control_dt {control_dt!r} s is below the physics step "
-                              f"{self.dt!r} s", field="control_dt")
+                              f"{self.dt!r} s; allowed: at least the physics step",
+                              field="control_dt")
         self.control_dt = self.frame_skip * self.dt
-        if not (duration_s > 0 and settle_s >= 0 and residual_scale >= 0):
-            raise ConfigError("duration_s must be > 0, settle_s and residual_scale >= 0 (got "
-                              f"{duration_s!r}, {settle_s!r}, {residual_scale!r})",
-                              field="duration_s")
-        self.n_steps = round(duration_s / self.dt)
-        self.settle_s, self.residual_scale = settle_s, residual_scale
+        self.n_steps = round(opts.duration_s / self.dt)
+        self.settle_s, self.residual_scale = opts.settle_s, opts.residual_scale
         self.weights = RewardWeights.model_validate(reward_weights or {})
-        if not (isinstance(indicator_every, int) and indicator_every >= 0):
-            raise ConfigError(f"indicator_every {indicator_every!r}: expected an integer >= 0 "
-                              "(env steps between indicator readings; 0: none)",
-                              field="indicator_every")
-        self.indicator_every = indicator_every
+        self.indicator_every = opts.indicator_every
         # controller (residual mode) and its gait
         self.controller = None
         self.gait_name = None
@@ -234,6 +257,13 @@ class WalkEnv(gym.Env):
         if self._done:
             raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
         a = np.array(action, dtype=float).reshape(self.action_space.shape)
+        bad = ~np.isfinite(a)
+        if bad.any():  # ends the episode like a diverged engine, without stepping it
+            roles = [str(r) for r in np.array(self.robot.roles)[bad]]
+            more = f" and {len(roles) - 3} more" if len(roles) > 3 else ""
+            self.diverged = (f"the action was NaN or Inf ({', '.join(roles[:3])}{more}): the "
+                             "step was not taken")
+            a[bad] = 1.0  # the action term counts them at the bound, |a| = 1
         np.minimum(np.maximum(a, -1.0, out=a), 1.0, out=a)  # np.clip without its wrapper
         b, ctrl = self.backend, self.controller
         ctrl_step = ctrl.step if ctrl is not None else None
@@ -250,7 +280,7 @@ class WalkEnv(gym.Env):
         fell = False
         k = self._k
         try:
-            for i in range(self.frame_skip):  # the body of run_episode's loop
+            for i in range(self.frame_skip if self.diverged is None else 0):  # run_episode's
                 t = k * dt
                 obs.advance(t)
                 if ctrl_step is not None:
