@@ -21,6 +21,7 @@ import html
 import io
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -46,6 +47,11 @@ def write_report(out: Path | str) -> dict[str, str]:
     if summary is None and grid is None:
         raise ConfigError(f"{str(out)!r} has no summary.json (nor grid.json): not a folder "
                           "written by 'locoframe stability --out DIR'", field="dir")
+    for folder in (out, out / "report_files"):
+        if folder.is_dir() and not os.access(folder, os.W_OK | os.X_OK):
+            raise ConfigError(f"cannot write the report into {str(folder)!r}: not writable "
+                              "(a read-only folder?); report a writable copy of the folder",
+                              field="dir")
     manifest = _read_json(out / "manifest.json") or {}
     sections: list[_Section] = []
     if grid is not None:
@@ -348,10 +354,15 @@ def _markdown(title: str, sections: list[_Section], files: Path) -> str:
     return "\n".join(lines)
 
 
-def _read_json(path: Path) -> Any:
+def _read_json(path: Path) -> dict[str, Any] | None:
+    """A JSON object that a sweep wrote (summary, manifest, grid), or None if absent."""
     if not path.exists():
         return None
     try:
-        return json.loads(path.read_text())
+        data = json.loads(path.read_text())
     except ValueError as exc:
         raise ConfigError(f"cannot read it ({exc})", file=str(path)) from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"holds a JSON {type(data).__name__}; expected the object "
+                          "('{...}') that 'locoframe stability' writes", file=str(path))
+    return data

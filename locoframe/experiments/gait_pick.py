@@ -44,6 +44,7 @@ def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, A
         raise ConfigError("no config.json: not a folder written by 'locoframe search --out'",
                           file=str(search), field="dir")
     config = read_json(search / "config.json")
+    _gait_search_config(search, config)
     engines = config.get("backends") or [config["backend"]]
     with RunStore(search, config, ignore=("iterations",)) as store:
         records = store.records()
@@ -58,6 +59,24 @@ def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, A
         c["fitness"] = min(c.pop("scores")[e] for e in engines)
     full.sort(key=lambda c: (-c["fitness"], c["iteration"], c["particle"]))
     return config, full[:top]
+
+
+#: Keys of every search's config.json (gait_search.SearchRun) that pick reads.
+SEARCH_KEYS = ("backend", "robot", "frequency_hz", "particles", "horizon_s")
+
+
+def _gait_search_config(search: Path, config: Any) -> None:
+    """``config`` is a gait search's (not a stability sweep's or a start-up search's)."""
+    file = str(search / "config.json")
+    if not isinstance(config, dict) or not all(k in config for k in SEARCH_KEYS):
+        what = ("the folder of a stability sweep ('locoframe stability --out'), not of a search"
+                if isinstance(config, dict) and "forces" in config
+                else "not the folder of a search")
+        raise ConfigError(f"{what}; pick reads the folder of 'locoframe search --out' (a "
+                          f"config.json with {', '.join(SEARCH_KEYS)})", file=file, field="dir")
+    if config.get("task", "gait") != "gait":
+        raise ConfigError(f"a start-up search's (task {config['task']!r}): pick picks the "
+                          "gait of a gait search (--task gait)", file=file, field="dir")
 
 
 def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: int = 0,

@@ -27,13 +27,13 @@ from locoframe.controller import Controller
 from locoframe.errors import ConfigError
 from locoframe.indicators.points import CMP, LOAD_FRACTION, ZMP, CoPContacts
 from locoframe.physics import com
+from locoframe.render.recording_check import FORMAT, SHAPES, read_recording_file
 from locoframe.robot import Robot
 
 #: Frames per simulated second unless told otherwise.
 DEFAULT_FPS = 30.0
 #: File name of the recording inside a run folder.
 POSES_FILE = "poses.npz"
-_FORMAT = 1
 
 
 @dataclass
@@ -83,7 +83,7 @@ class Recording:
         """Write ``path`` (``.npz``, compressed), atomically (a temporary file renamed)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        meta = {**self.meta, "format": _FORMAT, "fall_time_s": self.fall_time_s}
+        meta = {**self.meta, "format": FORMAT, "fall_time_s": self.fall_time_s}
         arrays = {k: getattr(self, k) for k in _ARRAYS}
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
         with tmp.open("wb") as fh:
@@ -92,8 +92,7 @@ class Recording:
         return path
 
 
-_ARRAYS = ("t", "base_pos", "base_quat", "q", "link_pos", "link_rot", "com", "cop", "zmp", "cmp",
-           "support_xy", "support_start", "push_force", "push_point")
+_ARRAYS = tuple(SHAPES)
 
 
 def load_recording(path: str | Path) -> Recording:
@@ -104,9 +103,7 @@ def load_recording(path: str | Path) -> Recording:
     if not path.is_file():
         raise ConfigError(f"no recorded poses at {str(path)!r}: record the run with "
                           "'locoframe walk --out DIR' (it writes poses.npz there)")
-    with np.load(path, allow_pickle=False) as data:
-        meta = json.loads(str(data["meta"]))
-        arrays = {k: data[k] for k in _ARRAYS}
+    meta, arrays = read_recording_file(path)
     return Recording(meta=meta, fall_time_s=meta.get("fall_time_s"), **arrays)
 
 

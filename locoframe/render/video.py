@@ -307,10 +307,17 @@ def recording_robot(rec: Recording) -> Robot:
     """The robot a recording was made with: its spec file, else the registry's robot."""
     spec = rec.meta.get("robot_spec")
     if spec and Path(spec).is_file():
-        return load_robot(spec)
-    from locoframe.registry import get_registry
+        robot = load_robot(spec)
+    else:
+        from locoframe.registry import get_registry
 
-    return load_robot(get_registry().robot_path(rec.meta["robot"]))
+        robot = load_robot(get_registry().robot_path(rec.meta["robot"]))
+    joints, own = list(rec.meta.get("joint_names", robot.joint_names)), list(robot.joint_names)
+    if joints != own:
+        raise ConfigError(f"the recording's {len(joints)} joints are not robot {robot.name!r}'s "
+                          f"{len(own)} in its order (first: {joints[:1]} vs {own[:1]})",
+                          field="meta.joint_names")
+    return robot
 
 
 def side_by_side(panes: Sequence[PaneRenderer], stride: int = 1) -> Iterator[np.ndarray]:
