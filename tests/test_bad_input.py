@@ -65,6 +65,10 @@ def assets(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("assets")
     (root / "afile").write_text("not a folder\n")
     (root / "adir").mkdir()
+    (root / "video.mp4").mkdir()
+    (root / "binary.toml").write_bytes(bytes(range(256)))
+    (root / "elliptic.toml").write_text('[backend_settings]\ncone = "elliptic"\n'
+                                        "friction = 1e12\n")
     mass = 'mass value="0.0208892"'
     for name, file, old, new in [
             ("nan_mass", "hoap2.urdf", mass, 'mass value="nan"'),
@@ -75,10 +79,14 @@ def assets(tmp_path_factory) -> Path:
             ("nan_sole", "robot.toml", "sole_size = [0.094, 0.062]", "sole_size = [nan, 0.062]"),
             ("zero_sole", "robot.toml", "sole_size = [0.094, 0.062]", "sole_size = [0.0, 0.062]"),
             ("nan_kp", "robot.toml", "kp = 300", "kp = nan"),
-            ("inf_kd", "robot.toml", "kd = 2.222", "kd = inf")]:
+            ("inf_kd", "robot.toml", "kd = 2.222", "kd = inf"),
+            ("good_robot", "robot.toml", "kp = 300", "kp = 300")]:
         robot_copy(root, name, file, old, new)
     gaits = {
         "nan_torso": gait_toml(**{"__torso_pitch_rad": "nan"}),
+        "torso_100": gait_toml(**{"__torso_pitch_rad": "100.0"}),
+        "torso_degrees": gait_toml(**{"__torso_pitch_rad": "-20"}),
+        "knee_phase_out": gait_toml(knee__phase="9.0"),
         "inf_freq": gait_toml(**{"__frequency_hz": "inf"}),
         "nan_phase": gait_toml(knee__phase="nan"),
         "nan_offset": gait_toml(ankle_pitch__offset="nan"),
@@ -117,6 +125,11 @@ CASES = [
     # forces
     ("push inf", ["walk", "--push", "inf"], None, [F.format("push"), "finite", "inf"]),
     ("push < 0", ["walk", "--push", "-1"], None, [F.format("push"), "greater than or equal to 0"]),
+    ("push never starts", ["walk", "--push", "3", "--duration", "4"], None,
+     [F.format("push"), "no push can start within the walk (4.0 s, duration)",
+      "pushes start at 5 s", "allowed: duration > 5 s"]),
+    ("push never starts (config)", ["walk", "--config", "{cfg}", "--duration", "5"],
+     "push = 3.0\n", ["file {cfg}", F.format("push"), "(5.0 s, duration)"]),
     ("forces nan", ["stability", "--out", "{tmp}/o", "--forces", "0,nan"], None,
      [F.format("forces.1"), "finite", "nan"]),
     ("forces < 0", ["stability", "--out", "{tmp}/o", "--forces=-0.5"], None,
@@ -183,6 +196,13 @@ CASES = [
     ("solimp nan", ["stand", "--config", "{cfg}"],
      "[backend_settings]\nsolimp = [0.9, 0.95, nan, 0.5, 2.0]\n",
      ["file {cfg}", F.format("backend_settings.solimp.2"), "finite"]),
+    ("friction beyond the pyramidal cone", ["stand", "--config", "{cfg}"],
+     "[backend_settings]\nfriction = 1e12\n",
+     ["file {cfg}", F.format("backend_settings.friction"), "pyramidal cone",
+      "allowed: 0 <= friction <= 2", 'cone = "elliptic"', "got 1000000000000.0"]),
+    ("friction beyond the pyramidal cone (walk)", ["walk", "--config", "{cfg}"],
+     '[backend_settings]\nfriction = 2.5\ncone = "pyramidal"\n',
+     ["file {cfg}", F.format("backend_settings.friction"), "got 2.5"]),
     ("unknown engine setting", ["stand", "--config", "{cfg}"],
      "[backend_settings]\nfrction = 1.0\n",
      ["file {cfg}", F.format("backend_settings.frction"), "unknown key", "allowed: cone, "]),
@@ -239,6 +259,14 @@ CASES = [
     # gait fields
     ("gait torso pitch nan", ["walk", "--gait", "{a}/nan_torso.toml"], None,
      ["file {a}/nan_torso.toml", F.format("torso_pitch_rad"), "finite", "nan"]),
+    ("gait torso pitch 100 rad", ["walk", "--gait", "{a}/torso_100.toml"], None,
+     ["file {a}/torso_100.toml", F.format("torso_pitch_rad"), "outside [-1.5708, 1.5708] rad",
+      "got 100.0"]),
+    ("gait torso pitch in degrees", ["stability", "--out", "{tmp}/o", "--forces", "1",
+                                     "--gait", "{a}/torso_degrees.toml"], None,
+     ["file {a}/torso_degrees.toml", F.format("torso_pitch_rad"), "got -20"]),
+    ("gait phase out of bounds", ["walk", "--gait", "{a}/knee_phase_out.toml"], None,
+     ["file {a}/knee_phase_out.toml", "knee.phase = 9.0 is outside", "[-3.14159, 3.14159]"]),
     ("gait frequency inf", ["stability", "--out", "{tmp}/o", "--forces", "1", "--gait",
                             "{a}/inf_freq.toml"], None,
      ["file {a}/inf_freq.toml", F.format("frequency_hz"), "inf"]),
@@ -274,6 +302,17 @@ CASES = [
      ["file {a}/nope.toml", "file not found"]),
     ("config not TOML", ["stand", "--config", "{cfg}"], "duration = [\n",
      ["file {cfg}", "not valid TOML"]),
+    ("config binary", ["stand", "--config", "{a}/binary.toml"], None,
+     ["file {a}/binary.toml", "not a TOML file", "is not UTF-8 text"]),
+    ("gait file binary", ["walk", "--gait", "{a}/binary.toml"], None,
+     ["file {a}/binary.toml", "not a TOML file"]),
+    # --video
+    ("walk video is a folder", ["walk", "--duration", "1", "--video", "{a}/video.mp4"], None,
+     [F.format("video"), "'{a}/video.mp4' is a folder", "expected the video file"]),
+    ("walk video under a file", ["walk", "--duration", "1", "--video", "{a}/afile/v.gif"], None,
+     [F.format("video"), "cannot create the video '{a}/afile/v.gif'", "'{a}/afile' is a file"]),
+    ("render video is a folder", ["render", "{a}/adir", "--video", "{a}/video.mp4"], None,
+     [F.format("video"), "is a folder"]),
     # cpg-plot --kick
     ("kick unknown role", ["cpg-plot", "--out", "{tmp}/o", "--kick", "l_hip_pich,1,0.5"], None,
      [F.format("kick"), "unknown oscillator role 'l_hip_pich'", "l_knee",
@@ -327,6 +366,14 @@ CASES = [
      ["file {cfg}", F.format("gait"), "Did you mean 'starter'?"]),
     ("unknown indicator", ["walk", "--out", "{tmp}/o", "--indicators", "cop,zmpp"], None,
      [F.format("indicators"), "unknown indicator 'zmpp'"]),
+    ("robot check unknown robot", ["robot", "check", "UNKNOWN"], None,
+     [F.format("target"), "unknown robot 'UNKNOWN'", "known: hoap2, talos, toddlerbot"]),
+    ("robot check unknown backend", ["robot", "check", "hoap2", "--backends", "bulet"], None,
+     [F.format("backends"), "unknown backend 'bulet'"]),
+    ("robot check broken spec", ["robot", "check", "{a}/nan_kp/robot.toml"], None,
+     ["file {a}/nan_kp/robot.toml", F.format("joints.torso_pitch.kp")]),
+    ("report --out is a file", ["report", "{a}/adir", "{a}/adir", "--out", "{a}/afile"], None,
+     [F.format("out"), "is a file"]),
 ]
 
 
@@ -384,6 +431,9 @@ def test_bad_input_is_one_line_exit_2_nothing_run(name, argv, config, needles, a
      "--duration", "6", "--form", "phase"],
     ["cpg-plot", "--out", "{tmp}/o", "--kick", "l_knee,2,0.5", "--gait", "{a}/good.toml"],
     ["stand", "--config", "{cfg}"],
+    ["walk", "--push", "3", "--duration", "5.5"], ["walk", "--video", "{tmp}/new/w.gif"],
+    ["robot", "check", "hoap2"], ["robot", "check", "{a}/good_robot/robot.toml"],
+    ["stand", "--config", "{a}/elliptic.toml"],
 ], ids=lambda a: " ".join(a[:3]))
 def test_good_input_gets_through(argv, assets, tmp_path, capsys, no_simulation) -> None:
     """The same checks let good input through to the run (no false alarms)."""
