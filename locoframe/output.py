@@ -176,6 +176,9 @@ def _print_grid(result: dict[str, Any]) -> None:
                   _num(p["mcnemar_p"], ".3g"),
                   _num(p["steps_diff"], "+.3f"), _interval(p["steps_diff_ci"]))
     console.print(t)
+    if result.get("runs") and result["failed"] == result["runs"]:
+        console.print(f"every run of every sweep failed ({result['failed']} of {result['runs']}"
+                      "): no success level or test; see each sweep's summary.json")
 
 
 def _print_pick(result: dict) -> None:

@@ -74,6 +74,18 @@ def test_a_sweep_whose_every_run_failed_exits_1_and_says_so(failed_sweep) -> Non
     assert "every run failed" in out and "success levels" not in out
 
 
+def test_a_gain_grid_whose_every_run_failed_exits_1(tmp_path) -> None:
+    (tmp_path / "diverging.toml").write_text(DIVERGING)
+    argv = ["stability", "--out", str(tmp_path / "grid"), "--forces", "0", "--runs", "1",
+            "--cycles", "1", "--sample-after", "0.5", "--executor", "serial", "--controller",
+            "cpg", "--feedback-grid", "0,0.01", "--config", str(tmp_path / "diverging.toml")]
+    out = io.StringIO()
+    with pytest.raises(SystemExit) as exit_, redirect_stdout(out), redirect_stderr(io.StringIO()):
+        cli.main(argv)
+    assert exit_.value.code == 1, out.getvalue()
+    assert "every run of every sweep failed (2 of 2)" in out.getvalue()
+
+
 def test_stand_reports_the_mass_when_the_robot_falls_at_once(tmp_path) -> None:
     """A robot that falls before the averaged half second still reports the engine's mass
     (not 0 kg); the averages are absent."""

@@ -106,12 +106,14 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
                                  **sweep)
 
         base = one("open_loop", (0.0, 0.0))
+        runs, failed = base["runs"], base["failed"]
         pairs = []
         for gl in gains_l:
             for gf in gains_f:
                 if gl == 0 and gf == 0:
                     continue  # open loop
                 s = one(pair_dir(gl, gf), (gl, gf))
+                runs, failed = runs + s["runs"], failed + s["failed"]
                 pairs.append({"gamma_l": gl, "gamma_f": gf, "dir": pair_dir(gl, gf),
                               "success_levels": {level_key(x): s["success_levels"][level_key(x)]
                                                  for x in GRID_LEVELS},
@@ -133,7 +135,7 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
         from locoframe.report import write_report
 
         write_report(out)
-    return {"out": str(out), **grid}
+    return {"out": str(out), **grid, "runs": runs, "failed": failed}  # runs of every sweep
 
 
 def _records(folder: Path) -> dict[str, dict[str, Any]]:
