@@ -23,6 +23,7 @@ import numpy as np
 from locoframe.backend import BackendSettings
 from locoframe.config import validate
 from locoframe.controller import Controller
+from locoframe.controllers.sine import robot_gait_defaults
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError, LocoframeError
 from locoframe.perturbations.push import PushParams
@@ -106,12 +107,14 @@ def _pushes_start(cfg: Any) -> None:
 
 
 def _search_task(cfg: Any, robot: Any) -> None:
-    """``--task startup`` needs a gait and the robot's start-up postures; ``--gait`` is its."""
+    """``--task startup`` needs a gait and the robot's start-up postures; ``--gait`` is its.
+    A gait search needs the robot's fixed gait values and bounds."""
     if cfg.task != "startup":
         if cfg.gait is not None:
             raise ConfigError("--gait names the gait of a start-up search; a gait search "
                               "(--task gait) finds the gait", file=cfg.file_of("gait"),
                               field="gait")
+        robot_gait_defaults(robot)
         return
     from locoframe.experiments.startup import postures
 

@@ -80,7 +80,8 @@ def assets(tmp_path_factory) -> Path:
             ("zero_sole", "robot.toml", "sole_size = [0.094, 0.062]", "sole_size = [0.0, 0.062]"),
             ("nan_kp", "robot.toml", "kp = 300", "kp = nan"),
             ("inf_kd", "robot.toml", "kd = 2.222", "kd = inf"),
-            ("good_robot", "robot.toml", "kp = 300", "kp = 300")]:
+            ("good_robot", "robot.toml", "kp = 300", "kp = 300"),
+            ("torso_spec", "robot.toml", "[fall]", "[gait]\ntorso_pitch_rad = 100.0\n[fall]")]:
         robot_copy(root, name, file, old, new)
     gaits = {
         "nan_torso": gait_toml(**{"__torso_pitch_rad": "nan"}),
@@ -264,6 +265,10 @@ CASES = [
     ("gait torso pitch in degrees", ["stability", "--out", "{tmp}/o", "--forces", "1",
                                      "--gait", "{a}/torso_degrees.toml"], None,
      ["file {a}/torso_degrees.toml", F.format("torso_pitch_rad"), "got -20"]),
+    ("robot's gait torso pitch 100 rad", ["search", "--out", "{tmp}/o", "--robot",
+                                          "{a}/torso_spec/robot.toml"], None,
+     ["file {a}/torso_spec/robot.toml", F.format("gait.torso_pitch_rad"), "±1.5708 rad",
+      "got 100.0"]),
     ("gait frequency inf", ["stability", "--out", "{tmp}/o", "--forces", "1", "--gait",
                             "{a}/inf_freq.toml"], None,
      ["file {a}/inf_freq.toml", F.format("frequency_hz"), "inf"]),

@@ -10,7 +10,12 @@ from pydantic import Field
 
 from locoframe.controller import Controller, ControllerParams, Observation
 from locoframe.controllers.gait_bounds import gait_bounds
-from locoframe.controllers.sine_gait import HIP_ROLL_PHASE, SineGait
+from locoframe.controllers.sine_gait import (
+    HIP_PITCH_OFFSET_MAX,
+    HIP_ROLL_PHASE,
+    TORSO_PITCH_MAX,
+    SineGait,
+)
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
 
@@ -26,8 +31,16 @@ GAIT_DEFAULT_KEYS = ("torso_pitch_rad", "hip_pitch_offset_rad")
 def robot_gait_defaults(robot: Robot) -> dict[str, Any]:
     """The fixed gait values a robot's spec sets (``[gait]``) and its gait bounds
     (:func:`~locoframe.controllers.gait_bounds.gait_bounds`), for ``SineGait.from_vector``."""
-    fixed: dict[str, Any] = {k: float(v) for k, v in robot.spec.gait.items()
-                             if k in GAIT_DEFAULT_KEYS}
+    limits = {"torso_pitch_rad": TORSO_PITCH_MAX, "hip_pitch_offset_rad": HIP_PITCH_OFFSET_MAX}
+    fixed: dict[str, Any] = {}
+    for key, value in robot.spec.gait.items():
+        if key not in GAIT_DEFAULT_KEYS:
+            continue
+        if isinstance(value, bool) or not (isinstance(value, int | float)
+                                           and abs(value) <= limits[key]):
+            raise ConfigError(f"expected a number within ±{limits[key]:.6g} rad (got {value!r})",
+                              file=str(robot.spec_path), field=f"gait.{key}")
+        fixed[key] = float(value)
     return {**fixed, "bounds": gait_bounds(robot)}
 
 
