@@ -1,4 +1,4 @@
-"""No silent or raw failures (issue 21, family 10): a result that cannot be trusted is reported
+"""No silent or raw failures: a result that cannot be trusted is reported
 as failed (exit status 1), and a folder or file a command cannot use is one line
 ``locoframe: error: ...`` naming it (exit status 2), never a traceback.
 
