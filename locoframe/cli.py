@@ -125,6 +125,8 @@ class StabilityConfig(_ControlledConfig):
 
     out: str
     forces: ForceLevels
+    force_unit: Literal["newton", "weight"] = Field(
+        "newton", description="forces in newtons, or as fractions of the robot's weight M g")
     runs: int = Field(10, ge=1, le=100_000, description="run ids number runs below 100 000")
     cycles: int = Field(10, ge=1, le=MAX_CYCLES)
     workers: int | None = Field(None, ge=1)
@@ -328,6 +330,9 @@ def _parser() -> argparse.ArgumentParser:
     stab.add_argument("--forces", type=parse_forces, required=True,
                       help="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, "
                            "stop included (0:5:0.1, the thesis' grid)")
+    stab.add_argument("--force-unit", choices=("newton", "weight"),
+                      help="newton (default) or weight: --forces as fractions of the robot's "
+                           "weight M g (0:0.1:0.02)")
     stab.add_argument("--push-direction", choices=("horizontal", "perpendicular"),
                       help="horizontal (default) or perpendicular to the torso's up axis")
     stab.add_argument("--feedback-grid", type=_gain_grid,
@@ -429,14 +434,11 @@ def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
             print(f"next: pip install {result['package']} && locoframe robot check "
                   f"{result['robot']}")
         return result, 0
-    from locoframe.experiments.robot_check import check_robot
+    from locoframe.experiments.robot_check import check_robot, report_lines
 
     result = check_robot(cfg.target, cfg.backends)
     if not cfg.json_output:
-        for name, row in result["engines"].items():
-            print(f"{name}: {'passed' if row['passed'] else 'FAILED'}")
-            for f in row["failures"]:
-                print(f"  {f}")
+        print("\n".join(report_lines(result)))
         print_summary("robot check", {"robot": result["robot"], "passed": result["passed"]})
     return result, 0 if result["passed"] else 1
 
@@ -668,7 +670,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
-            progress=not cfg.json_output, push_direction=cfg.push_direction)
+            progress=not cfg.json_output, push_direction=cfg.push_direction,
+            force_unit=cfg.force_unit)
         if not cfg.json_output:
             print_summary("stability-grid", result)
     elif args.command == "stability":
@@ -681,7 +684,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
             progress=not cfg.json_output, push_direction=cfg.push_direction, report=True,
-            record_poses=cfg.record_poses)
+            record_poses=cfg.record_poses, force_unit=cfg.force_unit)
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "pick":

@@ -35,15 +35,7 @@ def print_plugins(table: dict[str, list[dict[str, Any]]]) -> None:
 def print_summary(command: str, result: dict[str, Any]) -> None:
     """A key/value table; ``check`` gets one row per identity."""
     if command == "check":
-        t = Table(title=f"check: {result['backend']} / {result['robot']}")
-        for col in ("identity", "statistic", "value", "bound", "samples", "passed"):
-            t.add_column(col)
-        for name, c in result["checks"].items():
-            bound = ("> " if c["must_exceed"] else "<= ") + f"{c['bound']:.3g}"
-            t.add_row(name, f"{c['statistic']} {c['field']}", f"{c['value']:.3g}", bound,
-                      str(c["samples"]), "yes" if c["passed"] else "NO")
-        console.print(t)
-        console.print("passed" if result["passed"] else "FAILED")
+        _print_check(result)
         return
     if command == "stability":
         _print_stability(result)
@@ -73,6 +65,36 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     if engine:
         t.add_row("engine", f"{engine['backend']} {engine['engine_version']}")
     console.print(t)
+
+
+def _print_check(result: dict[str, Any]) -> None:
+    """``check``: the scenarios (a fall with its time), one row per identity, the notes."""
+    title = f"check: {result['backend']} / {result['robot']}"
+    if result.get("failed"):
+        console.print(f"{escape(title)}: FAILED: {escape(str(result.get('error')))}")
+        return
+    t = Table(title=title)
+    for col in ("scenario", "duration s", "fell at s", "samples"):
+        t.add_column(col)
+    for name, sc in result["scenarios"].items():
+        fell = f"{sc['fall_time_s']:.3f}" if sc["fell"] else "–"
+        t.add_row(name, f"{sc['duration_s']:.3g}", fell, str(sc["samples"]))
+    console.print(t)
+    t = Table()
+    for col in ("identity", "statistic", "value", "bound", "samples", "passed"):
+        t.add_column(col)
+    for name, c in result["checks"].items():
+        bound = ("> " if c["must_exceed"] else "<= ") + f"{c['bound']:.3g}"
+        t.add_row(name, f"{c['statistic']} {c['field']}", f"{c['value']:.3g}", bound,
+                  str(c["samples"]), "yes" if c["passed"] else "NO")
+    console.print(t)
+    push = result["push"]
+    console.print(f"push {push['force_n']:.4g} N ({push['fraction']:g} of the way to the "
+                  f"support polygon's edge, {push['margin_m'] * 1000:.1f} mm away; torso COM "
+                  f"{push['height_m']:.3f} m high)")
+    for note in result.get("notes", []):
+        console.print(f"note: {escape(note)}")
+    console.print("passed" if result["passed"] else "FAILED")
 
 
 def print_comparison(result: dict[str, Any]) -> None:
@@ -123,12 +145,19 @@ RANKING_ROWS = 10
 
 
 def _print_stability(result: dict[str, Any]) -> None:
-    """Success per force with intervals, the success-level table and the indicator ranking."""
+    """Success per force with intervals, the success-level table and the indicator ranking
+    (a sweep that has nothing to rank: its warning first)."""
+    if result.get("warning"):
+        console.print(f"WARNING: {escape(result['warning'])}")
+    weight = result.get("force_unit") == "weight"
     t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
-    for col in ("force (N)", "runs", "failed", "steps walked", "95 %", "no fall", "95 %"):
+    for col in ("force (× M g)", "force (N)")[0 if weight else 1:]:
+        t.add_column(col)
+    for col in ("runs", "failed", "steps walked", "95 %", "no fall", "95 %"):
         t.add_column(col)
     for row in result["success"]:
-        t.add_row(f"{row['force_n']:g}", str(row["runs"]), str(row.get("failed", 0)),
+        t.add_row(*([f"{row['force_fraction']:g}"] if weight else []),
+                  f"{row['force_n']:g}", str(row["runs"]), str(row.get("failed", 0)),
                   _num(row.get("steps_fraction", row.get("success"))),
                   _interval(row.get("steps_fraction_ci")),
                   _num(row.get("no_fall", row.get("success"))), _interval(row.get("no_fall_ci")))

@@ -23,6 +23,7 @@ import numpy as np
 from locoframe.backend import BackendSettings
 from locoframe.config import validate
 from locoframe.controller import Controller
+from locoframe.controllers.sine import require_sine_roles
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError, LocoframeError
 from locoframe.registry import Registry, get_registry
@@ -77,7 +78,10 @@ def check_command(command: str, cfg: Any) -> None:
                 "duration): nothing would be sampled; allowed: 0 <= sample_after < duration",
                 file=cfg.file_of("sample_after"), field="sample_after")
         if command == "stability":
+            from locoframe.experiments.stability import sweep_forces
+
             _run_length(cfg, gait)
+            _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
     if command == "search":
         _search_task(cfg, robot)
     if getattr(cfg, "out", None) is not None:
@@ -91,6 +95,7 @@ def _search_task(cfg: Any, robot: Any) -> None:
             raise ConfigError("--gait names the gait of a start-up search; a gait search "
                               "(--task gait) finds the gait", file=cfg.file_of("gait"),
                               field="gait")
+        require_sine_roles(robot)
         return
     from locoframe.experiments.startup import postures
 

@@ -114,7 +114,7 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
             ["controller", f"{summary.get('controller')} "
                            f"{json.dumps(summary.get('controller_params') or {})}"],
             ["push direction", summary.get("push_direction")],
-            ["forces, N", ", ".join(_fmt(f) for f in summary.get("forces", []))],
+            *_force_rows(summary),
             ["runs per level", summary.get("runs_per_level")],
             ["steps per run (half cycles)", summary.get("steps_per_run")],
             ["start-up, s", summary.get("start_s")], ["seed", summary.get("seed")],
@@ -129,11 +129,13 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
               "start-up; the thesis' measure), 95 % bootstrap interval over runs. no fall: "
               "fraction of runs without a fall, 95 % Wilson interval. Failed runs (engine "
               "diverged) are counted apart.")
-    succ.table(["force (N)", "runs", "failed", "falls", "steps", "steps 95 %", "no fall",
-                "no fall 95 %"],
-               [[_fmt(r["force_n"]), r["runs"], r["failed"], r.get("falls"),
-                 _fmt(r["steps_fraction"]), _ci(r["steps_fraction_ci"]), _fmt(r["no_fall"]),
-                 _ci(r["no_fall_ci"])] for r in summary.get("success", [])])
+    weight = summary.get("force_unit") == "weight"
+    succ.table([*(["force (× M g)"] if weight else []), "force (N)", "runs", "failed", "falls",
+                "steps", "steps 95 %", "no fall", "no fall 95 %"],
+               [[*([_fmt(r["force_fraction"])] if weight else []), _fmt(r["force_n"]),
+                 r["runs"], r["failed"], r.get("falls"), _fmt(r["steps_fraction"]),
+                 _ci(r["steps_fraction_ci"]), _fmt(r["no_fall"]), _ci(r["no_fall_ci"])]
+                for r in summary.get("success", [])])
     if summary.get("success"):
         succ.figure("success", _success_plot(summary), "success against force, 95 % intervals")
 
@@ -167,13 +169,17 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
                  "by the AUC's lower 95 % bound (which shrinks an AUC resting on few runs; "
                  "docs/stability.md §3), then the AUC, its number of pairs, ρ.")
     q = summary.get("indicator_quality", [])
-    ranking.table(["rank", "indicator", "component", "section", "AUC (within force)",
-                   "lower bound", "pairs", "AUC (pooled)", "ρ", "levels", "spread ratio"],
-                  [[r["rank"], r["indicator"], r["component"], _fmt(r["section"]),
-                    _fmt(r["auc_within_force"]), _fmt(r.get("auc_lower")),
-                    r["pairs_within_force"],
-                    _fmt(r["auc_pooled"]), _fmt(r["spearman_rho"]), r["levels"],
-                    _fmt(r["spread_ratio"])] for r in q[:RANKING_ROWS]])
+    if not q:
+        ranking.text("No indicator is ranked: no component has a fall-separation AUC or a "
+                     "rank correlation with force" + (" (see the warning at the top)."
+                                                      if summary.get("warning") else "."))
+    else:
+        ranking.table(["rank", "indicator", "component", "section", "AUC (within force)",
+                       "lower bound", "pairs", "AUC (pooled)", "ρ", "levels", "spread ratio"],
+                      [[r["rank"], r["indicator"], r["component"], _fmt(r["section"]),
+                        _fmt(r["auc_within_force"]), _fmt(r.get("auc_lower")),
+                        r["pairs_within_force"], _fmt(r["auc_pooled"]), _fmt(r["spearman_rho"]),
+                        r["levels"], _fmt(r["spread_ratio"])] for r in q[:RANKING_ROWS]])
     if len(q) > RANKING_ROWS:
         ranking.text(f"{len(q) - RANKING_ROWS} more rows in indicator_quality.csv.")
 
@@ -194,12 +200,24 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
                [[_fmt(p["force_n"]), p["runs"], _fmt(p["pushes_per_run"]),
                  _fmt(p["push_s_per_run"])] for p in summary.get("pushes", [])])
     out = [cfg, succ, lev, ranking, spreads, push]
+    if summary.get("warning"):
+        out.insert(0, _Section("Warning").text(summary["warning"]))
     if summary.get("notes"):
         notes = _Section("Notes")
         for n in summary["notes"]:
             notes.text(n)
         out.append(notes)
     return out
+
+
+def _force_rows(summary: dict[str, Any]) -> list[list[Any]]:
+    """The configuration's force rows: newtons, and for a sweep in fractions of the weight
+    the fractions and M g."""
+    newtons = ", ".join(_fmt(f) for f in summary.get("forces", []))
+    if summary.get("force_unit") != "weight":
+        return [["forces, N", newtons]]
+    return [["forces, × M g", ", ".join(_fmt(f) for f in summary["force_fractions"])],
+            ["forces, N", newtons], ["weight M g, N", _fmt(summary.get("weight_n"), 4)]]
 
 
 def _grid_sections(out: Path, grid: dict[str, Any]) -> list[_Section]:

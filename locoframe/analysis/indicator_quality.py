@@ -15,13 +15,15 @@ For every indicator component at every Poincaré section (docs/stability.md §3)
   the robot is already falling, and every indicator separates trivially. AUC = 0.5 is chance,
   1 means every run that fell had a larger spread than every run at its force that did not.
 
-The ranking orders the rows by ``auc_lower``, a lower 95 % bound of ``auc_within_force``
-that shrinks an AUC resting on few runs (higher first; rows without one — no falls, or no run
-pair — last), then by the AUC, the number of pairs behind it and ρ. The bound is Wilson's score
-bound with the AUC's largest possible variance, A (1 − A) / min(m, n) for m runs that fell and
-n that did not (Birnbaum and Klose 1957), combined over the force levels with the pairs'
-weights w_k: the effective count is 1 / Σ w_k² / min(m_k, n_k). So an AUC of 1 over a single
-pair (bound 0.21) no longer ranks above 0.87 over 186 pairs (bound 0.59; a 20-run sweep).
+The ranking orders the rows by ``auc_lower``, a lower 95 % bound of ``auc_within_force`` that
+shrinks an AUC resting on few runs (higher first; rows without one — no falls, or no run pair —
+last), then by the AUC, the number of pairs behind it and ρ; a row with neither an AUC nor a ρ
+(e.g. every run fell within its first cycles) has no data to rank: its rank is None, after
+every ranked row. The bound is Wilson's score bound with the AUC's largest possible variance, A
+(1 − A) / min(m, n) for m runs that fell and n that did not (Birnbaum and Klose 1957), combined
+over the force levels with the pairs' weights w_k: the effective count is 1 / Σ w_k² / min(m_k,
+n_k). So an AUC of 1 over a single pair (bound 0.21) no longer ranks above 0.87 over 186 pairs
+(bound 0.59; a 20-run sweep).
 """
 
 from __future__ import annotations
@@ -255,8 +257,11 @@ def indicator_quality(samples: pd.DataFrame, records: Sequence[dict[str, Any]],
         q["runs_kept"] = counts["size"].reindex(q.index).fillna(0).astype(int)
     q = q.reset_index()
     q["section"] = q["section"].astype(float)
-    q = q.sort_values(["auc_lower", "auc_within_force", "pairs_within_force", "spearman_rho",
-                       *keys], ascending=[False, False, False, False, True, True, True],
+    q["has_data"] = q[["auc_within_force", "auc_pooled", "spearman_rho"]].notna().any(axis=1)
+    q = q.sort_values(["has_data", "auc_lower", "auc_within_force", "pairs_within_force",
+                       "spearman_rho", *keys],
+                      ascending=[False, False, False, False, False, True, True, True],
                       na_position="last", kind="stable").reset_index(drop=True)
-    q.insert(0, "rank", np.arange(1, len(q) + 1))
+    q.insert(0, "rank", pd.Series([i + 1 if ok else None for i, ok in enumerate(q["has_data"])],
+                                  dtype=object))
     return q[cols]

@@ -31,14 +31,22 @@ def robot_gait_defaults(robot: Robot) -> dict[str, Any]:
     return {**fixed, "bounds": gait_bounds(robot)}
 
 
+def require_sine_roles(robot: Robot) -> None:
+    """Raise :class:`ConfigError` naming the roles of :data:`REQUIRED_ROLES` the robot lacks
+    (the sine gait drives each of them: without ankle roll it cannot keep the soles flat)."""
+    missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
+    if missing:
+        raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
+                          f"{', '.join(missing)}; the sine gait (and its search) needs "
+                          f"{', '.join(REQUIRED_ROLES)}", file=str(robot.spec_path),
+                          field="joints")
+
+
 def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Amplitude, phase, offset (n,) over the robot's roles: the gait's sines, the torso pitch,
     and the start posture ``q0`` for every role the gait does not drive."""
-    missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
-    if missing:
-        raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
-                          f"{', '.join(missing)}", file=str(robot.spec_path), field="joints")
+    require_sine_roles(robot)
     n = len(robot.roles)
     amp, phase = np.zeros(n), np.zeros(n)
     offset = np.array(q0, dtype=float)

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from locoframe.analysis.search_plots import plot_convergence
-from locoframe.controllers.sine import SineController, robot_gait_defaults
+from locoframe.controllers.sine import SineController, require_sine_roles, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.errors import ConfigError
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
@@ -125,6 +125,7 @@ class SearchRun:
                                * (hi - lo)])
             keys: tuple[str, ...] = startup.STARTUP_KEYS
         elif task == "gait":
+            require_sine_roles(model)  # before anything runs: a clear error, not fitness 0
             lo, hi, periodic = search_bounds(amplitude_scale, self._gait_defaults["bounds"])
             start = seeded_particles(rng, particles // 3, lo, hi)
             keys = SEARCH_KEYS

@@ -1,8 +1,10 @@
 """``locoframe robot check R``: stand and the physics check on every installed engine.
 
 For each backend: ``stand`` (3 s; it must not fall, and the normal force must carry the weight
-within 1 %) and ``check`` (every identity of docs/physics.md §2). A backend that cannot load
-the robot (e.g. an MJCF model on an engine without an MJCF reader) is reported with the reason.
+within 1 %) and ``check`` (every identity of docs/physics.md §2, scaled to the robot: every
+scenario's values, a fall with its time, and what the robot's roles left out as notes). A
+backend that cannot load the robot (e.g. an MJCF model on an engine without an MJCF reader) is
+reported with the reason.
 """
 
 from __future__ import annotations
@@ -44,15 +46,37 @@ def check_robot(robot: str, backends: list[str] | None = None) -> dict[str, Any]
             row["failures"].append(f"stand: normal force {stand['normal_force_n']:.3f} N vs "
                                    f"weight {stand['weight_n']:.3f} N")
         row["check"] = {"passed": check["passed"]}
+        row["notes"] = check.get("notes", [])
         if check.get("failed"):
             row["failures"].append(f"check: {check.get('error')}")
+        for sname, sc in check.get("scenarios", {}).items():
+            if sc["fell"]:
+                row["failures"].append(f"check {sname}: the robot fell at t = "
+                                       f"{sc['fall_time_s']:.3f} s ({sc['samples']} samples "
+                                       "before the fall)")
         for cname, c in check.get("checks", {}).items():
             row["check"][cname] = c["value"]
             if not c["passed"]:
                 sense = ">" if c["must_exceed"] else "<="
                 row["failures"].append(f"check {cname}: {c['statistic']} {c['value']:.3g} "
                                        f"(needs {sense} {c['bound']:g}, {c['samples']} samples)")
+        if "push" in check:
+            row["check"]["push_n"] = check["push"]["force_n"]
         row["passed"] = not row["failures"]
         out["engines"][name] = row
     out["passed"] = all(r["passed"] for r in out["engines"].values())
     return out
+
+
+def report_lines(result: dict[str, Any]) -> list[str]:
+    """The text report of :func:`check_robot`: per engine the verdict, each failure, the
+    check's measured values and its notes."""
+    lines = []
+    for name, row in result["engines"].items():
+        lines.append(f"{name}: {'passed' if row['passed'] else 'FAILED'}")
+        lines += [f"  {f}" for f in row["failures"]]
+        values = {k: v for k, v in row.get("check", {}).items() if k != "passed"}
+        if values:
+            lines.append("  check: " + ", ".join(f"{k} {v:.3g}" for k, v in values.items()))
+        lines += [f"  note: {n}" for n in row.get("notes", [])]
+    return lines

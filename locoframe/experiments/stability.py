@@ -39,6 +39,7 @@ import pandas as pd
 from locoframe.analysis.indicator_quality import indicator_quality, spread_table
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.analysis.success import level_key, steps_walked, success_levels, success_table
+from locoframe.backend import GRAVITY
 from locoframe.errors import ConfigError
 from locoframe.execution import (
     BatchProgress,
@@ -118,6 +119,31 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     return record, samples
 
 
+#: ``--force-unit``: the force levels in newtons, or as fractions of the robot's weight M g.
+FORCE_UNITS = ("newton", "weight")
+#: Largest force level as a fraction of the weight: a push of the whole weight is a typo.
+MAX_WEIGHT_FRACTION = 1.0
+
+
+def sweep_forces(forces: list[float], unit: str, robot: str) -> dict[str, Any]:
+    """The sweep's force levels in newtons, ``{"forces": [...]}``, and for ``unit`` ``weight``
+    (``forces`` fractions of M g) also ``force_unit``, ``force_fractions`` and ``weight_n``,
+    the keys the sweep's configuration records (absent for newtons: older folders resume)."""
+    if unit not in FORCE_UNITS:
+        raise ConfigError(f"force unit {unit!r}; allowed: {', '.join(FORCE_UNITS)}",
+                          field="force_unit")
+    if unit == "newton":
+        return {"forces": list(forces)}
+    too_big = [f for f in forces if f > MAX_WEIGHT_FRACTION]
+    if too_big:
+        raise ConfigError(f"force levels {too_big} are fractions of the robot's weight "
+                          f"(--force-unit weight); allowed: 0 to {MAX_WEIGHT_FRACTION:g}",
+                          field="forces")
+    weight = load_robot(get_registry().robot_path(robot)).mass * GRAVITY
+    return {"forces": [f * weight for f in forces], "force_unit": "weight",
+            "force_fractions": list(forces), "weight_n": weight}
+
+
 def run_id(k: int, r: int) -> str:
     """The store id of run r at force index k."""
     return f"f{k:03d}-r{r:05d}"
@@ -131,9 +157,11 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
                   push_direction: str = "horizontal", report: bool = False,
-                  record_poses: bool = False) -> dict[str, Any]:
+                  record_poses: bool = False, force_unit: str = "newton") -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
+    ``force_unit``: ``"newton"`` (default) or ``"weight"``: ``forces`` are fractions of the
+    robot's weight M g, pushed as that many newtons (:func:`sweep_forces`).
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
     axis; module docstring). ``report``: also write ``report.html`` and ``report.md``
     (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
@@ -146,7 +174,7 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     spec = {"backend": backend, "robot": robot, "controller": controller, "gait": gait,
             "controller_params": controller_params or {}, "settings": settings or {},
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
-            "forces": list(forces), "runs": runs}
+            **sweep_forces(forces, force_unit, robot), "runs": runs}
     if push_direction not in ("horizontal", "perpendicular"):
         raise ConfigError(f"push direction {push_direction!r}; allowed: horizontal, "
                           "perpendicular", field="push_direction")
@@ -163,7 +191,7 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             done = store.finished()
             jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
                      "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
-                    for r in range(runs) for k, f in enumerate(forces)
+                    for r in range(runs) for k, f in enumerate(spec["forces"])
                     if run_id(k, r) not in done]
             store.write_manifest(_manifest(spec, ex))
             _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
@@ -258,6 +286,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
     else:
         notes.append("no run produced samples (every run fell or failed before sampling "
                      "began, or none ran): no spread table")
+    ranked = quality[quality["rank"].notna()] if len(quality) else quality
+    warning = _sampling_warning(records, spec, frames_exist=bool(frames))
     failed_total = int(success["failed"].sum())
     if failed_total:
         notes.append(f"{failed_total} run(s) failed (engine diverged or the job raised); see "
@@ -266,12 +296,14 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
         notes.append("the steps measure rises with force somewhere on the grid (not monotone); "
                      "success_levels use the first dip below each level (docs/stability.md §2)")
     manifest = _read_manifest(out)
-    rows = [{"force_n": r["force_n"], "runs": r["runs"], "failed": r["failed"],
+    unit = _force_unit(spec)
+    rows = [{"force_n": r["force_n"], **_fraction(unit, k), "runs": r["runs"],
+             "failed": r["failed"],
              "falls": r["falls"], "late_falls": r["late_falls"],
              "steps_fraction": r["steps_fraction"],
              "steps_fraction_ci": [r["steps_fraction_lo"], r["steps_fraction_hi"]],
              "no_fall": r["no_fall"], "no_fall_ci": [r["no_fall_lo"], r["no_fall_hi"]],
-             "success": r["no_fall"]} for r in success.to_dict(orient="records")]
+             "success": r["no_fall"]} for k, r in enumerate(success.to_dict(orient="records"))]
     summary = {
         "out": str(out), "backend": spec["backend"],
         "engine_version": manifest.get("engine", {}).get("engine_version"),
@@ -281,18 +313,54 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
         "push_direction": spec.get("push_direction", "horizontal"),
         "runs_per_level": spec["runs"], "cycles": cycles, "steps_per_run": 2 * cycles,
         "start_s": spec["start_s"], "seed": spec["seed"], "confidence": confidence,
-        "forces": forces, "runs": len(records), "failed": failed_total,
+        "forces": forces, **{k: v for k, v in unit.items() if k != "fractions"},
+        **({"force_fractions": unit["fractions"]} if "fractions" in unit else {}),
+        "runs": len(records), "failed": failed_total, "warning": warning,
         "success": rows,
         "success_levels": {level_key(x["level"]): x["force_n"] for x in levels},
         "success_levels_detail": levels,
         "success_levels_no_fall": {level_key(x["level"]): x["force_n"] for x in levels_no_fall},
         "success_levels_no_fall_detail": levels_no_fall,
-        "indicator_quality": quality.to_dict(orient="records"),
+        "indicator_quality": ranked.to_dict(orient="records"),
+        "indicators_unranked": len(quality) - len(ranked),
         "pushes": _push_summary(records, forces),
         "notes": notes}
     summary = json_safe(summary)
     write_atomic(out / "summary.json", json.dumps(summary, indent=2))
     return summary
+
+
+def _force_unit(spec: dict[str, Any]) -> dict[str, Any]:
+    """``force_unit`` and ``weight_n`` of the sweep, with ``fractions`` for ``weight``."""
+    if spec.get("force_unit", "newton") == "weight":
+        return {"force_unit": "weight", "weight_n": spec["weight_n"],
+                "fractions": list(spec["force_fractions"])}
+    robot = load_robot(get_registry().robot_path(spec["robot"]))
+    return {"force_unit": "newton", "weight_n": robot.mass * GRAVITY}
+
+
+def _fraction(unit: dict[str, Any], k: int) -> dict[str, Any]:
+    """The ``force_fraction`` of force level k, for a sweep in fractions of the weight."""
+    return {"force_fraction": unit["fractions"][k]} if "fractions" in unit else {}
+
+
+def _sampling_warning(records: list[dict[str, Any]], spec: dict[str, Any], *,
+                      frames_exist: bool) -> str | None:
+    """The warning at the top of the report when the gait falls before it is sampled: no run
+    gave a Poincaré sample, or every run fell before its first step after the start-up (its
+    samples give no spread); None otherwise."""
+    ran = [r for r in records if not r.get("failed")]
+    if frames_exist and (not ran or any(not r.get("fell") or r.get("steps_walked", 0) > 0
+                                        for r in ran)):
+        return None
+    falls = [r["fall_time_s"] for r in ran if r.get("fell") and r.get("fall_time_s") is not None]
+    when = f"; the runs fell at {min(falls):.3g}–{max(falls):.3g} s" if falls else ""
+    start = f"sampling begins at {spec['start_s']:g} s, --sample-after{when}"
+    if not frames_exist:
+        return (f"no Poincaré samples: every run fell or failed before sampling began "
+                f"({start}); no indicator is ranked")
+    return (f"every run fell before its first step after the start-up ({start}): the "
+            "samples give no spread; no indicator is ranked")
 
 
 def _with_steps(record: dict[str, Any], spec: dict[str, Any], frequency: float

@@ -30,7 +30,8 @@ import pytest
 from locoframe.backend import GRAVITY, Backend, Snapshot
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait
-from locoframe.experiments.check import HOAP2_MASS_KG, TOLERANCES, run_check, time_scale
+from locoframe.experiments.check import TOLERANCES, run_check
+from locoframe.experiments.check_scale import HOAP2_MASS_KG, time_scale
 from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing, run_episode
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com, cop, fri, zmp
