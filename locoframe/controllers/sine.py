@@ -37,8 +37,8 @@ def require_sine_roles(robot: Robot) -> None:
     missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
     if missing:
         raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
-                          f"{', '.join(missing)}; the sine gait (and its search) needs "
-                          f"{', '.join(REQUIRED_ROLES)}", file=str(robot.spec_path),
+                          f"{', '.join(missing)} (it needs hip roll, hip pitch, knee, ankle pitch "
+                          "and ankle roll on both legs)", file=str(robot.spec_path),
                           field="joints")
 
 

@@ -13,7 +13,7 @@ HOAP-2; docs/robots.md §4):
   :data:`WINDOW_S`, 0.5 Hz / k (:func:`sway_params`); a robot without the roll roles sways by
   the bend alone, and the result's ``notes`` say so;
 * ``push``: the sway with a constant horizontal push on the torso COM along (1, 0.6, 0), sized
-  to move the static CoP half way to the support polygon's edge (:func:`push_force`).
+  to move the static CoP a third of the way to the support polygon's edge (:func:`push_force`).
 
 Per sample (every step of the measured window, excluding F_z < 0.2 M g) the residuals of
 I1 (force balance), I2 (CoP = ZMP with push terms), I4 (static CoP = ground CoM) and I5 (CMP

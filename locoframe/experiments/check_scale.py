@@ -29,8 +29,11 @@ from locoframe.robot import Robot
 HOAP2_HEIGHT_M = 0.2955
 #: The HOAP-2's mass from its fact sheet, kg.
 HOAP2_MASS_KG = 7.15989
-#: The push moves the static CoP this fraction of the way to the support polygon's edge.
-PUSH_MARGIN_FRACTION = 0.5
+#: The push moves the static CoP this fraction of the way to the support polygon's edge. The
+#: push is a step load: a lightly damped robot overshoots to up to twice its static shift, and
+#: the sway adds its own, so a third keeps the peak CoP about two thirds of the way (measured on
+#: MuJoCo: the HOAP-2 0.75, the ToddlerBot 0.71; at a half the ToddlerBot falls).
+PUSH_MARGIN_FRACTION = 1.0 / 3.0
 #: The push's horizontal direction (normalised where used).
 PUSH_DIRECTION = (1.0, 0.6)
 SWAY_HZ = 0.5
