@@ -34,8 +34,9 @@ HOAP2_MASS_KG = 7.15989
 #: the sway adds its own, so a third keeps the peak CoP about two thirds of the way (measured on
 #: MuJoCo: the HOAP-2 0.75, the ToddlerBot 0.71; at a half the ToddlerBot falls).
 PUSH_MARGIN_FRACTION = 1.0 / 3.0
-#: The push's horizontal direction (normalised where used).
+#: The push's horizontal direction, and as a unit vector.
 PUSH_DIRECTION = (1.0, 0.6)
+PUSH_UNIT = np.asarray(PUSH_DIRECTION) / math.hypot(*PUSH_DIRECTION)
 SWAY_HZ = 0.5
 SWAY_ROLL_DEG = 5.0
 
@@ -110,8 +111,7 @@ def push_geometry(robot: Robot) -> dict[str, float]:
     q = dict(zip(robot.joint_names, robot.standing_joints, strict=True))
     gcom = robot.urdf.com(q)[:2]
     hull = convex_hull(standing_soles(robot)[:, :2])
-    u = np.asarray(PUSH_DIRECTION) / math.hypot(*PUSH_DIRECTION)
-    margin = ray_to_edge(hull, gcom, u) if len(hull) >= 3 else 0.0
+    margin = ray_to_edge(hull, gcom, PUSH_UNIT) if len(hull) >= 3 else 0.0
     if margin <= 0:
         raise ConfigError("the standing ground CoM is not inside the soles' support polygon: "
                           "the check has no push to scale", file=str(robot.spec_path),
@@ -135,5 +135,4 @@ def push_force(robot: Robot) -> tuple[float, float, float]:
     """The push scenario's force (3,), N: :func:`push_magnitude` along (1, 0.6, 0)."""
     g = push_geometry(robot)
     f = push_magnitude(g["mass_kg"], g["margin_m"], g["height_m"])
-    ux, uy = np.asarray(PUSH_DIRECTION) / math.hypot(*PUSH_DIRECTION)
-    return (float(f * ux), float(f * uy), 0.0)
+    return (float(f * PUSH_UNIT[0]), float(f * PUSH_UNIT[1]), 0.0)

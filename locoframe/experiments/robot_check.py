@@ -45,27 +45,33 @@ def check_robot(robot: str, backends: list[str] | None = None) -> dict[str, Any]
         elif abs(stand["normal_force_n"] - stand["weight_n"]) > WEIGHT_RTOL * stand["weight_n"]:
             row["failures"].append(f"stand: normal force {stand['normal_force_n']:.3f} N vs "
                                    f"weight {stand['weight_n']:.3f} N")
-        row["check"] = {"passed": check["passed"]}
+        row["check"], failures = _check_part(check)
+        row["failures"] += failures
         row["notes"] = check.get("notes", [])
-        if check.get("failed"):
-            row["failures"].append(f"check: {check.get('error')}")
-        for sname, sc in check.get("scenarios", {}).items():
-            if sc["fell"]:
-                row["failures"].append(f"check {sname}: the robot fell at t = "
-                                       f"{sc['fall_time_s']:.3f} s ({sc['samples']} samples "
-                                       "before the fall)")
-        for cname, c in check.get("checks", {}).items():
-            row["check"][cname] = c["value"]
-            if not c["passed"]:
-                sense = ">" if c["must_exceed"] else "<="
-                row["failures"].append(f"check {cname}: {c['statistic']} {c['value']:.3g} "
-                                       f"(needs {sense} {c['bound']:g}, {c['samples']} samples)")
-        if "push" in check:
-            row["check"]["push_n"] = check["push"]["force_n"]
         row["passed"] = not row["failures"]
         out["engines"][name] = row
     out["passed"] = all(r["passed"] for r in out["engines"].values())
     return out
+
+
+def _check_part(check: dict[str, Any]) -> tuple[dict[str, Any], list[str]]:
+    """The check's measured values (``passed``, every identity's value, the push in N) and its
+    failures: a diverged engine, each scenario the robot fell in, each check that failed."""
+    values: dict[str, Any] = {"passed": check["passed"]}
+    failures = [f"check: {check.get('error')}"] if check.get("failed") else []
+    for name, sc in check.get("scenarios", {}).items():
+        if sc["fell"]:
+            failures.append(f"check {name}: the robot fell at t = {sc['fall_time_s']:.3f} s "
+                            f"({sc['samples']} samples before the fall)")
+    for name, c in check.get("checks", {}).items():
+        values[name] = c["value"]
+        if not c["passed"]:
+            sense = ">" if c["must_exceed"] else "<="
+            failures.append(f"check {name}: {c['statistic']} {c['value']:.3g} "
+                            f"(needs {sense} {c['bound']:g}, {c['samples']} samples)")
+    if "push" in check:
+        values["push_force_n"] = check["push"]["force_n"]
+    return values, failures
 
 
 def report_lines(result: dict[str, Any]) -> list[str]:
