@@ -351,7 +351,7 @@ def test_out_that_is_a_file_is_refused(tmp_path, capsys) -> None:
     (tmp_path / "out").write_text("mine\n")
     code, err = run_cli(capsys, "robot", "init", _model(tmp_path), "--out", tmp_path / "out",
                         "--no-verify", "--force")
-    assert code == 2 and len(err) == 1 and "not a folder" in err[0], err
+    assert code == 2 and len(err) == 1 and "is a file; expected a folder" in err[0], err
     assert (tmp_path / "out").read_text() == "mine\n"
 
 
