@@ -13,6 +13,7 @@ import contextlib
 import json
 import os
 import sys
+import warnings
 from collections.abc import Iterator
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
@@ -21,7 +22,7 @@ from typing import Annotated, Any, Literal, NoReturn, TextIO
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr
 
 from locoframe.config import load_toml, validate
-from locoframe.errors import ConfigError, LocoframeError
+from locoframe.errors import ConfigError, LocoframeError, LocoframeWarning
 from locoframe.experiments.check import run_check
 from locoframe.experiments.record import json_safe
 from locoframe.experiments.stand import stand
@@ -644,7 +645,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
                          address=cfg.address, backends=cfg.backends,
                          initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
                          settings=cfg.backend_settings, quiet=cfg.json_output,
-                         task=cfg.task, gait=cfg.gait)
+                         task=cfg.task, gait=cfg.gait, provenance=_invocation(args, cfg))
         best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}
@@ -668,7 +669,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
-            progress=not cfg.json_output, push_direction=cfg.push_direction)
+            progress=not cfg.json_output, push_direction=cfg.push_direction,
+            provenance=_invocation(args, cfg))
         if not cfg.json_output:
             print_summary("stability-grid", result)
     elif args.command == "stability":
@@ -681,7 +683,7 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
             seed=cfg.seed, workers=cfg.workers, executor=cfg.executor, address=cfg.address,
             progress=not cfg.json_output, push_direction=cfg.push_direction, report=True,
-            record_poses=cfg.record_poses)
+            record_poses=cfg.record_poses, provenance=_invocation(args, cfg))
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "pick":
@@ -702,7 +704,8 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         result = run_transfer(cfg.gaits, backends=cfg.backends, robot=cfg.robot,
                               duration_s=cfg.duration, seed=cfg.seed,
                               out=Path(cfg.out) if cfg.out else None, executor=cfg.executor,
-                              workers=cfg.workers, address=cfg.address)
+                              workers=cfg.workers, address=cfg.address,
+                              provenance=_invocation(args, cfg))
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "render":
@@ -759,11 +762,33 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
     return 0
 
 
+def _invocation(args: argparse.Namespace, cfg: CommandConfig) -> dict[str, Any]:
+    """The command line and ``--config`` file, for a results folder's manifest."""
+    from locoframe.experiments.resume import invocation
+
+    return invocation(args.argv, cfg._file)
+
+
+def _show_warning(message: Warning | str, category: type[Warning], *args: Any,
+                  **kwargs: Any) -> None:
+    """A :class:`LocoframeWarning` as one ``locoframe: warning:`` line; others as Python
+    shows them."""
+    if issubclass(category, LocoframeWarning):
+        print(f"locoframe: warning: {' '.join(str(message).splitlines())}", file=sys.stderr)
+    else:
+        _python_showwarning(message, category, *args, **kwargs)
+
+
+_python_showwarning = warnings.showwarning
+
+
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: errors the user can fix exit with status 2 and no traceback."""
-    try:
-        status = run(argv)
-    except LocoframeError as exc:
-        print(f"locoframe: error: {' '.join(str(exc).splitlines())}", file=sys.stderr)
-        status = 2
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        try:
+            status = run(argv)
+        except LocoframeError as exc:
+            print(f"locoframe: error: {' '.join(str(exc).splitlines())}", file=sys.stderr)
+            status = 2
     sys.exit(status)

@@ -67,3 +67,9 @@ class ModelLoadError(LocoframeError):
 
 class SimulationDivergedError(LocoframeError):
     """The engine produced a non-finite state; the run is reported as failed."""
+
+
+class LocoframeWarning(UserWarning):
+    """Something the user should know that does not stop the command (a stored file redone,
+    a resume across versions); the command line prints it as one ``locoframe: warning:``
+    line."""

@@ -21,6 +21,7 @@ import html
 import io
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -30,35 +31,53 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from pydantic import BaseModel
 
 from locoframe.errors import ConfigError
-from locoframe.execution.store import write_atomic
+from locoframe.execution.files import (
+    StoreWriteError,
+    read_json,
+    read_table,
+    refuse_links,
+    remove_own,
+    write_atomic,
+)
+from locoframe.execution.schemas import Manifest
+from locoframe.experiments.records import GainGrid, SweepSummary
 
 #: Rows of the indicator ranking shown (all are in summary.json and indicator_quality.csv).
 RANKING_ROWS = 25
+#: The figures the report writes into report_files/ (the only files it deletes there).
+FIGURES = r"(success|spread_.+|grid_.+)\.png"
+#: Columns of spread.parquet the report plots.
+SPREAD_COLUMNS = ("indicator", "component", "section", "force_n", "std", "std_lo", "std_hi")
 
 
 def write_report(out: Path | str) -> dict[str, str]:
     """Write ``report.html`` and ``report.md`` for the sweep (or gain grid) folder ``out``."""
     out = Path(out)
-    grid = _read_json(out / "grid.json")
-    summary = _read_json(out / "summary.json")
+    if out.is_dir():
+        refuse_links(out, ("report_files",))
+    grid = _read_json(out / "grid.json", GainGrid)
+    summary = _read_json(out / "summary.json", SweepSummary)
     if summary is None and grid is None:
         raise ConfigError(f"{str(out)!r} has no summary.json (nor grid.json): not a folder "
                           "written by 'locoframe stability --out DIR'", field="dir")
-    manifest = _read_json(out / "manifest.json") or {}
+    manifest = _read_json(out / "manifest.json", Manifest) or {}
     sections: list[_Section] = []
     if grid is not None:
         sections += _grid_sections(out, grid)
     if summary is not None:
-        spread = (pd.read_parquet(out / "spread.parquet")
-                  if (out / "spread.parquet").exists() else None)
+        spread = (read_table(out / "spread.parquet", SPREAD_COLUMNS)
+                  if os.path.lexists(out / "spread.parquet") else None)
         sections += _sweep_sections(summary, manifest, spread)
     title = f"locoframe stability report: {out.name}"
     files = out / "report_files"
-    files.mkdir(exist_ok=True)
-    for old in files.glob("*.png"):
-        old.unlink()
+    try:
+        files.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise StoreWriteError(files, exc) from None
+    remove_own(files, FIGURES)
     html_doc = _html(title, sections)
     md_doc = _markdown(title, sections, files)
     write_atomic(out / "report.html", html_doc)
@@ -107,7 +126,7 @@ def _ci(pair: Any, digits: int = 3) -> str:
 def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
                     spread: pd.DataFrame | None) -> list[_Section]:
     cfg = _Section("Configuration and versions")
-    engine = manifest.get("engine", {})
+    engine = manifest.get("engine") or {}
     rows = [["backend", f"{summary.get('backend')} {engine.get('engine_version') or ''}"],
             ["robot", summary.get("robot")],
             ["gait", f"{summary.get('gait')} ({_fmt(summary.get('gait_frequency_hz'))} Hz)"],
@@ -343,15 +362,11 @@ def _markdown(title: str, sections: list[_Section], files: Path) -> str:
                 lines.append("")
             else:
                 name, png, caption = part
-                (files / f"{name}.png").write_bytes(png)
+                write_atomic(files / f"{name}.png", png)
                 lines += [f"![{caption}]({files.name}/{name}.png)", ""]
     return "\n".join(lines)
 
 
-def _read_json(path: Path) -> Any:
-    if not path.exists():
-        return None
-    try:
-        return json.loads(path.read_text())
-    except ValueError as exc:
-        raise ConfigError(f"cannot read it ({exc})", file=str(path)) from None
+def _read_json(path: Path, model: type[BaseModel]) -> Any:
+    """``path``'s JSON, validated as ``model``; None if there is no such file."""
+    return read_json(path, model) if os.path.lexists(path) else None

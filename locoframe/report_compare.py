@@ -27,7 +27,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from locoframe.errors import ConfigError
-from locoframe.execution.store import write_atomic
+from locoframe.execution.files import StoreWriteError, refuse_links, write_atomic
+from locoframe.experiments.records import SweepSummary
 from locoframe.report import _fmt, _html, _markdown, _read_json, _Section
 
 TOP = 10
@@ -42,7 +43,7 @@ def load_sweeps(dirs: list[Path]) -> list[dict[str, Any]]:
                           field="dir")
     sweeps = []
     for d in dirs:
-        s = _read_json(d / "summary.json")
+        s = _read_json(d / "summary.json", SweepSummary)
         if s is None:
             raise ConfigError("no summary.json: not a folder written by 'locoframe stability "
                               "--out DIR' (or a gain grid's top folder)", file=str(d),
@@ -80,10 +81,14 @@ def write_comparison(dirs: list[Path | str], out: Path | str, top: int = TOP) ->
     sweeps = load_sweeps(paths)
     data = compare(sweeps, top)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.is_dir():
+        refuse_links(out, ("comparison_files",))
     sections = _sections(sweeps, data)
     files = out / "comparison_files"
-    files.mkdir(exist_ok=True)
+    try:
+        files.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StoreWriteError(files, exc) from None
     title = "locoframe stability comparison: " + ", ".join(p.name for p in paths)
     write_atomic(out / "comparison.html", _html(title, sections))
     write_atomic(out / "comparison.md", _markdown(title, sections, files))

@@ -22,18 +22,25 @@ from locoframe.robot import Robot, load_robot
 
 def resolve_gait(robot: Robot, gait: str | None) -> tuple[str, SineGait]:
     """(name, gait) for a gait name of the robot, a .toml path, or None (the robot's default)."""
+    path = gait_path(robot, gait)
+    name = gait or robot.spec.default_gait or path.stem
+    return (path.stem if name.endswith(".toml") else name), load_gait(path, gait_bounds(robot))
+
+
+def gait_path(robot: Robot, gait: str | None) -> Path:
+    """The file of a gait name of the robot, a .toml path, or None (the robot's default)."""
     if gait is None:
         if robot.spec.default_gait is None:
             raise ConfigError(f"robot {robot.name!r} has no default_gait; pass --gait",
                               file=str(robot.spec_path), field="default_gait")
         gait = robot.spec.default_gait
     if gait.endswith(".toml"):
-        return Path(gait).stem, load_gait(gait, gait_bounds(robot))
+        return Path(gait)
     path = robot.gaits_dir / f"{gait}.toml"
     if not path.is_file():
         raise UnknownNameError("gait", gait, robot.gait_names(),
                                hint=f"(gaits of robot {robot.name!r}, or a .toml path)")
-    return gait, load_gait(path, gait_bounds(robot))
+    return path
 
 
 def make_controller(name: str, robot: Robot, gait: SineGait | None,

@@ -12,6 +12,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from locoframe.execution.files import write_figure
+
 
 def plot_sections(samples: pd.DataFrame, out_dir: Path) -> list[Path]:
     """Write ``<indicator>.png`` per indicator under ``out_dir``; returns the paths."""
@@ -38,8 +40,5 @@ def plot_sections(samples: pd.DataFrame, out_dir: Path) -> list[Path]:
             ax.set_xticks(sorted(d["section"].unique()))
             ax.tick_params(labelsize=7)
         fig.tight_layout()
-        path = out_dir / f"{name}.png"
-        fig.savefig(path, dpi=90)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(write_figure(out_dir / f"{name}.png", fig, dpi=90))
     return paths

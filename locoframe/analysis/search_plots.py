@@ -13,6 +13,7 @@ import numpy as np
 
 from locoframe.backend import Backend
 from locoframe.controller import Controller
+from locoframe.execution.files import write_figure
 from locoframe.robot import Robot
 
 
@@ -27,9 +28,7 @@ def plot_convergence(iterations: list[int], best: list[float], mean: list[float]
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return write_figure(path, fig, dpi=110)
 
 
 class TrajectoryRecorder:

@@ -137,13 +137,7 @@ class CpgController(Controller):
         self._t, self._dt = 0.0, dt
 
     def _load_network(self, robot: Robot) -> tuple[CpgNetwork, str]:
-        name = self.params.network or robot.spec.cpg_network
-        if name is None:
-            raise ConfigError(f"robot {robot.name!r} has no cpg_network; pass network=",
-                              file=str(robot.spec_path), field="cpg_network")
-        path = Path(name)
-        if not path.is_absolute() and (self.params.network is None or not path.exists()):
-            path = robot.directory / path
+        path = network_path(robot, self.params.network)
         net = CpgNetwork.from_toml(path)
         net.check_roles(robot.roles, file=str(path))
         return net, str(path)
@@ -304,3 +298,16 @@ class CpgController(Controller):
         """Name, the full gait and the other parameters."""
         return {"controller": self.name, "gait": self.params.gait.model_dump(),
                 "params": self.params.model_dump(exclude={"gait"})}
+
+
+def network_path(robot: Robot, network: str | None) -> Path:
+    """The network file: ``network`` (relative: the working directory, else the robot
+    folder) or the robot's ``cpg_network`` (relative to its folder)."""
+    name = network or robot.spec.cpg_network
+    if name is None:
+        raise ConfigError(f"robot {robot.name!r} has no cpg_network; pass network=",
+                          file=str(robot.spec_path), field="cpg_network")
+    path = Path(name)
+    if not path.is_absolute() and (network is None or not path.exists()):
+        path = robot.directory / path
+    return path

@@ -27,8 +27,9 @@ from typing import Any
 
 from locoframe.analysis.success import level_key, mcnemar_exact, paired_bootstrap_diff
 from locoframe.errors import ConfigError
-from locoframe.execution import Executor, make_executor
-from locoframe.execution.store import write_atomic
+from locoframe.execution import Executor, RunStore, make_executor
+from locoframe.execution.files import read_json, refuse_links, write_atomic
+from locoframe.experiments.records import StabilityRecord
 from locoframe.experiments.stability import run_stability
 from locoframe.json_safe import json_safe
 from locoframe.registry import get_registry
@@ -95,6 +96,8 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
         raise ConfigError(f"controller {controller!r} has no feedback_gains; the gain grid "
                           "needs one that has (cpg)", field="controller")
     out = Path(out)
+    if out.is_dir():
+        refuse_links(out)  # the pairs' folders too: each is a sweep of its own
     out.mkdir(parents=True, exist_ok=True)
     params = dict(controller_params or {})
     own = not isinstance(executor, Executor)
@@ -137,7 +140,9 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
 
 
 def _records(folder: Path) -> dict[str, dict[str, Any]]:
-    recs = (json.loads(p.read_text()) for p in sorted((folder / "runs").glob("*.json")))
+    """The finished, not failed runs of a sweep folder (just written by its sweep)."""
+    with RunStore(folder, read_json(folder / "config.json"), record=StabilityRecord) as store:
+        recs = store.records()
     return {r["run_id"]: r for r in recs if not r.get("failed")
             and r.get("steps_walked") is not None}
 

@@ -12,15 +12,18 @@ command. When no candidate walks the horizon, nothing is written and the result 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
 from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
 from locoframe.errors import ConfigError
 from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
-from locoframe.execution.store import read_json
+from locoframe.execution.files import read_json
+from locoframe.execution.schemas import Manifest
 from locoframe.experiments.gait_search import write_gait
 from locoframe.experiments.open_loop import run_unobserved
+from locoframe.experiments.records import SearchConfigFile, SearchRecord
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import Session
@@ -43,10 +46,10 @@ def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, A
     if not (search / "config.json").is_file():
         raise ConfigError("no config.json: not a folder written by 'locoframe search --out'",
                           file=str(search), field="dir")
-    config = read_json(search / "config.json")
+    config = read_json(search / "config.json", SearchConfigFile)
     engines = config.get("backends") or [config["backend"]]
-    with RunStore(search, config, ignore=("iterations",)) as store:
-        records = store.records()
+    with RunStore(search, config, ignore=("iterations",), record=SearchRecord) as store:
+        records = [r for r in store.records() if r.get("x") is not None]  # not failed jobs
     best: dict[tuple[float, ...], dict[str, Any]] = {}
     for r in records:
         key = tuple(r["x"])
@@ -65,6 +68,8 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
               workers: int | None = None, command: str | None = None) -> dict[str, Any]:
     """Re-check the best candidates over ``duration_s`` and write the winner (module doc)."""
     config, cands = candidates(search, top)
+    manifest = (read_json(search / "manifest.json", Manifest)
+                if os.path.lexists(search / "manifest.json") else {})
     if not cands:
         raise ConfigError("the search has no finished evaluation yet", file=str(search),
                           field="dir")
@@ -100,19 +105,18 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
     robot = load_robot(get_registry().robot_path(config["robot"]))
     gait = SineGait.from_vector(win["x"], frequency_hz=config["frequency_hz"], name=gait_name,
                                 **robot_gait_defaults(robot))
-    write_gait(path, gait, f"{'+'.join(engines)} {config['frequency_hz']:g} Hz: search "
-               f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
     command = command or f"pick_gait({str(search)!r}, duration_s={duration_s!r}, top={top})"
-    path.write_text(_provenance(search, config, win, engines, duration_s, seed, command)
-                    + path.read_text())
+    write_gait(path, gait, f"{'+'.join(engines)} {config['frequency_hz']:g} Hz: search "
+               f"fitness {win['fitness']:.4f}, walks {duration_s:g} s",
+               header=_provenance(search, config, manifest, win, engines, duration_s, seed,
+                                  command))
     result["picked"] = {**win, "file": str(path)}
     return result
 
 
-def _provenance(search: Path, config: dict[str, Any], win: dict[str, Any],
-                engines: list[str], duration_s: float, seed: int, command: str) -> str:
-    manifest = read_json(search / "manifest.json") if (search / "manifest.json").is_file() \
-        else {}
+def _provenance(search: Path, config: dict[str, Any], manifest: dict[str, Any],
+                win: dict[str, Any], engines: list[str], duration_s: float, seed: int,
+                command: str) -> str:
     reg = get_registry()
     versions = ", ".join(f"{e} {reg.get('backends', e).engine_version()}" for e in engines)
     walks = ", ".join(f"{e} {w['forward_m']:.3f} m" for e, w in win["recheck"].items())

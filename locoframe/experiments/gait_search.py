@@ -17,8 +17,9 @@ Several searches can share one executor (:func:`run_searches`).
 from __future__ import annotations
 
 import json
+import os
 import sys
-from importlib.metadata import version
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -27,10 +28,13 @@ import numpy as np
 from locoframe.analysis.search_plots import plot_convergence
 from locoframe.controllers.sine import SineController, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
-from locoframe.errors import ConfigError
+from locoframe.errors import ConfigError, LocoframeWarning
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
-from locoframe.execution.store import read_json, write_atomic
+from locoframe.execution.files import read_json, write_atomic
+from locoframe.execution.schemas import SearchState
 from locoframe.experiments.open_loop import run_unobserved
+from locoframe.experiments.records import SearchRecord
+from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.registry import get_registry
 from locoframe.session import Session
 
@@ -109,6 +113,8 @@ class SearchRun:
         from locoframe.robot import load_robot
 
         model = load_robot(get_registry().robot_path(robot))
+        inputs = robot_inputs(robot, gaits=[gait] if task == "startup" else [],
+                              controller="cpg" if task == "startup" else None)
         self._gait_defaults = robot_gait_defaults(model)
         rng = np.random.default_rng(seed)
         if task == "startup":
@@ -150,14 +156,43 @@ class SearchRun:
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}
         self._suffix = multi
-        self.store = RunStore(self.out, config, ignore=("iterations",))  # more: fine
+        self.store = RunStore(self.out, config, ignore=("iterations",),  # more: fine
+                              inputs=inputs, record=SearchRecord)
 
     def __enter__(self) -> SearchRun:
         self.store.__enter__()
-        state = self.out / "state.json"
-        if state.exists():
-            self.pso.restore(read_json(state))
+        try:
+            self._restore()
+        except BaseException:
+            self.store.__exit__()
+            raise
         return self
+
+    def _restore(self) -> None:
+        """Continue the optimiser from ``state.json``, if there is one: its outer shape is
+        checked (:class:`SearchState`), and anything the optimiser cannot take from it (its
+        own fields, its candidates' shape) is one error naming the file."""
+        state = self.out / "state.json"
+        if not os.path.lexists(state):
+            return
+        data = read_json(state, SearchState)
+        try:
+            self.pso.restore(data)
+            shape = np.shape(self.pso.ask())
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+            raise ConfigError(f"not a state of this search's {self.pso.name} optimiser "
+                              f"({type(exc).__name__}: {exc}); repair or delete it, or use "
+                              "another --out", file=str(state)) from None
+        if shape != (self.pso.population, len(self.store.config["keys"])):
+            raise ConfigError(f"its candidates have the shape {shape}, not (particles, "
+                              f"parameters) = ({self.pso.population}, "
+                              f"{len(self.store.config['keys'])})", file=str(state))
+        if self.pso.iteration > self.iterations:
+            warnings.warn(f"{self.out}: --iterations {self.iterations} asked, but "
+                          f"{self.pso.iteration} are stored there: they are kept, and the "
+                          "search ends there", LocoframeWarning, stacklevel=3)
+            self.iterations = self.pso.iteration
+            self.store.set_config("iterations", self.iterations)
 
     def __exit__(self, *exc: object) -> None:
         self.store.__exit__(*exc)
@@ -249,19 +284,20 @@ def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool =
 
 
 def run_search(out: Path, *, workers: int | None = None, executor: str | Executor = "processes",
-               address: str | None = None, quiet: bool = False, **config: Any) -> Any:
+               address: str | None = None, quiet: bool = False,
+               provenance: dict[str, Any] | None = None, **config: Any) -> Any:
     """Run (or resume) one search, writing results under ``out`` as it goes; returns the
     optimiser (``g_best``, ``g_fit``, ``iteration``).
 
     ``config``: the :class:`SearchRun` keywords. Resuming needs the same configuration
-    (``iterations`` may grow).
+    (``iterations`` may grow). ``provenance``: more of this command for ``manifest.json``.
     """
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
         with SearchRun(out, **config) as search:
-            search.store.write_manifest({"locoframe_version": version("locoframe"),
-                                         **ex.describe()})
+            search.store.write_manifest({**versions(search.backends), **ex.describe(),
+                                         **(provenance or {})})
             run_searches([search], ex, quiet=quiet)
             return search.pso
     finally:
@@ -269,8 +305,9 @@ def run_search(out: Path, *, workers: int | None = None, executor: str | Executo
             ex.close()
 
 
-def write_gait(path: Path, gait: SineGait, description: str) -> None:
-    """Write a gait file, parameters at full precision (repr of the floats)."""
+def write_gait(path: Path, gait: SineGait, description: str, header: str = "") -> None:
+    """Write a gait file, parameters at full precision (repr of the floats), atomically;
+    ``header``: comment lines before it."""
     lines = [f'name = "{gait.name}"', f'description = "{description}"',
              f"frequency_hz = {gait.frequency_hz!r}", f"startup_s = {gait.startup_s!r}",
              f"torso_pitch_rad = {gait.torso_pitch_rad!r}", ""]
@@ -278,4 +315,4 @@ def write_gait(path: Path, gait: SineGait, description: str) -> None:
         s = getattr(gait, joint)
         lines += [f"[{joint}]", f"amplitude = {s.amplitude!r}", f"phase = {s.phase!r}",
                   f"offset = {s.offset!r}", ""]
-    path.write_text("\n".join(lines))
+    write_atomic(path, header + "\n".join(lines))

@@ -10,6 +10,7 @@ from typing import Any
 from locoframe.analysis.plots import plot_sections
 from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler, describe_indicators
+from locoframe.execution.files import write_atomic, write_table
 from locoframe.json_safe import json_safe
 
 __all__ = ["json_safe", "write_run"]
@@ -20,7 +21,7 @@ def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],
     """Write the samples, the run record (summary, configuration, versions, spread) and plots."""
     out.mkdir(parents=True, exist_ok=True)
     samples = sampler.table(run)
-    samples.to_parquet(out / "samples.parquet", index=False)
+    write_table(out / "samples.parquet", samples)
     spread = section_spread(samples) if len(samples) else samples
     plots = plot_sections(samples, out / "plots") if len(samples) else []
     record = {
@@ -34,5 +35,5 @@ def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],
         "spread": spread.to_dict(orient="records"),
         "plots": [str(p.relative_to(out)) for p in plots],
     }
-    (out / "run.json").write_text(json.dumps(json_safe(record), indent=2))
+    write_atomic(out / "run.json", json.dumps(json_safe(record), indent=2))
     return record

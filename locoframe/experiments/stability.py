@@ -30,7 +30,7 @@ apart: it is neither a fall nor a success.
 from __future__ import annotations
 
 import json
-from importlib.metadata import version
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +39,7 @@ import pandas as pd
 from locoframe.analysis.indicator_quality import indicator_quality, spread_table
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.analysis.success import level_key, steps_walked, success_levels, success_table
-from locoframe.errors import ConfigError
+from locoframe.errors import ConfigError, LocoframeWarning
 from locoframe.execution import (
     BatchProgress,
     Executor,
@@ -49,9 +49,11 @@ from locoframe.execution import (
     make_executor,
     run_seed,
 )
-from locoframe.execution.store import write_atomic
+from locoframe.execution.files import write_atomic, write_table
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
+from locoframe.experiments.records import StabilityRecord
+from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.experiments.walk import walk_summary
 from locoframe.json_safe import json_safe
 from locoframe.perturbations.push import RandomPush
@@ -131,7 +133,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
                   push_direction: str = "horizontal", report: bool = False,
-                  record_poses: bool = False) -> dict[str, Any]:
+                  record_poses: bool = False, provenance: dict[str, Any] | None = None
+                  ) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
@@ -139,6 +142,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
     ``record_poses``: also record every run's frames (30 fps, with the CoP/ZMP/CMP overlays)
     as ``runs/<id>.poses.npz``, for ``locoframe render`` afterwards (never in the workers).
+    ``provenance``: more of this command for its entry in ``manifest.json`` (the command line,
+    the ``--config`` file's hash: :func:`locoframe.experiments.resume.invocation`).
     """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
@@ -155,21 +160,25 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     if record_poses:  # absent means not recorded: likewise
         spec["record_poses"] = True
     duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
+    inputs = robot_inputs(robot, gaits=[gait], controller=controller,
+                          controller_params=spec["controller_params"])
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
+        with RunStore(out, spec, ignore=("runs",), inputs=inputs,  # more runs: fine
+                      record=StabilityRecord) as store:
+            asked, runs = runs, _runs_per_level(store, runs)
             # run-major order: a sweep stopped part-way has every force level, with fewer runs
             done = store.finished()
             jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
                      "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
                     for r in range(runs) for k, f in enumerate(forces)
                     if run_id(k, r) not in done]
-            store.write_manifest(_manifest(spec, ex))
+            store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
             _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
                       total=len(forces) * runs, progress=progress)
-            store.write_manifest(_manifest(spec, ex))
-            summary = summarise(store)
+            store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
+            summary = summarise(store, asked=asked)
     finally:
         if own:
             ex.close()
@@ -178,6 +187,21 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
 
         write_report(out)
     return summary
+
+
+def _runs_per_level(store: RunStore, runs: int) -> int:
+    """The runs per force level of this sweep: ``runs``, or more if the folder already holds
+    more (they are kept, counted and labelled so; a warning and a note in the summary say
+    so)."""
+    stored = max((store.record(k)["run"] + 1 for k in store.finished()), default=0)
+    if stored > runs:
+        warnings.warn(f"{store.out}: --runs {runs} asked, but {stored} runs per force level are "
+                      f"stored there: they are kept, and the summary covers all {stored}",
+                      LocoframeWarning, stacklevel=3)
+        runs = stored
+    if store.config["runs"] != runs:
+        store.set_config("runs", runs)
+    return runs
 
 
 def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict[str, Any]],
@@ -201,7 +225,7 @@ def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict
 def _manifest(spec: dict[str, Any], ex: Executor) -> dict[str, Any]:
     """Versions, engine settings and executor for ``manifest.json``."""
     cls = get_registry().get("backends", spec["backend"])
-    return {"locoframe_version": version("locoframe"), "engine": {
+    return {**versions([spec["backend"]]), "engine": {
         "backend": cls.name, "engine_version": cls.engine_version(),
         "settings": cls.Settings.model_validate(spec["settings"]).model_dump()},
         **ex.describe()}
@@ -218,14 +242,16 @@ def _gait(spec: dict[str, Any]) -> tuple[str, float]:
     return name, gait.frequency_hz
 
 
-def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
+def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = None
+              ) -> dict[str, Any]:
     """Success measures, success levels, spread and indicator quality; on disk too.
 
     Writes ``success.csv`` (one row per force: both measures with intervals), ``samples.parquet``,
     ``spread.parquet`` (std with its bootstrap interval per force, indicator, component,
     section), ``indicator_quality.csv`` (the ranking) and ``summary.json`` (docs/stability.md
     §1). Failed runs (diverged or raised) are counted per force and left out of both measures.
-    A sweep whose runs produced no samples still writes its tables, and says why.
+    A sweep whose runs produced no samples still writes its tables, and says why. ``asked``:
+    the runs per level the command asked for (fewer than the folder holds: a note says so).
     """
     out, spec = store.out, store.config
     forces = list(spec["forces"])
@@ -233,10 +259,13 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
     cycles = int(spec["cycles"])
     records = [_with_steps(r, spec, frequency) for r in store.records()]
     notes: list[str] = []
+    if asked is not None and asked < spec["runs"]:
+        notes.append(f"--runs {asked} asked, but {spec['runs']} runs per force level were "
+                     f"stored: all {spec['runs']} are kept and summarised")
     success = success_table(records, forces, steps_per_run=2 * cycles, confidence=confidence,
                             seed=spec["seed"])
     success["success"] = success["no_fall"]  # the earlier column name, kept for its readers
-    success.to_csv(out / "success.csv", index=False)
+    write_table(out / "success.csv", success)
     levels = success_levels(forces, success["steps_fraction"], success["steps_fraction_lo"],
                             success["steps_fraction_hi"])
     levels_no_fall = success_levels(forces, success["no_fall"], success["no_fall_lo"],
@@ -246,12 +275,12 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
     quality = pd.DataFrame()
     if frames:
         samples = pd.concat(frames, ignore_index=True)
-        samples.to_parquet(out / "samples.parquet", index=False)
+        write_table(out / "samples.parquet", samples)
         spread = spread_table(samples, confidence=confidence, seed=spec["seed"])
-        spread.to_parquet(out / "spread.parquet", index=False)
+        write_table(out / "spread.parquet", spread)
         quality = indicator_quality(samples, records, spread, frequency_hz=frequency,
                                     steps_per_run=2 * cycles)
-        quality.to_csv(out / "indicator_quality.csv", index=False)
+        write_table(out / "indicator_quality.csv", quality)
         if not quality["auc_within_force"].notna().any():
             notes.append("no force level has both runs that fell and runs that did not (with "
                          "samples): no fall-separation AUC; the ranking is by rank correlation")
@@ -265,7 +294,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
     if _rises(success["steps_fraction"].to_numpy(dtype=float)):
         notes.append("the steps measure rises with force somewhere on the grid (not monotone); "
                      "success_levels use the first dip below each level (docs/stability.md §2)")
-    manifest = _read_manifest(out)
+    manifest = store.manifest()
     rows = [{"force_n": r["force_n"], "runs": r["runs"], "failed": r["failed"],
              "falls": r["falls"], "late_falls": r["late_falls"],
              "steps_fraction": r["steps_fraction"],
@@ -274,7 +303,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95) -> dict[str, Any]:
              "success": r["no_fall"]} for r in success.to_dict(orient="records")]
     summary = {
         "out": str(out), "backend": spec["backend"],
-        "engine_version": manifest.get("engine", {}).get("engine_version"),
+        "engine_version": (manifest.get("engine") or {}).get("engine_version"),
         "locoframe_version": manifest.get("locoframe_version"),
         "robot": spec["robot"], "gait": gait_name, "gait_frequency_hz": frequency,
         "controller": spec["controller"], "controller_params": spec["controller_params"],
@@ -324,8 +353,4 @@ def _push_summary(records: list[dict[str, Any]], forces: list[float]) -> list[di
     return out
 
 
-def _read_manifest(out: Path) -> dict[str, Any]:
-    try:
-        return json.loads((out / "manifest.json").read_text())
-    except (OSError, ValueError):
-        return {}
+

@@ -141,10 +141,11 @@ def write_startup_report(out: Any, best: list[float]) -> dict[str, Any]:
     on its engine and horizon, into ``out/startup_report.json``."""
     from pathlib import Path
 
-    from locoframe.execution.store import read_json, write_atomic
+    from locoframe.execution.files import read_json, write_atomic
+    from locoframe.experiments.records import SearchConfigFile
     from locoframe.json_safe import json_safe
 
-    config = read_json(Path(out) / "config.json")
+    config = read_json(Path(out) / "config.json", SearchConfigFile)
     with Session(config["backend"], config["robot"], config.get("settings") or None) as s:
         report = startup_report(s, config["gait"], {"before": DEFAULT, "after": best},
                                 horizon_s=config["horizon_s"], seed=config["seed"])
@@ -158,7 +159,7 @@ def write_startup(path: Any, x: list[float], *, gait: str | None, fitness: float
                   iteration: int) -> None:
     """The start-up parameters ``x`` (order :data:`STARTUP_KEYS`) as a TOML file, with the
     CPG controller's parameters they stand for (``--params`` of ``walk --controller cpg``)."""
-    from locoframe.execution.store import write_atomic
+    from locoframe.execution.files import write_atomic
 
     lines = [f"# start-up search best after {iteration} iterations: fitness {fitness:.4f}",
              f'gait = "{gait or ""}"', f"fitness = {fitness!r}", "", "[startup]"]

@@ -14,6 +14,8 @@ from typing import Any
 
 from locoframe.errors import ConfigError
 from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
+from locoframe.experiments.records import TransferRecord
+from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.experiments.walk import run_walk
 from locoframe.json_safe import json_safe
 from locoframe.registry import get_registry
@@ -38,8 +40,10 @@ def walk_gait(session: Session, job: dict[str, Any]) -> dict[str, Any]:
 def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: str = "hoap2",
                  duration_s: float = 60.0, seed: int = 0, out: Path | None = None,
                  executor: str | Executor = "processes", workers: int | None = None,
-                 address: str | None = None) -> dict[str, Any]:
-    """``{"robot", "duration_s", "gaits", "backends", "table": {gait: {backend: cell}}}``."""
+                 address: str | None = None, provenance: dict[str, Any] | None = None
+                 ) -> dict[str, Any]:
+    """``{"robot", "duration_s", "gaits", "backends", "table": {gait: {backend: cell}}}``;
+    ``provenance``: more of this command for ``manifest.json``."""
     names = backends or sorted(get_registry().classes("backends"))
     ids = [cell_id(g, names[0]) for g in gaits]
     if len(set(ids)) != len(ids):
@@ -54,7 +58,11 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with RunStore(out, config) if out is not None else contextlib.nullcontext() as store:
+        with (RunStore(out, config, inputs=robot_inputs(robot, gaits=gaits),
+                       record=TransferRecord)
+              if out is not None else contextlib.nullcontext()) as store:
+            if store is not None:
+                store.write_manifest({**versions(names), **ex.describe(), **(provenance or {})})
             done = store.finished() if store is not None else set()
             for g, b in cells:  # resumed: finished cells from the store
                 if cell_id(g, b) in done:
@@ -71,9 +79,7 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
                 if store is not None:
                     store.add(cell_id(g, b), table[g][b])
             if store is not None:
-                store.write_manifest({"engines": {b: get_registry().get("backends", b)
-                                                  .engine_version() for b in names},
-                                      **ex.describe()})
+                store.write_manifest({**versions(names), **ex.describe(), **(provenance or {})})
     finally:
         if own:
             ex.close()

@@ -12,9 +12,9 @@ Nothing here imports an engine: a recording made on any backend replays on the r
 
 from __future__ import annotations
 
+import io
 import json
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -25,6 +25,7 @@ from locoframe.analysis.support_polygon import convex_hull
 from locoframe.backend import GRAVITY, Backend
 from locoframe.controller import Controller
 from locoframe.errors import ConfigError
+from locoframe.execution.files import write_atomic
 from locoframe.indicators.points import CMP, LOAD_FRACTION, ZMP, CoPContacts
 from locoframe.physics import com
 from locoframe.robot import Robot
@@ -85,10 +86,9 @@ class Recording:
         path.parent.mkdir(parents=True, exist_ok=True)
         meta = {**self.meta, "format": _FORMAT, "fall_time_s": self.fall_time_s}
         arrays = {k: getattr(self, k) for k in _ARRAYS}
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        with tmp.open("wb") as fh:
-            np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
-        os.replace(tmp, path)
+        buf = io.BytesIO()
+        np.savez_compressed(buf, meta=np.array(json.dumps(meta)), **arrays)
+        write_atomic(path, buf.getvalue())
         return path
 
 
