@@ -221,7 +221,9 @@ def test_a_resume_with_a_changed_input_file_is_refused_naming_it(kind, role, fol
     assert snapshot(out / "runs") == before  # nothing ran
 
 
-def test_fewer_runs_keep_the_stored_ones_and_say_so(folders, inputs, tmp_path, capsys) -> None:
+def test_fewer_runs_keep_the_stored_ones_and_more_extend(folders, inputs, tmp_path,
+                                                        capsys) -> None:
+    """Summary counts, labels, config.json and report agree after --runs 2, 1, then 3."""
     out = tmp_path / "s"
     assert run(capsys, *option(sweep_args(inputs), "--runs", "2"), "--out", out)[0] == 0
     status, lines = run(capsys, *sweep_args(inputs), "--out", out)  # --runs 1
@@ -233,14 +235,11 @@ def test_fewer_runs_keep_the_stored_ones_and_say_so(folders, inputs, tmp_path, c
     assert any("--runs 1" in n for n in summary["notes"])
     assert json.loads((out / "config.json").read_text())["runs"] == 2
     assert "| runs per level | 2 |" in (out / "report.md").read_text()
-
-
-def test_more_runs_extend_the_sweep(folders, inputs, tmp_path, capsys) -> None:
-    out = copy(folders, "sweep", tmp_path)
-    assert run(capsys, *option(sweep_args(inputs), "--runs", "2"), "--out", out)[0] == 0
+    assert run(capsys, *option(sweep_args(inputs), "--runs", "3"), "--out", out)[0] == 0
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["runs_per_level"] == 2 and summary["runs"] == 4
-    assert json.loads((out / "config.json").read_text())["runs"] == 2
+    assert summary["runs_per_level"] == 3 and summary["runs"] == 6 and not any(
+        "--runs" in n for n in summary["notes"])
+    assert json.loads((out / "config.json").read_text())["runs"] == 3
 
 
 def test_fewer_iterations_keep_the_stored_search(folders, inputs, tmp_path, capsys) -> None:
@@ -391,7 +390,7 @@ def small_disk(tmp_path):
         return disk
 
     yield resize
-    subprocess.run(["umount", str(disk)], check=True)
+    subprocess.run(["umount", "--lazy", str(disk)], check=True)  # lazy: even if a file is open
 
 
 @pytest.mark.parametrize("size", ["4k", "16k", "40k", "64k", "96k", "160k"])

@@ -25,7 +25,7 @@ from locoframe.analysis.support_polygon import convex_hull
 from locoframe.backend import GRAVITY, Backend
 from locoframe.controller import Controller
 from locoframe.errors import ConfigError
-from locoframe.execution.files import write_atomic
+from locoframe.execution.files import read_bytes, write_atomic
 from locoframe.indicators.points import CMP, LOAD_FRACTION, ZMP, CoPContacts
 from locoframe.physics import com
 from locoframe.robot import Robot
@@ -104,7 +104,7 @@ def load_recording(path: str | Path) -> Recording:
     if not path.is_file():
         raise ConfigError(f"no recorded poses at {str(path)!r}: record the run with "
                           "'locoframe walk --out DIR' (it writes poses.npz there)")
-    with np.load(path, allow_pickle=False) as data:
+    with np.load(io.BytesIO(read_bytes(path)), allow_pickle=False) as data:  # no links
         meta = json.loads(str(data["meta"]))
         arrays = {k: data[k] for k in _ARRAYS}
     return Recording(meta=meta, fall_time_s=meta.get("fall_time_s"), **arrays)
