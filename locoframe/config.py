@@ -47,7 +47,8 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
         err = exc.errors()[0]
         field = ".".join(str(p) for p in err["loc"]) or None
         value = err.get("input")
-        shown = "" if err["type"] == "missing" else f" (got {value!r})"
+        shown = "" if err["type"] == "missing" or isinstance(value, dict) else (
+            f" (got {_short(value)})")  # a whole object (a model's own check): not repeated
         allowed = ""
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
@@ -55,6 +56,12 @@ def validate(model: type[M], data: dict[str, Any], *, file: str | Path | None = 
             allowed = f"; allowed: {', '.join(_allowed_keys(model, err['loc'][:-1]))}"
         raise ConfigError(f"{msg}{shown}{allowed}", file=file and str(file),
                           field=field) from None
+
+
+def _short(value: Any, limit: int = 100) -> str:
+    """``repr(value)``, cut to ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit - 3]}..."
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:

@@ -23,6 +23,7 @@ from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.hopf import wrap_angle
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait
+from locoframe.execution.files import write_figure
 from locoframe.robot import Robot
 
 #: (file stem, title, joint) of thesis Figs. 4.3–4.6.
@@ -157,6 +158,4 @@ def _mark_kick(ax: Any, trace: CpgTrace) -> None:
 
 def _save(fig: Any, path: Path) -> Path:
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return write_figure(path, fig, dpi=90)

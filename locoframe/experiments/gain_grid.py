@@ -29,6 +29,7 @@ from locoframe.analysis.success import level_key, mcnemar_exact, paired_bootstra
 from locoframe.errors import ConfigError
 from locoframe.execution import Executor, RunStore, make_executor
 from locoframe.execution.files import read_json, refuse_links, write_atomic
+from locoframe.execution.schemas import StoredConfig
 from locoframe.experiments.records import StabilityRecord
 from locoframe.experiments.stability import run_stability
 from locoframe.json_safe import json_safe
@@ -141,7 +142,8 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
 
 def _records(folder: Path) -> dict[str, dict[str, Any]]:
     """The finished, not failed runs of a sweep folder (just written by its sweep)."""
-    with RunStore(folder, read_json(folder / "config.json"), record=StabilityRecord) as store:
+    config = read_json(folder / "config.json", StoredConfig)
+    with RunStore(folder, config, record=StabilityRecord) as store:
         recs = store.records()
     return {r["run_id"]: r for r in recs if not r.get("failed")
             and r.get("steps_walked") is not None}

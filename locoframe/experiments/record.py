@@ -10,7 +10,7 @@ from typing import Any
 from locoframe.analysis.plots import plot_sections
 from locoframe.analysis.poincare import section_spread
 from locoframe.analysis.sampler import PoincareSampler, describe_indicators
-from locoframe.execution.files import write_atomic, write_table
+from locoframe.execution.files import refuse_links, write_atomic, write_table
 from locoframe.json_safe import json_safe
 
 __all__ = ["json_safe", "write_run"]
@@ -19,6 +19,8 @@ __all__ = ["json_safe", "write_run"]
 def write_run(out: Path, summary: dict[str, Any], config: dict[str, Any],
               sampler: PoincareSampler, *, run: int = 0) -> dict[str, Any]:
     """Write the samples, the run record (summary, configuration, versions, spread) and plots."""
+    if out.is_dir():
+        refuse_links(out, ("plots",))
     out.mkdir(parents=True, exist_ok=True)
     samples = sampler.table(run)
     write_table(out / "samples.parquet", samples)
