@@ -20,9 +20,11 @@ from typing import Any
 from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
 from locoframe.errors import ConfigError
 from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
-from locoframe.execution.store import read_json, write_atomic
+from locoframe.execution.files import read_json, write_atomic
+from locoframe.execution.schemas import Manifest
 from locoframe.experiments.gait_search import gait_text
 from locoframe.experiments.open_loop import run_unobserved
+from locoframe.experiments.records import SearchConfigFile, SearchRecord
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import Session
@@ -46,11 +48,11 @@ def candidates(search: Path, top: int) -> tuple[dict[str, Any], list[dict[str, A
     if not (search / "config.json").is_file():
         raise ConfigError("no config.json: not a folder written by 'locoframe search --out'",
                           file=str(search), field="dir")
-    config = read_json(search / "config.json")
-    _gait_search_config(search, config)
+    _gait_search_config(search, read_json(search / "config.json"))
+    config = read_json(search / "config.json", SearchConfigFile)
     engines = config.get("backends") or [config["backend"]]
-    with RunStore(search, config, ignore=("iterations",)) as store:
-        records = store.records()
+    with RunStore(search, config, ignore=("iterations",), record=SearchRecord) as store:
+        records = [r for r in store.records() if r.get("x") is not None]  # not failed jobs
     best: dict[tuple[float, ...], dict[str, Any]] = {}
     for r in records:
         key = tuple(r["x"])
@@ -88,6 +90,8 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
               force: bool = False) -> dict[str, Any]:
     """Re-check the best candidates over ``duration_s`` and write the winner (module doc)."""
     config, cands = candidates(search, top)
+    manifest = (read_json(search / "manifest.json", Manifest)
+                if os.path.lexists(search / "manifest.json") else {})
     if not cands:
         raise ConfigError("the search has no finished evaluation yet", file=str(search),
                           field="dir")
@@ -128,16 +132,15 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
                      f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
     command = command or f"pick_gait({str(search)!r}, duration_s={duration_s!r}, top={top})"
     check_new_file(path, force)
-    write_atomic(path, _provenance(search, config, win, engines, duration_s, seed, command)
-                 + text)
+    write_atomic(path, _provenance(search, config, manifest, win, engines, duration_s, seed,
+                                   command) + text)
     result["picked"] = {**win, "file": str(path)}
     return result
 
 
-def _provenance(search: Path, config: dict[str, Any], win: dict[str, Any],
-                engines: list[str], duration_s: float, seed: int, command: str) -> str:
-    manifest = read_json(search / "manifest.json") if (search / "manifest.json").is_file() \
-        else {}
+def _provenance(search: Path, config: dict[str, Any], manifest: dict[str, Any],
+                win: dict[str, Any], engines: list[str], duration_s: float, seed: int,
+                command: str) -> str:
     reg = get_registry()
     versions = ", ".join(f"{e} {reg.get('backends', e).engine_version()}" for e in engines)
     walks = ", ".join(f"{e} {w['forward_m']:.3f} m" for e, w in win["recheck"].items())

@@ -11,6 +11,7 @@ times.
 
 from __future__ import annotations
 
+import io
 import json
 import zipfile
 import zlib
@@ -22,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from locoframe.config import validate
 from locoframe.errors import ConfigError
+from locoframe.execution.files import read_bytes
 
 #: Newest recording format this locoframe reads.
 FORMAT = 1
@@ -57,7 +59,7 @@ class RecordingMeta(BaseModel):
 def read_recording_file(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """The checked ``meta`` and arrays of the recording file ``path``."""
     try:
-        data = np.load(path, allow_pickle=False)
+        data = np.load(io.BytesIO(read_bytes(path)), allow_pickle=False)  # no links
     except ValueError:  # numpy's last guess is a pickle, never loaded here
         raise ConfigError("not a recording: neither an .npz archive nor an array",
                           file=str(path)) from None
