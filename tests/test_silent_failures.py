@@ -133,7 +133,7 @@ def test_report_on_a_summary_that_is_a_list(failed_sweep, tmp_path, capsys) -> N
     (folder / "summary.json").write_text("[1, 2, 3]\n")
     status, _, err = run_cli(["report", str(folder)], capsys)
     assert_one_error_line(status, err, f"file {folder / 'summary.json'}", "JSON list",
-                          "expected the object")
+                          "holds a JSON list, not an object")
     status, _, err = run_cli(["report", str(folder), str(failed_sweep[0]), "--out",
                               str(tmp_path / "cmp")], capsys)
     assert_one_error_line(status, err, "JSON list")
