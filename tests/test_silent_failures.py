@@ -258,3 +258,19 @@ def test_render_refuses_a_file_that_is_not_a_recording(name, content, recording,
     status, _, err = run_cli(["render", str(path), "--video", str(tmp_path / "v.gif")], capsys)
     assert_one_error_line(status, err, f"file {path}", "not a recording")
     assert "pickle" not in err
+
+
+def test_render_does_not_follow_the_spec_path_a_recording_names(recording, tmp_path,
+                                                                capsys) -> None:
+    """A recording names its robot and the spec file it was made with; render uses only an
+    installed robot of that name, never a spec path out of the (untrusted) recording."""
+    outside = tmp_path / "elsewhere"
+    shutil.copytree(Path(get_registry().robots()["hoap2"]).parent, outside)
+    arrays = {**recording, "meta": _meta(recording, robot="not-installed",
+                                         robot_spec=str(outside / "robot.toml"))}
+    path = tmp_path / "run" / "poses.npz"
+    path.parent.mkdir()
+    np.savez(path, **arrays)
+    status, _, err = run_cli(["render", str(path), "--video", str(tmp_path / "v.gif")], capsys)
+    assert_one_error_line(status, err, "'not-installed' is not installed")
+    assert not (tmp_path / "v.gif").exists()

@@ -304,14 +304,18 @@ class Scenes:
 
 
 def recording_robot(rec: Recording) -> Robot:
-    """The robot a recording was made with: its spec file, else the registry's robot."""
-    spec = rec.meta.get("robot_spec")
-    if spec and Path(spec).is_file():
-        robot = load_robot(spec)
-    else:
-        from locoframe.registry import get_registry
+    """The installed robot a recording names (``meta.robot``). The spec path the recording
+    also stores is not followed: a recording is untrusted input (docs/security.md §1)."""
+    from locoframe.registry import get_registry
 
-        robot = load_robot(get_registry().robot_path(rec.meta["robot"]))
+    name = str(rec.meta.get("robot"))
+    robots = get_registry().robots()
+    if name not in robots:
+        raise ConfigError(f"the recording's robot {name!r} is not installed (installed: "
+                          f"{', '.join(sorted(robots))}); install its package "
+                          "(pip install -e DIR of 'locoframe robot init') to render it",
+                          field="meta.robot")
+    robot = load_robot(robots[name])
     joints, own = list(rec.meta.get("joint_names", robot.joint_names)), list(robot.joint_names)
     if joints != own:
         raise ConfigError(f"the recording's {len(joints)} joints are not robot {robot.name!r}'s "
