@@ -235,6 +235,8 @@ class RobotCommandConfig(CommandConfig):
     verify: bool = True
     force: bool = False
     asset_root: list[str] = Field(default_factory=list)
+    srdf: str | None = None
+    repair_inertia: bool = False
     target: str | None = None
     backends: list[str] | None = Field(None, min_length=1)
 
@@ -415,6 +417,11 @@ def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
     init.add_argument("--asset-root", action="append", metavar="DIR",
                       help="a folder the model's meshes, textures and includes may also come "
                            "from (default: only the model's folder; repeatable)")
+    init.add_argument("--srdf", help="the SRDF whose half_sitting or standing group state is "
+                                     "the standing posture (default: one beside the URDF)")
+    init.add_argument("--repair-inertia", action="store_const", const=True,
+                      help="raise each invalid inertia's smallest principal moment so that "
+                           "A + B >= C, and say what changed (default: refuse the model)")
     chk = rsub.add_parser("check", parents=[common],
                           help="stand and check on every installed engine")
     chk.add_argument("target", help="robot name or path to a robot.toml")
@@ -429,14 +436,17 @@ def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
 
         result = robot_init(cfg.model, cfg.out, name=cfg.name,
                             visual_meshes=cfg.visual_meshes, verify=cfg.verify,
-                            force=cfg.force, asset_roots=cfg.asset_root)
+                            force=cfg.force, asset_roots=cfg.asset_root, srdf=cfg.srdf,
+                            repair_inertia=cfg.repair_inertia)
         if not cfg.json_output:
             print(f"robot {result['robot']!r}: package in {result['package']}, spec "
                   f"{result['spec']}")
             for key in ("notes", "undecided"):
                 for line in result[key]:
                     print(f"{'NOT DECIDED' if key == 'undecided' else 'note'}: {line}")
-            print(f"stand on MuJoCo: {result.get('mujoco_stand')}")
+            for backend, res in result["stand"].items():
+                print(f"stand on {backend} ({result['standing_source']}): "
+                      f"{'FELL' if res.get('fell') else 'stood'} {res}")
             print(f"next: pip install {result['package']} && locoframe robot check "
                   f"{result['robot']}")
         return result, 0

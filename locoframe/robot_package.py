@@ -19,13 +19,18 @@ import os
 import re
 import shutil
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from contextlib import suppress
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, BinaryIO
 
+import numpy as np
+
 from locoframe.errors import ConfigError
 from locoframe.model.assets import AssetRoots
+from locoframe.model.geometry import is_collada, mesh_stl
+from locoframe.model.reframe import shift_root_xml
 from locoframe.model.tree import RobotModel
 from locoframe.toml_text import toml_comment, toml_key, toml_pair
 
@@ -61,16 +66,29 @@ def check_out(out: Path, force: bool) -> None:
 @dataclass
 class ModelCopy:
     """The package's copy of the model: its tree, file name, and the files it names
-    (source -> name in ``model/meshes/``)."""
+    (source -> name in ``model/meshes/``); COLLADA meshes are written as STL."""
 
     tree: ET.ElementTree
     name: str
     files: dict[Path, str]
 
 
-def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool) -> ModelCopy:
+def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool,
+                    inertias: dict[str, np.ndarray] | None = None,
+                    root_shift: np.ndarray | None = None) -> ModelCopy:
     """Resolve and check every file the model names (nothing is written); the copy's tree
-    names each by its place in ``model/meshes/``."""
+    names each by its place in ``model/meshes/`` (a ``.dae`` as its ``.stl``), holds
+    ``inertias`` (link -> inertia (3, 3) about the COM in the link frame) in place of the
+    file's, and has its root origin moved by ``root_shift`` (:mod:`locoframe.model.reframe`)."""
+    tree, name, files = _copy_tree(model, roots, visual_meshes)
+    _set_inertias(tree, model.format, inertias or {})
+    if root_shift is not None:
+        shift_root_xml(tree, model.format, model.root, root_shift)
+    return ModelCopy(tree, name, files)
+
+
+def _copy_tree(model: RobotModel, roots: AssetRoots, visual_meshes: bool
+               ) -> tuple[ET.ElementTree, str, dict[Path, str]]:
     from locoframe.model.mjcf_reader import self_contained
     from locoframe.model.urdf_reader import mujoco_meshdir, resolve_mesh
 
@@ -78,12 +96,14 @@ def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool) -
 
     def rename(src: Path) -> str:
         if src not in files:
-            files[src] = _mesh_name(src, set(files.values()))
+            own = Path(safe_file_name(src.name))
+            own = own.with_suffix(".stl") if is_collada(src) else own
+            files[src] = _mesh_name(src, set(files.values()), own.name)
         return f"meshes/{files[src]}"
 
     name = safe_file_name(model.path.name)
     if model.format == "mjcf":  # one file (includes inlined), its assets in meshes/
-        return ModelCopy(self_contained(model.path, rename, roots), name, files)
+        return self_contained(model.path, rename, roots), name, files
     tree = ET.parse(model.path)
     root = tree.getroot()
     meshdir = mujoco_meshdir(root)
@@ -102,16 +122,39 @@ def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool) -
                 src = resolve_mesh(ref.get("filename"), model.path, meshdir, roots,
                                    f"{where}<{ref.tag} filename>")
                 ref.set("filename", rename(src))
-    return ModelCopy(tree, name, files)
+    return tree, name, files
 
 
-def _mesh_name(src: Path, taken: set[str]) -> str:
-    """A file name in the flat ``model/meshes/`` for ``src``, unique among ``taken``: its own
-    (safe) name, else prefixed with its folders (two meshes called ``base_link.STL`` in
-    ``torso/`` and ``gripper/`` become ``base_link.STL`` and ``gripper_base_link.STL``), else
-    numbered."""
+def _set_inertias(tree: ET.ElementTree, fmt: str, inertias: dict[str, np.ndarray]) -> None:
+    """Write ``inertias`` into the copy: a URDF ``<inertia>`` in its ``<inertial><origin>``
+    frame, an MJCF ``<inertial fullinertia>`` in the body frame (its orientation dropped)."""
+    from locoframe.urdf import _vec, rpy_matrix
+
+    tag = "body" if fmt == "mjcf" else "link"
+    els = {el.get("name"): el for el in tree.getroot().iter(tag)}
+    for link, inertia in inertias.items():
+        el = els[link].find("inertial")
+        if fmt == "mjcf":
+            for key in ("quat", "axisangle", "euler", "xyaxes", "zaxis", "diaginertia"):
+                el.attrib.pop(key, None)
+            i = inertia
+            el.set("fullinertia", " ".join(repr(float(v)) for v in (
+                i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])))
+            continue
+        r = rpy_matrix(_vec(el.find("origin"), "rpy", "0 0 0"))
+        i = r.T @ inertia @ r
+        for k, (a, b) in {"ixx": (0, 0), "iyy": (1, 1), "izz": (2, 2), "ixy": (0, 1),
+                          "ixz": (0, 2), "iyz": (1, 2)}.items():
+            el.find("inertia").set(k, repr(float(i[a, b])))
+
+
+def _mesh_name(src: Path, taken: set[str], own: str) -> str:
+    """A file name in the flat ``model/meshes/`` for ``src`` (whose own safe name is
+    ``own``), unique among ``taken``: ``own``, else prefixed with its folders (two meshes
+    called ``base_link.STL`` in ``torso/`` and ``gripper/`` become ``base_link.STL`` and
+    ``gripper_base_link.STL``), else numbered."""
     lower = {t.lower() for t in taken}
-    own = name = safe_file_name(src.name)
+    name = own
     for folder in src.parents:
         if name.lower() not in lower:
             return name
@@ -168,9 +211,24 @@ class _NewFiles:
         with self.open(path) as fh:
             fh.write(text.encode())
 
+    def rewrite(self, path: Path, text: str) -> None:
+        """Replace a file this object wrote."""
+        assert path in self.created
+        path.unlink()
+        self.created.remove(path)
+        self.write(path, text)
+
     def copy(self, src: Path, path: Path) -> None:
         with open(src, "rb") as fin, self.open(path) as fout:
             shutil.copyfileobj(fin, fout)
+
+    def copy_mesh(self, src: Path, path: Path) -> None:
+        """A mesh file; a COLLADA one as binary STL (:func:`~locoframe.model.geometry.mesh_stl`)."""
+        if not is_collada(src):
+            self.copy(src, path)
+            return
+        with self.open(path) as fout:
+            fout.write(mesh_stl(src))
 
     def remove(self) -> None:
         """Remove what was created, newest first."""
@@ -180,15 +238,20 @@ class _NewFiles:
 
 
 def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
-                  license_file: str | Path | None = None, force: bool = False) -> Path:
+                  license_file: str | Path | None = None, force: bool = False,
+                  verify: Callable[[Path], None] | None = None) -> Path:
     """Write the installable robot package into ``out`` (module docstring); returns the spec
-    path. An error before or while writing leaves nothing of it behind."""
+    path. ``license_file`` (default: the draft's) is copied beside the spec. ``verify(spec)``
+    runs once it is written; an error before, while writing or in ``verify`` leaves nothing
+    of it behind."""
     out = Path(out)
     if not _SLUG.fullmatch(d.name):
         raise ConfigError(f"robot name {d.name!r}: expected lower-case letters, digits and _",
                           field="name")
     check_out(out, force)
-    copy = plan_model_copy(d.model, d.roots or AssetRoots.of(d.model.path), visual_meshes)
+    copy = plan_model_copy(d.model, d.roots or AssetRoots.of(d.model.path), visual_meshes,
+                           d.inertias, d.root_shift)
+    license_file = license_file or d.license
     pkg = f"locoframe_robot_{d.name}"
     root = out / pkg
     files = _NewFiles(force)
@@ -199,7 +262,7 @@ def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
         if copy.files:
             files.folder(root / "model" / "meshes")
         for src, name in copy.files.items():
-            files.copy(src, root / "model" / "meshes" / name)
+            files.copy_mesh(src, root / "model" / "meshes" / name)
         files.write(root / "model" / copy.name, ET.tostring(
             copy.tree.getroot(), encoding="unicode", xml_declaration=True))
         files.write(root / "gaits" / ".keep", "")
@@ -211,6 +274,12 @@ def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
         if license_file:
             files.copy(Path(license_file), root / safe_file_name(Path(license_file).name))
         files.write(root / "README.md", _readme_text(d, out))
+        if verify is not None:
+            said = len(d.undecided)
+            verify(spec)
+            if len(d.undecided) != said:  # what the verification found goes in too
+                files.rewrite(spec, spec_text(d, f"model/{copy.name}") + "\n")
+                files.rewrite(root / "README.md", _readme_text(d, out))
     except BaseException as exc:
         files.remove()
         if isinstance(exc, OSError):
@@ -227,9 +296,10 @@ def spec_text(d: Draft, model_ref: str) -> str:
     lines = [toml_comment(f"Robot spec drafted by `locoframe robot init` from {m.path.name}; "
                           "the rules are in docs/robots.md."),
              *(toml_comment(f"NOT DECIDED: {u}") for u in d.undecided),
+             *(toml_comment(f"note: {n}") for n in d.notes),
              toml_pair("name", d.name), toml_pair("description", desc),
              toml_pair("model", model_ref), toml_pair("torso_link", d.torso), "",
-             "# torso origin below half its standing height, or tilted more than 1 rad",
+             "# fall: the torso origin below half its standing height, or tilted more than 1 rad",
              "[fall]", *(toml_pair(k, v) for k, v in d.fall.items()), ""]
     for side in ("left", "right"):
         f = d.feet[side]
@@ -238,11 +308,15 @@ def spec_text(d: Draft, model_ref: str) -> str:
         lines += [toml_pair(k, f[k]) for k in ("link", "sole_center", "sole_size", "sole_rpy",
                                                "sensors")]
         lines.append("")
-    lines += ["[standing]", *(toml_pair(k, v) for k, v in d.standing.items()), ""]
+    lines += [toml_comment(f"standing posture: {d.standing_source}"), "[standing]",
+              *(toml_pair(k, v) for k, v in d.standing.items()), ""]
     lines += ["# gains: I = 1/(M^-1)_ii standing, kp = min(kp_max, 0.3 I/dt^2), "
               "kd = min(kd_max, 0.6 I/dt), dt = 1 ms"]
     for role, v in d.roles.items():
-        lines += [f"[joints.{toml_key(role)}]", *(toml_pair(k, x) for k, x in v.items()), ""]
+        assumed = d.assumed.get(role, ())
+        lines += [f"[joints.{toml_key(role)}]",
+                  *(toml_pair(k, x) + ("  # not in the model: assumed (docs/robots.md §2)"
+                                       if k in assumed else "") for k, x in v.items()), ""]
     return "\n".join(lines)
 
 

@@ -16,11 +16,14 @@ without roots: the roots only decide whether the file they found may be used.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 from locoframe.errors import ConfigError
+
+_LICENSE = re.compile(r"(licen[cs]e|copying)(\.(txt|md|rst))?", re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -66,3 +69,29 @@ class AssetRoots:
             f"{what} {ref!r} is {found}, outside {', '.join(str(r) for r in allowed)}"
             f"{pkg_note}: robot init copies only the model's own files (--asset-root DIR "
             "allows another folder)", file=str(source or self.model))
+
+    def license(self) -> Path | None:
+        """The model's licence file: a ``LICENSE``, ``LICENCE`` or ``COPYING`` (optionally
+        ``.txt``, ``.md``, ``.rst``) in the model's folder or the folders above it, up to the
+        nearest that is an ``--asset-root`` or a ROS package (holds a ``package.xml``); only
+        the model's folder if there is none such. It must lie inside the roots."""
+        def top(folder: Path) -> bool:
+            return folder in self.extra or (folder / "package.xml").is_file()
+
+        folders = [self.folder]
+        for up in () if top(self.folder) else self.folder.parents:
+            folders.append(up)
+            if top(up):
+                break
+        else:
+            folders = [self.folder]
+        for folder in folders:
+            package = folder if (folder / "package.xml").is_file() else None
+            found = sorted(p for p in folder.iterdir() if _LICENSE.fullmatch(p.name))
+            for p in found:
+                if p.is_file():
+                    try:
+                        return self.check(p, "licence", p.name, package=package)
+                    except ConfigError:  # a link to a file elsewhere: not the model's
+                        return None
+        return None

@@ -136,10 +136,56 @@ def _mesh(path: Path):
     try:
         mesh = trimesh.load(str(path), force="mesh", process=False)
     except Exception as exc:
-        raise ModelLoadError(f"{path}: cannot read the mesh: {exc}") from exc
+        hint = (" (COLLADA needs the 'pycollada' package: pip install pycollada)"
+                if is_collada(path) and isinstance(exc, ImportError) else "")
+        raise ModelLoadError(f"{path}: cannot read the mesh: {exc}{hint}") from exc
     if not hasattr(mesh, "vertices") or len(mesh.vertices) == 0:
         raise ModelLoadError(f"{path}: the mesh has no vertices")
+    if is_collada(path):
+        scale, rot = collada_frame(path)
+        mesh.apply_transform(np.block([[scale * rot, np.zeros((3, 1))],
+                                       [np.zeros((1, 3)), np.ones((1, 1))]]))
     return mesh
+
+
+def is_collada(path: Path) -> bool:
+    """A COLLADA (``.dae``) file, by its name."""
+    return Path(path).suffix.lower() == ".dae"
+
+
+#: COLLADA ``<up_axis>`` -> the rotation that turns it into z up (the robot's frame).
+_UP = {"Z_UP": np.eye(3), "Y_UP": np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]),
+       "X_UP": np.array([[0.0, 0, -1], [0, 1, 0], [1, 0, 0]])}
+
+
+def collada_frame(path: Path) -> tuple[float, np.ndarray]:
+    """(metres per unit, rotation (3, 3) to z up) of a COLLADA file's ``<asset>``: its
+    ``<unit meter>`` and ``<up_axis>`` (trimesh reads the vertices in the file's own units and
+    axes; the COLLADA specification, and the ROS tools, apply both)."""
+    import xml.etree.ElementTree as ET
+
+    scale, up = 1.0, "Z_UP"
+    try:
+        for _, el in ET.iterparse(path, events=("end",)):
+            tag = el.tag.rsplit("}", 1)[-1]
+            if tag == "unit":
+                scale = float(el.get("meter", "1"))
+            elif tag == "up_axis":
+                up = (el.text or "Z_UP").strip()
+            elif tag == "asset":
+                break
+    except (OSError, ET.ParseError, ValueError) as exc:
+        raise ModelLoadError(f"{path}: cannot read the COLLADA <asset>: {exc}") from exc
+    if not (math.isfinite(scale) and scale > 0) or up not in _UP:
+        raise ModelLoadError(f"{path}: COLLADA <unit meter={scale!r}> <up_axis>{up}: expected "
+                             f"a unit > 0 and one of {', '.join(_UP)}")
+    return scale, _UP[up]
+
+
+def mesh_stl(path: Path) -> bytes:
+    """A mesh file as binary STL, in metres and z up (how ``robot init`` gives MuJoCo, which
+    reads no COLLADA, the same mesh as the other engines)."""
+    return _mesh(path).export(file_type="stl")
 
 
 @lru_cache(maxsize=256)

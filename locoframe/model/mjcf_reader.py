@@ -411,6 +411,8 @@ def read_mjcf(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
 
     visit(bodies[0], None, "main")
     _actuator_limits(rd, joints)
+    hinges = [j.name for j in joints if j.type != "fixed"]  # MuJoCo's qpos order
+    keyframes = _keyframes(rd, hinges, base_joint == "floating", notes)
     if massless:
         notes.append(f"{len(massless)} body(ies) without mass get {massless_inertial().mass} kg")
     root, order = topological(path, tuple(links), joints)
@@ -420,7 +422,30 @@ def read_mjcf(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
     return RobotModel(path=path, name=rd.root.get("model", path.stem), links=tuple(links),
                       inertials=inertials, boxes=boxes, joints=tuple(order), root=root,
                       geoms=geoms, format="mjcf", base_joint=base_joint,
-                      massless=tuple(massless), anchors=anchors, notes=tuple(notes))
+                      massless=tuple(massless), anchors=anchors, notes=tuple(notes),
+                      keyframes=keyframes)
+
+
+def _keyframes(rd: _Reader, hinges: list[str], free: bool, notes: list[str]
+               ) -> tuple[tuple[str, dict[str, float]], ...]:
+    """Every ``<keyframe><key qpos>`` as (name, hinge joint -> angle): qpos holds the free
+    joint's 7 numbers first, then one angle (rad, whatever the compiler's unit) per hinge in
+    body order. A key without ``qpos`` or of another length is left out (noted)."""
+    out = []
+    nq = 7 * free + len(hinges)
+    for k, key in enumerate(rd.root.findall("keyframe/key")):
+        name = key.get("name") or f"key {k}"
+        try:
+            qpos = _floats(key.get("qpos"))
+        except ValueError:
+            qpos = None
+        if qpos is None or len(qpos) != nq or not np.all(np.isfinite(qpos)):
+            if key.get("qpos") is not None:
+                notes.append(f"keyframe {name!r}: qpos is not {nq} finite numbers (the free "
+                             "joint's 7, then one per hinge): left out")
+            continue
+        out.append((name, dict(zip(hinges, (float(v) for v in qpos[7 * free:]), strict=True))))
+    return tuple(out)
 
 
 def _actuator_limits(rd: _Reader, joints: list[Joint]) -> None:

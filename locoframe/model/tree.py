@@ -42,6 +42,8 @@ class RobotModel(UrdfModel):
     massless: tuple[str, ...] = ()  # links the file gave no inertial (given MASSLESS_KG)
     anchors: dict[str, np.ndarray] = field(default_factory=dict)  # joint -> point in child
     notes: tuple[str, ...] = ()  # what the reader changed or ignored, for the user
+    #: the file's named postures (MJCF keyframes), in file order: (name, joint -> angle, rad)
+    keyframes: tuple[tuple[str, dict[str, float]], ...] = ()
 
     def link_poses(self, q: dict[str, float]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """World pose (position (3,), rotation (3, 3)) of every link, root at the origin."""

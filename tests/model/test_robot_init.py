@@ -12,9 +12,13 @@ import pytest
 from locoframe.config import load_toml
 from locoframe.robot import load_robot
 from locoframe.robot_init import KD_SPECTRAL, draft, write_package
+from locoframe.robot_pose import CROUCH_FRACTION
 
 sys.path.insert(0, str(Path(__file__).parent))
 from lf_test_models import FOOT_DROP, LEG, biped_mjcf, biped_urdf
+
+#: The biped's standing height: the crouch rule drops its hips CROUCH_FRACTION of 2 LEG.
+STANDING = 2 * LEG * (1 - CROUCH_FRACTION) + FOOT_DROP
 
 
 @pytest.fixture(autouse=True)
@@ -34,7 +38,7 @@ def test_draft_finds_feet_roles_signs_and_sole(tmp_path, foot) -> None:
     sole = d.feet["left"]
     expected = [0.1, 0.05] if foot == "spheres" else [0.1, 0.06]  # sphere bottoms' rectangle
     np.testing.assert_allclose(sole["sole_size"], expected, atol=6e-3)
-    assert d.standing_height == pytest.approx(2 * LEG + FOOT_DROP)
+    assert d.standing_height == pytest.approx(STANDING)
     assert d.fall["min_torso_height_m"] == pytest.approx(d.standing_height / 2, rel=1e-3)
     assert all(v["kp"] > 0 and v["kd"] > 0 for v in d.roles.values())
     assert all(v["torque_limit"] == 4 for v in d.roles.values())  # the URDF's effort
@@ -56,7 +60,7 @@ def test_package_is_installable_and_its_spec_loads(tmp_path) -> None:
     py = load_toml(tmp_path / "pkg" / "pyproject.toml")
     assert py["project"]["entry-points"]["locoframe"] == {"tiny": "locoframe_robot_tiny.plugin"}
     robot = load_robot(spec)
-    assert robot.standing_base_height() == pytest.approx(2 * LEG + FOOT_DROP)
+    assert robot.standing_base_height() == pytest.approx(STANDING)
     foot = robot.foot("left")
     # the rotated sole box: the sole frame is not the link frame, the sole still 0.1 x 0.06 m
     np.testing.assert_allclose(foot.sole_size, [0.1, 0.06], atol=1e-6)
@@ -71,7 +75,8 @@ def test_gains_respect_the_coupled_stability_bound(tmp_path) -> None:
 
     d = draft(biped_urdf(tmp_path / "b.urdf"))
     names = [v["joint"] for v in d.roles.values()]
-    a = np.linalg.inv(mass_matrix(d.model, names, {}))[6:, 6:]
+    q = {v["joint"]: v["sign"] * d.standing.get(r, 0.0) for r, v in d.roles.items()}
+    a = np.linalg.inv(mass_matrix(d.model, names, q))[6:, 6:]
     kd = np.array([v["kd"] for v in d.roles.values()])
     assert np.max(np.linalg.eigvals(a @ np.diag(kd)).real) * 1e-3 <= KD_SPECTRAL * 1.001
 
