@@ -177,7 +177,7 @@ def _posture(model: RobotModel, roots: AssetRoots, srdf: Path | None, notes: lis
     if not found:
         bent = crouch(model, q, roles, notes)
         if bent is not None:
-            q, source = bent, "the crouch rule (docs/robots.md §2)"
+            q, source = bent, "the crouch rule"
     return q, source, feet, roles
 
 

@@ -144,6 +144,29 @@ def _classify(leg: list[Joint], axes: list[np.ndarray], prefix: str, notes: list
     return kinds
 
 
+def _ends(joints: list, hip: str, ankle: str | None, typed: list, knee: int | None,
+          prefix: str, out: Roles, undecided: list[str]) -> list:
+    """Give the first of ``joints`` above the knee the ``hip`` role and (``ankle``) the last
+    below it the ``ankle`` role (without a knee: the first and the last); a role without a
+    joint goes in ``undecided``; the joints left are returned."""
+    def above(x) -> bool:
+        return knee is not None and typed.index(x) < knee
+
+    ups = joints if knee is None else [x for x in joints if above(x)]
+    downs = joints[1:] if knee is None else [x for x in joints if not above(x)]
+    taken = []
+    if ups:
+        out[hip] = ups[0][0], ups[0][2]
+        taken.append(ups[0])
+    if ankle and downs:
+        out[ankle] = downs[-1][0], downs[-1][2]
+        taken.append(downs[-1])
+    for role, have in ((hip, ups), (ankle, downs)):
+        if role and not have:
+            undecided.append(f"{prefix} leg: no {role.replace('_', ' ')} joint")
+    return [x for x in joints if x not in taken]
+
+
 def leg_roles(leg: list[Joint], axes: list[np.ndarray], prefix: str, notes: list[str],
               undecided: list[str]) -> Roles:
     """A leg's own movable joints (root to foot) and their axes -> {role: (joint, sign)}."""
@@ -166,18 +189,8 @@ def leg_roles(leg: list[Joint], axes: list[np.ndarray], prefix: str, notes: list
         undecided.append(f"{prefix} leg: {len(pitch)} pitch joint(s), expected hip, knee and "
                          "ankle: map the pitch roles by hand")
         extra += pitch
-    if roll:
-        out["hip_roll"] = roll[0][0], roll[0][2]
-        if len(roll) >= 2:
-            out["ankle_roll"] = roll[-1][0], roll[-1][2]
-        else:
-            undecided.append(f"{prefix} leg: no ankle roll joint")
-        extra += roll[1:-1]
-    else:
-        undecided.append(f"{prefix} leg: no roll joint (the sine gait needs hip and ankle roll)")
-    if yaw:
-        out["hip_yaw"] = yaw[0][0], yaw[0][2]
-        extra += yaw[1:]
+    extra += _ends(roll, "hip_roll", "ankle_roll", typed, knee, prefix, out, undecided)
+    extra += _ends(yaw, "hip_yaw", None, typed, knee, prefix, out, [])  # yaw is optional
     for j, kind, sign in extra:
         out[free_key(out, f"extra_{slug(j.name)}")] = j, sign
         if kind is not None:

@@ -8,7 +8,8 @@
 * an SRDF ``<group_state>`` named ``half_sitting`` or ``standing``, from the SRDF given with
   ``--srdf`` or found beside a URDF: ``<stem>.srdf`` in the URDF's folder or in ``../srdf/``,
   else the only ``.srdf`` file of those folders. A found SRDF outside the model's roots
-  (:mod:`locoframe.model.assets`) is not read (a note says where it is).
+  (:mod:`locoframe.model.assets`; the ROS package holding it counts) is not read (a note
+  says where it is).
 
 Joints the posture does not name stand at 0; names the model does not have are noted.
 """
@@ -35,8 +36,9 @@ def find_srdf(model: Path, roots: AssetRoots, notes: list[str]) -> Path | None:
         found = [p for f in folders if f.is_dir() for p in sorted(f.glob("*.srdf"))]
         if len(found) != 1:
             return None
+    package = next((f for f in found[0].parents if (f / "package.xml").is_file()), None)
     try:
-        return roots.check(found[0], "SRDF", str(found[0]))
+        return roots.check(found[0], "SRDF", str(found[0]), package=package)
     except ConfigError:
         notes.append(f"SRDF {found[0]} lies outside the model's roots and was not read "
                      "(--asset-root DIR or --srdf FILE reads it)")

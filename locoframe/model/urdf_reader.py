@@ -98,8 +98,18 @@ def _zero_inertial(link: ET.Element) -> bool:
     return mass == 0.0 and not any(moments)
 
 
-def _read_joint(path: Path, el: ET.Element) -> Joint:
-    """:func:`locoframe.urdf._joint`, with a fixed joint's zero ``<axis>`` read as x."""
+def _read_joint(path: Path, el: ET.Element, unlimited: list[str]) -> Joint:
+    """:func:`locoframe.urdf._joint`, with a fixed joint's zero ``<axis>`` read as x, and a
+    ``<limit effort="0">`` or ``velocity="0"`` (how many URDFs mark an unactuated or unknown
+    limit) read as no limit (the joint's name appended to ``unlimited``)."""
+    limit = el.find("limit")
+    zero = [k for k in ("effort", "velocity") if limit is not None and
+            limit.get(k, "").strip() in ("0", "0.0", "0.", "-0", "-0.0")]
+    if zero:
+        el = copy.deepcopy(el)
+        for k in zero:
+            el.find("limit").attrib.pop(k)
+        unlimited.append(el.get("name", "?"))
     axis = el.find("axis")
     if el.get("type", "fixed") == "fixed" and axis is not None:
         try:
@@ -172,9 +182,14 @@ def read_urdf(path: str | Path, roots: AssetRoots | None = None) -> RobotModel:
         dup = sorted({n for n in names if names.count(n) > 1} - {None})
         raise ModelLoadError(f"{path}: every <link> needs a unique name"
                              + (f" (repeated: {', '.join(dup)})" if dup else ""))
-    joints = [_read_joint(path, el) for el in root.findall("joint")]
-    _, order = topological(path, tuple(names), joints)
     notes: list[str] = []
+    unlimited: list[str] = []
+    joints = [_read_joint(path, el, unlimited) for el in root.findall("joint")]
+    if unlimited:
+        notes.append(f"{len(unlimited)} joint(s) with <limit effort=\"0\"> or velocity=\"0\", "
+                     f"read as no limit: {', '.join(unlimited[:6])}"
+                     + (" ..." if len(unlimited) > 6 else ""))
+    _, order = topological(path, tuple(names), joints)
     base_joint = None
     world_el = next((el for el in link_els if el.get("name") == WORLD), None)
     if world_el is not None:

@@ -34,25 +34,36 @@ def _foot_collision(kind: str, mesh: str | None) -> str:
     raise ValueError(kind)
 
 
+#: The biped's hip joints above the hip pitch: (name, axis), root first.
+HIP = (("hip_roll", "1 0 0"),)
+
+
 def biped_urdf(path: Path, *, foot: str = "box", world: bool = True, shuffle: bool = True,
                mesh: str | None = None, meshdir: str | None = None,
-               massless_link: bool = True) -> Path:
-    """Write the biped URDF to ``path``."""
-    links = [f'<link name="torso">{_inertial(0.6, 2e-3)}<collision><origin xyz="0 0 0.05"/>'
+               massless_link: bool = True, hip: tuple[tuple[str, str], ...] = HIP,
+               root_drop: float = 0.0, limit: str = 'effort="4" velocity="6"') -> Path:
+    """Write the biped URDF to ``path``. ``hip``: the joints before the hip pitch;
+    ``root_drop``: the torso link's origin that far below the hips (the same robot);
+    ``limit``: the joints' ``<limit>`` attributes besides the range."""
+    links = [f'<link name="torso"><inertial><origin xyz="0 0 {root_drop}"/>'
+             '<mass value="0.6"/><inertia ixx="2e-3" iyy="2e-3" izz="2e-3" ixy="0" ixz="0" '
+             f'iyz="0"/></inertial><collision><origin xyz="0 0 {0.05 + root_drop}"/>'
              '<geometry><box size="0.08 0.12 0.1"/></geometry></collision>'
              '<visual><origin xyz="0 0 0.05"/><geometry><box size="0.5 0.5 0.5"/></geometry>'
              "</visual></link>"]
     joints = []
     for side, y in (("l", 0.04), ("r", -0.04)):
-        chain = [("hip_roll", "1 0 0", f"0 {y} 0"), ("hip_pitch", "0 1 0", "0 0 0"),
-                 ("knee", "0 1 0", f"0 0 -{LEG}"), ("ankle_pitch", "0 1 0", f"0 0 -{LEG}"),
-                 ("ankle_roll", "1 0 0", "0 0 0")]
+        chain = [(name, axis, f"0 {y} {root_drop}" if k == 0 else "0 0 0")
+                 for k, (name, axis) in enumerate(hip)]
+        chain += [("hip_pitch", "0 1 0", "0 0 0" if hip else f"0 {y} {root_drop}"),
+                  ("knee", "0 1 0", f"0 0 -{LEG}"), ("ankle_pitch", "0 1 0", f"0 0 -{LEG}"),
+                  ("ankle_roll", "1 0 0", "0 0 0")]
         parent = "torso"
         for name, axis, xyz in chain:
             child = f"{side}_{name}_link" if name != "ankle_roll" else f"{side}_foot"
             joints.append(f'<joint name="{side}_{name}" type="revolute"><parent link="{parent}"/>'
                           f'<child link="{child}"/><origin xyz="{xyz}"/><axis xyz="{axis}"/>'
-                          '<limit lower="-1.5" upper="1.5" effort="4" velocity="6"/></joint>')
+                          f'<limit lower="-1.5" upper="1.5" {limit}/></joint>')
             body = _foot_collision(foot, mesh) if child.endswith("foot") else ""
             links.append(f'<link name="{child}">{_inertial(0.15)}{body}</link>')
             parent = child
@@ -82,13 +93,16 @@ def box_stl(path: Path, size=(0.1, 0.06, 0.02)) -> Path:
     return path
 
 
-def biped_mjcf(path: Path) -> Path:
+def biped_mjcf(path: Path, *, root_drop: float = 0.0, keyframes: str = "",
+               inertia: str = "2e-3 2e-3 2e-3") -> Path:
     """The biped as MJCF: degrees, a default class, euler and quat orientations, a free joint,
-    two hinges in one body (the hip), geoms giving the mass of the feet."""
+    two hinges in one body (the hip), geoms giving the mass of the feet. ``root_drop``: the
+    torso body's origin that far below the hips (the same robot); ``keyframes``: the
+    ``<keyframe>`` block's content; ``inertia``: the torso's ``diaginertia``."""
     legs = []
     for side, y in (("l", 0.04), ("r", -0.04)):
         legs.append(f"""
-      <body name="{side}_thigh" pos="0 {y} 0">
+      <body name="{side}_thigh" pos="0 {y} {root_drop}">
         <inertial pos="0 0 -0.06" mass="0.3" diaginertia="1e-4 1e-4 1e-4"/>
         <joint name="{side}_hip_roll" axis="1 0 0"/>
         <joint name="{side}_hip_pitch" axis="0 1 0"/>
@@ -117,12 +131,14 @@ def biped_mjcf(path: Path) -> Path:
     <geom name="floor" type="plane" size="1 1 0.1"/>
     <body name="torso" pos="0 0 0.3">
       <freejoint/>
-      <inertial pos="0 0 0.05" mass="0.6" diaginertia="2e-3 2e-3 2e-3"/>
-      <geom name="torso_box" type="box" pos="0 0 0.05" size="0.04 0.06 0.05" mass="0"/>
+      <inertial pos="0 0 {0.05 + root_drop}" mass="0.6" diaginertia="{inertia}"/>
+      <geom name="torso_box" type="box" pos="0 0 {0.05 + root_drop}" size="0.04 0.06 0.05"
+            mass="0"/>
       {"".join(legs)}
     </body>
   </worldbody>
   <actuator><motor joint="l_knee" ctrlrange="-1 1"/></actuator>
+  <keyframe>{keyframes}</keyframe>
 </mujoco>
 """)
     return path
