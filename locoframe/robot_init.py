@@ -20,7 +20,8 @@ Every rule is in ``docs/robots.md`` §2; in short:
 * torque and velocity limits: the model's, else TAU_PER_MGH · M g h and 5 rad/s (noted);
 * fall criterion: torso origin below half its standing height, or tilted more than 1 rad;
 * inertias that no rigid body has are a load error, or repaired on request
-  (:mod:`locoframe.model.inertia`).
+  (:mod:`locoframe.model.inertia`);
+* a CPG network over the leg roles (:mod:`locoframe.robot_cpg`).
 
 What it cannot decide it says (``undecided``), every assumption is a note, and both are
 comments in the spec.
@@ -45,6 +46,7 @@ from locoframe.model.dynamics import free_joint_inertia, mass_matrix
 from locoframe.model.poses import file_standing_pose
 from locoframe.model.reframe import shift_root
 from locoframe.model.tree import RobotModel
+from locoframe.robot_cpg import cpg_network_text
 from locoframe.robot_package import check_out, slug, spec_text, write_package
 from locoframe.robot_pose import center_com, crouch
 from locoframe.robot_roles import Roles, assign_roles, find_feet
@@ -88,6 +90,7 @@ class Draft:
     inertias: dict[str, np.ndarray] = field(default_factory=dict)  # repaired, link frame
     root_shift: np.ndarray | None = None  # the torso origin's move in the copy, root frame
     license: Path | None = None  # the model's licence file, copied beside the spec
+    cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -303,6 +306,10 @@ def draft(model_path: str | Path, name: str | None = None,
     if robot != (name or model.name):
         notes.append(f"robot name {name or model.name!r} written as {robot!r} (lower-case "
                      "letters, digits and _)")
+    network = cpg_network_text(set(role_out), robot)
+    if network is None:
+        notes.append("no CPG network: a leg has no hip pitch, knee or ankle pitch role "
+                     "(--controller cpg needs --network FILE)")
     license_file = roots.license()
     if license_file is None:
         notes.append(f"no LICENSE, LICENCE or COPYING file found beside {model.path.name} (or "
@@ -311,7 +318,8 @@ def draft(model_path: str | Path, name: str | None = None,
     return Draft(model=model, name=robot, torso=model.root, feet=soles, roles=role_out,
                  standing=standing, fall=fall, standing_height=height, com_height=com_height,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
-                 assumed=assumed, inertias=repaired, root_shift=shift, license=license_file)
+                 assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
+                 cpg_network=network)
 
 
 def _sig(v: float, digits: int = 4) -> float:

@@ -1,7 +1,8 @@
 """The installable robot package ``robot init`` writes (docs/robots.md §2).
 
 ``DIR/pyproject.toml`` and ``DIR/locoframe_robot_<name>/`` with ``robot.toml``, ``model/``
-(the model file and the files it names, flat in ``model/meshes/``), ``plugin.py``,
+(the model file and the files it names, flat in ``model/meshes/``; COLLADA meshes as STL),
+``cpg_network.toml`` (:mod:`locoframe.robot_cpg`), the model's licence, ``plugin.py``,
 ``__init__.py``, ``gaits/`` and ``README.md``. What it guarantees (docs/security.md):
 
 * every file the model names is resolved and checked against the model's roots
@@ -38,6 +39,7 @@ if TYPE_CHECKING:
     from locoframe.robot_init import Draft
 
 _SLUG = re.compile(r"[a-z0-9_]+")
+CPG_FILE = "cpg_network.toml"
 _UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")
 
 
@@ -266,6 +268,8 @@ def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
         files.write(root / "model" / copy.name, ET.tostring(
             copy.tree.getroot(), encoding="unicode", xml_declaration=True))
         files.write(root / "gaits" / ".keep", "")
+        if d.cpg_network:
+            files.write(root / CPG_FILE, d.cpg_network + "\n")
         spec = root / "robot.toml"
         files.write(spec, spec_text(d, f"model/{copy.name}") + "\n")
         files.write(root / "__init__.py", f'"""The {d.name} robot for locoframe."""\n')
@@ -298,7 +302,8 @@ def spec_text(d: Draft, model_ref: str) -> str:
              *(toml_comment(f"NOT DECIDED: {u}") for u in d.undecided),
              *(toml_comment(f"note: {n}") for n in d.notes),
              toml_pair("name", d.name), toml_pair("description", desc),
-             toml_pair("model", model_ref), toml_pair("torso_link", d.torso), "",
+             toml_pair("model", model_ref), toml_pair("torso_link", d.torso),
+             *([toml_pair("cpg_network", CPG_FILE)] if d.cpg_network else []), "",
              "# fall: the torso origin below half its standing height, or tilted more than 1 rad",
              "[fall]", *(toml_pair(k, v) for k, v in d.fall.items()), ""]
     for side in ("left", "right"):
@@ -337,7 +342,7 @@ def _pyproject_text(name: str, pkg: str) -> str:
                      "requires-python": ">=3.10", "dependencies": ["locoframe"]}),
         ("project.entry-points.locoframe", {name: f"{pkg}.plugin"}),
         ("tool.setuptools", {"packages": [pkg]}),
-        ("tool.setuptools.package-data", {pkg: ["robot.toml", "model/*", "model/meshes/*",
+        ("tool.setuptools.package-data", {pkg: ["robot.toml", CPG_FILE, "model/*", "model/meshes/*",
                                                 "gaits/*", "*.md", "LICENSE*"]})]
     return "\n".join(f"[{table}]\n" + "".join(toml_pair(k, v) + "\n" for k, v in kv.items())
                      for table, kv in data)

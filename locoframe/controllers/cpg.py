@@ -139,8 +139,10 @@ class CpgController(Controller):
     def _load_network(self, robot: Robot) -> tuple[CpgNetwork, str]:
         name = self.params.network or robot.spec.cpg_network
         if name is None:
-            raise ConfigError(f"robot {robot.name!r} has no cpg_network; pass network=",
-                              file=str(robot.spec_path), field="cpg_network")
+            raise ConfigError(f"robot {robot.name!r} has no cpg_network: give a network file "
+                              "with --network FILE (walk) or network = \"FILE\" in a --config "
+                              "file, or set cpg_network in the robot.toml (locoframe robot "
+                              "init drafts one)", file=str(robot.spec_path), field="cpg_network")
         path = Path(name)
         if not path.is_absolute() and (self.params.network is None or not path.exists()):
             path = robot.directory / path

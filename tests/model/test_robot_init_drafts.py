@@ -265,3 +265,55 @@ def test_the_upstream_licence_is_copied(tmp_path, where, name, roots) -> None:
     else:
         assert not copied.exists() and res["license"] is None
         assert any("no LICENSE" in n for n in res["notes"])
+
+
+def test_the_drafted_cpg_network_of_the_hoap2_is_the_thesis_network(tmp_path) -> None:
+    """Fig. 4.1: drafting the HOAP-2's URDF gives robots/hoap2/cpg_network.toml."""
+    from locoframe.controllers.cpg_network import CpgNetwork
+
+    root = Path(__file__).resolve().parents[2] / "robots" / "hoap2"
+    (tmp_path / "net.toml").write_text(draft(root / "hoap2.urdf").cpg_network)
+    assert CpgNetwork.from_toml(tmp_path / "net.toml") == CpgNetwork.from_toml(
+        root / "cpg_network.toml")
+
+
+@pytest.mark.parametrize(("roles", "edges"), [
+    # no ankle roll: the hip roll hangs on the hip pitch only
+    ({"l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "r_hip_roll", "r_hip_pitch",
+      "r_knee", "r_ankle_pitch"},
+     [("l_hip_pitch", "l_knee"), ("l_knee", "l_ankle_pitch"), ("l_hip_pitch", "l_hip_roll"),
+      ("r_hip_pitch", "r_knee"), ("r_knee", "r_ankle_pitch"), ("r_hip_pitch", "r_hip_roll"),
+      ("l_hip_pitch", "r_hip_pitch")]),
+    # no hip pitch nor hip roll: the knee is the hub, the ankle roll hangs on it
+    ({"l_knee", "l_ankle_pitch", "l_ankle_roll", "r_knee", "r_ankle_pitch", "r_ankle_roll"},
+     [("l_knee", "l_ankle_pitch"), ("l_knee", "l_ankle_roll"), ("r_knee", "r_ankle_pitch"),
+      ("r_knee", "r_ankle_roll"), ("l_knee", "r_knee")]),
+])
+def test_the_cpg_network_covers_the_roles_a_robot_has(roles, edges) -> None:
+    from locoframe.robot_cpg import network_edges
+
+    nodes, got = network_edges(roles)
+    assert set(nodes) == roles and got == edges
+
+
+@needs_mujoco
+def test_a_drafted_robot_walks_with_the_cpg_controller(tmp_path, capsys) -> None:
+    """``walk --controller cpg`` runs on a robot just drafted; on a spec without a network the
+    error names the options that give one."""
+    from locoframe.cli import main
+
+    res = robot_init(biped_urdf(tmp_path / "b.urdf"), tmp_path / "pkg", name="tiny",
+                     verify=False)
+    gait = Path(__file__).resolve().parents[2] / "robots" / "hoap2" / "gaits" / "gentle.toml"
+    args = ["walk", "--robot", res["spec"], "--gait", str(gait), "--controller", "cpg",
+            "--duration", "0.3", "--json"]
+    with pytest.raises(SystemExit) as exit_:
+        main(args)
+    assert exit_.value.code == 0, capsys.readouterr().err
+    spec = Path(res["spec"])
+    spec.write_text(spec.read_text().replace('cpg_network = "cpg_network.toml"\n', ""))
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as exit_:
+        main(args)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert exit_.value.code == 2 and len(err) == 1 and "--network FILE" in err[0], err
