@@ -57,14 +57,15 @@ def read_srdf(path: Path) -> list[tuple[str, dict[str, float]]]:
         values: dict[str, float] = {}
         for j in gs.findall("joint"):
             try:
-                v = float(j.get("value", ""))
+                v = [float(x) for x in j.get("value", "").split()]
             except ValueError:
-                v = math.nan
-            if not j.get("name") or not math.isfinite(v):
+                v = []
+            if not j.get("name") or not v or not all(math.isfinite(x) for x in v):
                 raise ModelLoadError(f"{path}: <group_state name={name!r}> <joint "
                                      f"name={j.get('name')!r} value={j.get('value')!r}>: "
-                                     "expected a joint name and a finite value")
-            values[j.get("name")] = v
+                                     "expected a joint name and finite values")
+            # a joint of several values (a floating root's 7) is no revolute joint: nan
+            values[j.get("name")] = v[0] if len(v) == 1 else math.nan
         out.append((name, values))
     return out
 
@@ -106,6 +107,9 @@ def file_standing_pose(model: RobotModel, roots: AssetRoots, srdf: Path | None,
         if name not in joints:
             continue
         j = joints[name]
+        if math.isnan(v):
+            raise ModelLoadError(f"{where}: joint {name!r} has several values; a revolute "
+                                 "joint takes one")
         pose[name] = min(max(v, j.lower), j.upper)
         if pose[name] != v:
             notes.append(f"{where}: joint {name!r} at {v} rad is outside its range "

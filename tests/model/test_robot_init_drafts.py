@@ -59,7 +59,8 @@ SRDF = ('<robot name="b"><group name="all"/><group_state name="{name}" group="al
         '<joint name="l_knee" value="0.6"/><joint name="r_knee" value="0.6"/>'
         '<joint name="l_hip_pitch" value="-0.3"/><joint name="r_hip_pitch" value="-0.3"/>'
         '<joint name="l_ankle_pitch" value="-0.3"/><joint name="r_ankle_pitch" value="-0.3"/>'
-        '<joint name="no_such_joint" value="1"/></group_state></robot>')
+        '<joint name="no_such_joint" value="1"/><joint name="root_joint" value="0 0 1 0 0 0 1"/>'
+        '</group_state></robot>')
 
 
 @pytest.mark.parametrize(("place", "name", "used"), [
@@ -166,12 +167,38 @@ def test_a_bad_inertia_is_a_load_error_or_repaired(tmp_path, capsys, fmt) -> Non
     assert not out.exists()
     res = robot_init(model, out, name="fixed", repair_inertia=True)
     line = next(n for n in res["notes"] if "inertia repaired" in n)
-    assert "[0.0001, 0.0001, 0.0005]" in line and "-> [0.0004" in line
+    assert "[0.0001, 0.0001, 0.0005] kg m² -> [0.0004" in line
     assert not res["stand"]["mujoco"]["fell"], res["stand"]
     from locoframe.model import read_model
     from locoframe.model.inertia import bad_inertias
 
     assert bad_inertias(read_model(load_robot(res["spec"]).urdf_path)) == {}
+
+
+@pytest.mark.parametrize(("link", "inertia", "bad"), [
+    ("l_knee_link", np.diag([1e-4, 1e-4, 2e-4]), False),  # A + B = C: a flat plate
+    ("l_knee_link", np.diag([1e-4, 1e-4, 2.0000001e-4]), True),
+    ("l_knee_link", np.zeros((3, 3)), True),  # moves: MuJoCo needs moments > 0
+    ("imu_frame", np.zeros((3, 3)), False),  # on a fixed joint: MuJoCo takes it
+    # TALOS's gripper motor (example-robot-data today): off-diagonals break A + B >= C
+    ("l_knee_link", np.array([[1.15e-4, 5.2e-5, 2.5e-5], [5.2e-5, 1.53e-4, 3.4e-5],
+                              [2.5e-5, 3.4e-5, 1.9e-4]]), True),
+])
+def test_the_inertias_mujoco_refuses_are_found_and_repaired(tmp_path, link, inertia,
+                                                             bad) -> None:
+    from dataclasses import replace
+
+    from locoframe.model import read_model
+    from locoframe.model.inertia import bad_inertias, repair
+    from locoframe.urdf import Inertial
+
+    model = read_model(biped_urdf(tmp_path / "b.urdf"))
+    inertials = dict(model.inertials)
+    inertials[link] = Inertial(0.1, np.zeros(3), inertia)
+    model = replace(model, inertials=inertials)
+    assert (link in bad_inertias(model)) == bad
+    fixed, _, lines = repair(model)
+    assert bad_inertias(fixed) == {} and len(lines) == int(bad)
 
 
 def _dae_box(path: Path, size_mm: tuple[float, float, float]) -> Path:
