@@ -77,8 +77,9 @@ def refuse(model: RobotModel, bad: dict[str, np.ndarray]) -> ModelLoadError:
     more = f" and {len(bad) - 3} more" if len(bad) > 3 else ""
     return ModelLoadError(
         f"{model.path}: {'; '.join(parts)}{more}: not a rigid body's inertia (the moments "
-        "A <= B <= C must be > 0 with A + B >= C; MuJoCo refuses the model). "
-        "--repair-inertia raises each smallest moment to C - B and says what it changed")
+        "A <= B <= C need A + B >= C, and > 0 on a link that moves; MuJoCo refuses the "
+        "model). --repair-inertia raises each smallest moment to C - B and says what it "
+        "changed")
 
 
 def _fmt(m: np.ndarray) -> str:
