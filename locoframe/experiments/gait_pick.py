@@ -132,6 +132,8 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
                      f"fitness {win['fitness']:.4f}, walks {duration_s:g} s")
     command = command or f"pick_gait({str(search)!r}, duration_s={duration_s!r}, top={top})"
     check_new_file(path, force)
+    if path.is_symlink():  # only with --force: the link itself is replaced, not its target
+        path.unlink()
     write_atomic(path, _provenance(search, config, manifest, win, engines, duration_s, seed,
                                    command) + text)
     result["picked"] = {**win, "file": str(path)}
