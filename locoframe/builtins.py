@@ -61,6 +61,7 @@ def locoframe_register_optimizers() -> list[type]:
 @hookimpl
 def locoframe_register_executors() -> list[type]:
     """Serial, local processes, Ray (docs/execution.md §1)."""
-    from locoframe.execution.executors import ProcessExecutor, RayExecutor, SerialExecutor
+    from locoframe.execution.executors import ProcessExecutor, SerialExecutor
+    from locoframe.execution.ray_executor import RayExecutor
 
     return [SerialExecutor, ProcessExecutor, RayExecutor]

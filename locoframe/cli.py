@@ -760,9 +760,16 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Console entry point: errors the user can fix exit with status 2 and no traceback."""
+    """Console entry point: errors the user can fix exit with status 2 and no traceback;
+    SIGINT and SIGTERM stop the command with one line and 130 or 143 (docs/execution.md §5)."""
+    from locoframe.execution.interrupt import Interrupted, handling_signals
+
     try:
-        status = run(argv)
+        with handling_signals():
+            status = run(argv)
+    except Interrupted as exc:
+        print(f"locoframe: {exc.message()}", file=sys.stderr)
+        status = exc.exit_status
     except LocoframeError as exc:
         print(f"locoframe: error: {' '.join(str(exc).splitlines())}", file=sys.stderr)
         status = 2

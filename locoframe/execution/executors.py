@@ -9,9 +9,10 @@ with the index of their job.
 
 * ``serial``: in this process, in order (debugging, tests).
 * ``processes``: a local process pool, one worker per core, never more workers than jobs.
-* ``ray``: a Ray cluster (``pip install "locoframe[ray]"``): local without an address, else
-  ``ray start --head`` on one machine, ``ray start --address ...`` on the others, and
-  ``--executor ray --address auto``.
+* ``ray``: a Ray cluster (:mod:`locoframe.execution.ray_executor`).
+
+Batch loops iterate :meth:`Executor.run_batch`, which makes any executor safe to interrupt
+(:mod:`locoframe.execution.interrupt`): a result is handled whole, and a stop ends the workers.
 """
 
 from __future__ import annotations
@@ -25,7 +26,8 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from locoframe.errors import ConfigError, LocoframeError
+from locoframe.errors import ConfigError
+from locoframe.execution.interrupt import shielded, worker_init
 
 Job = Callable[[Any, Any], Any]
 
@@ -90,12 +92,32 @@ class Executor(ABC):
         """Run ``fn(session, payload)`` for every (spec, payload); yield (index, result) as
         jobs complete (a job that raised gives a :class:`JobError`)."""
 
+    def run_batch(self, fn: Job, jobs: Sequence[tuple[WorkerSpec, Any]]
+                  ) -> Iterator[tuple[int, Any]]:
+        """:meth:`map_unordered` for a batch loop: a signal arriving while the loop handles a
+        result is raised when it asks for the next one, and whatever stops the batch (a
+        signal, an error) ends the workers at once (:meth:`terminate`)."""
+        results = self.map_unordered(fn, jobs)
+        try:
+            for item in results:
+                with shielded():
+                    yield item
+        except BaseException:
+            results.close()  # its own clean-up first (e.g. cancelling queued jobs)
+            self.terminate()
+            raise
+
     def describe(self) -> dict[str, Any]:
         """Executor name, workers and hosts (recorded in every manifest)."""
         return {"executor": self.name, "workers": self.workers, "hosts": 1}
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release the workers."""
+
+    def terminate(self) -> None:
+        """End the workers now, jobs running or not (a stopped batch); by default
+        :meth:`close`."""
+        self.close()
 
     def __enter__(self) -> Executor:
         return self
@@ -137,7 +159,9 @@ class ProcessExecutor(Executor):
         if self._pool is None or size > self._size:
             if self._pool is not None:
                 self._pool.shutdown()
-            self._pool, self._size = ProcessPoolExecutor(size), size
+            self._pool = ProcessPoolExecutor(size, initializer=worker_init,
+                                             initargs=(os.getpid(),))
+            self._size = size
         return self._pool
 
     def map_unordered(self, fn: Job, jobs: Sequence[tuple[WorkerSpec, Any]]
@@ -166,54 +190,21 @@ class ProcessExecutor(Executor):
             self._pool.shutdown(cancel_futures=True)
             self._pool = None
 
-
-class RayExecutor(Executor):
-    """Ray actors (``ray.util.multiprocessing.Pool``), on a cluster or started locally."""
-
-    name = "ray"
-
-    def __init__(self, workers: int | None = None, address: str | None = None):
-        super().__init__(workers, address)
-        try:
-            import ray
-        except ImportError:
-            raise LocoframeError('the ray executor needs Ray: pip install "locoframe[ray]"'
-                                 ) from None
-        self._ray = ray
-        if not ray.is_initialized():
-            ray.init(address=address, include_dashboard=False, log_to_driver=False,
-                     configure_logging=False)
-        if self.workers is None:
-            self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
-        self._pool: Any = None
-        self._size = 0
-
-    def map_unordered(self, fn: Job, jobs: Sequence[tuple[WorkerSpec, Any]]
-                      ) -> Iterator[tuple[int, Any]]:
-        """Ray's pool ``imap_unordered``; each actor keeps its loaded sessions."""
-        if not jobs:
+    def terminate(self) -> None:
+        """Cancel the queued jobs, SIGTERM the workers, SIGKILL any still alive after 5 s."""
+        pool, self._pool = self._pool, None
+        if pool is None:
             return
-        from ray.util.multiprocessing import Pool
-
-        size = max(1, min(self.workers or 1, len(jobs)))
-        if self._pool is None or size > self._size:
-            if self._pool is not None:
-                self._pool.terminate()
-            self._pool, self._size = Pool(processes=size), size
-        tasks = [(i, fn, spec, p) for i, (spec, p) in enumerate(jobs)]
-        yield from self._pool.imap_unordered(call_job, tasks)
-
-    def describe(self) -> dict[str, Any]:
-        """Workers and the number of live hosts in the cluster."""
-        hosts = sum(1 for n in self._ray.nodes() if n.get("Alive"))
-        return {"executor": self.name, "workers": self.workers, "hosts": hosts,
-                "address": self.address or "local"}
-
-    def close(self) -> None:
-        """Stop the actors (the cluster stays)."""
-        if self._pool is not None:
-            self._pool.terminate()
-            self._pool = None
+        # the pool's processes (ProcessPoolExecutor.terminate_workers is Python 3.14+)
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            p.terminate()
+        for p in processes:
+            p.join(5)
+            if p.is_alive():
+                p.kill()
+                p.join()
 
 
 def make_executor(name: str, workers: int | None = None, address: str | None = None

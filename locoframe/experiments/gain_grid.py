@@ -27,7 +27,7 @@ from typing import Any
 
 from locoframe.analysis.success import level_key, mcnemar_exact, paired_bootstrap_diff
 from locoframe.errors import ConfigError
-from locoframe.execution import Executor, make_executor
+from locoframe.execution import Executor, counted, make_executor
 from locoframe.execution.store import write_atomic
 from locoframe.experiments.stability import run_stability
 from locoframe.json_safe import json_safe
@@ -99,24 +99,33 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
     params = dict(controller_params or {})
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
+    folders = ["open_loop", *(pair_dir(gl, gf) for gl in gains_l for gf in gains_f
+                              if gl != 0 or gf != 0)]
+    per_sweep = len(sweep.get("forces") or []) * int(sweep.get("runs", 0))
+
+    def stored() -> int:  # the runs in every sweep's store (each at most one sweep's runs)
+        return sum(min(per_sweep, len(list((out / f / "runs").glob("*.json"))))
+                   for f in folders)
+
     try:
         def one(folder: str, gains: tuple[float, float]) -> dict[str, Any]:
             return run_stability(out / folder, controller=controller, executor=ex,
                                  controller_params={**params, "feedback_gains": gains},
                                  **sweep)
 
-        base = one("open_loop", (0.0, 0.0))
-        pairs = []
-        for gl in gains_l:
-            for gf in gains_f:
-                if gl == 0 and gf == 0:
-                    continue  # open loop
-                s = one(pair_dir(gl, gf), (gl, gf))
-                pairs.append({"gamma_l": gl, "gamma_f": gf, "dir": pair_dir(gl, gf),
-                              "success_levels": {level_key(x): s["success_levels"][level_key(x)]
-                                                 for x in GRID_LEVELS},
-                              **_paired(out / "open_loop", out / pair_dir(gl, gf),
-                                        base["steps_per_run"], seed=base["seed"])})
+        with counted(stored, per_sweep * len(folders)):  # one count for the whole grid
+            base = one("open_loop", (0.0, 0.0))
+            pairs = []
+            for gl in gains_l:
+                for gf in gains_f:
+                    if gl == 0 and gf == 0:
+                        continue  # open loop
+                    s = one(pair_dir(gl, gf), (gl, gf))
+                    pairs.append({"gamma_l": gl, "gamma_f": gf, "dir": pair_dir(gl, gf),
+                                  "success_levels": {level_key(x): s["success_levels"][
+                                      level_key(x)] for x in GRID_LEVELS},
+                                  **_paired(out / "open_loop", out / pair_dir(gl, gf),
+                                            base["steps_per_run"], seed=base["seed"])})
     finally:
         if own:
             ex.close()

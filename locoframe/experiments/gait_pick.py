@@ -76,7 +76,7 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
               "seed": seed}) for c in cands for e in engines]
     ex = make_executor(executor, workers, None)
     try:
-        results = dict(ex.map_unordered(walk_vector, jobs))
+        results = dict(ex.run_batch(walk_vector, jobs))
     finally:
         ex.close()
     for i, c in enumerate(cands):

@@ -28,7 +28,15 @@ from locoframe.analysis.search_plots import plot_convergence
 from locoframe.controllers.sine import SineController, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.errors import ConfigError
-from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
+from locoframe.execution import (
+    Executor,
+    JobError,
+    RunStore,
+    WorkerSpec,
+    counted,
+    make_executor,
+)
+from locoframe.execution.interrupt import shielded
 from locoframe.execution.store import read_json, write_atomic
 from locoframe.experiments.open_loop import run_unobserved
 from locoframe.registry import get_registry
@@ -238,11 +246,12 @@ def run_searches(searches: list[SearchRun], executor: Executor, *, quiet: bool =
         if not active:
             return
         tagged = [(s, rid, job) for s in active for rid, job in s.jobs()]
-        for i, result in executor.map_unordered(evaluate, [job for _, _, job in tagged]):
+        for i, result in executor.run_batch(evaluate, [job for _, _, job in tagged]):
             search, rid, _ = tagged[i]
             search.accept(rid, result)
         for s in active:
-            s.tell()
+            with shielded():  # state, convergence and best gait of one iteration together
+                s.tell()
             if not quiet:
                 print(f"{s.out}: iteration {s.pso.iteration}, best {s.pso.g_fit:.3f}",
                       file=sys.stderr, flush=True)
@@ -259,7 +268,9 @@ def run_search(out: Path, *, workers: int | None = None, executor: str | Executo
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with SearchRun(out, **config) as search:
+        with SearchRun(out, **config) as search, counted(
+                lambda: len(search.store.finished()),
+                search.iterations * search.pso.population * len(search.backends)):
             search.store.write_manifest({"locoframe_version": version("locoframe"),
                                          **ex.describe()})
             run_searches([search], ex, quiet=quiet)

@@ -46,6 +46,7 @@ from locoframe.execution import (
     JobError,
     RunStore,
     WorkerSpec,
+    counted,
     make_executor,
     run_seed,
 )
@@ -158,7 +159,9 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with RunStore(out, spec, ignore=("runs",)) as store:  # more runs: fine
+        wanted = {run_id(k, r) for r in range(runs) for k in range(len(forces))}
+        with RunStore(out, spec, ignore=("runs",)) as store, counted(  # more runs: fine
+                lambda: len(store.finished() & wanted), len(wanted)):
             # run-major order: a sweep stopped part-way has every force level, with fewer runs
             done = store.finished()
             jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
@@ -184,7 +187,7 @@ def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict
               *, total: int, progress: bool) -> None:
     """Run ``jobs``, writing each result to the store as it arrives."""
     with BatchProgress(total, total - len(jobs), enabled=progress, label="pushed walks") as bar:
-        for i, result in ex.map_unordered(pushed_walk, [(worker, j) for j in jobs]):
+        for i, result in ex.run_batch(pushed_walk, [(worker, j) for j in jobs]):
             job = jobs[i]
             rid = run_id(job["k"], job["r"])
             if isinstance(result, JobError):

@@ -13,7 +13,14 @@ from pathlib import Path
 from typing import Any
 
 from locoframe.errors import ConfigError
-from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
+from locoframe.execution import (
+    Executor,
+    JobError,
+    RunStore,
+    WorkerSpec,
+    counted,
+    make_executor,
+)
 from locoframe.experiments.walk import run_walk
 from locoframe.json_safe import json_safe
 from locoframe.registry import get_registry
@@ -54,7 +61,9 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with RunStore(out, config) if out is not None else contextlib.nullcontext() as store:
+        opened = RunStore(out, config) if out is not None else contextlib.nullcontext()
+        with opened as store, (counted(lambda: len(store.finished()), len(cells))
+                               if store is not None else contextlib.nullcontext()):
             done = store.finished() if store is not None else set()
             for g, b in cells:  # resumed: finished cells from the store
                 if cell_id(g, b) in done:
@@ -63,7 +72,7 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
             todo = [(g, b) for g, b in cells if cell_id(g, b) not in done]
             jobs = [(WorkerSpec(b, robot), {"gait": g, "duration_s": duration_s, "seed": seed})
                     for g, b in todo]
-            for i, result in ex.map_unordered(walk_gait, jobs):
+            for i, result in ex.run_batch(walk_gait, jobs):
                 g, b = todo[i]
                 if isinstance(result, JobError):
                     result = {"failed": True, "error": result.error}
