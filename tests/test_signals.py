@@ -10,6 +10,7 @@ process they start can be found in /proc by its session (or its parent chain).
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import json
 import os
@@ -22,6 +23,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
@@ -43,21 +45,30 @@ LINE = re.compile(r"^locoframe: interrupted: (\d+) of (\d+) runs stored; rerun t
                   r"command to resume$")
 
 
-def locoframe(*args: str, **kw: object) -> subprocess.Popen:
-    """``python -m locoframe ARGS`` in a new session, stderr piped."""
-    return subprocess.Popen([sys.executable, "-m", "locoframe", *args], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True, **kw)
+def start(args: list[str], stderr: Path, **kw: object) -> subprocess.Popen:
+    """``python -m locoframe ARGS`` in a session of its own, stderr into a file (a pipe would
+    make waiting for the command wait for any process it left behind)."""
+    with stderr.open("w") as err:
+        return subprocess.Popen([sys.executable, "-m", "locoframe", *args],
+                                stdout=subprocess.DEVNULL, stderr=err, start_new_session=True,
+                                **kw)
 
 
-def run(*args: str, timeout: float = 300, **kw: object) -> subprocess.CompletedProcess:
-    proc = locoframe(*args, **kw)
+def finish(proc: subprocess.Popen, stderr: Path, timeout: float = 300
+           ) -> subprocess.CompletedProcess:
+    """Wait for the command (its session is killed after ``timeout``); status and stderr."""
     try:
-        _, err = proc.communicate(timeout=timeout)
+        proc.wait(timeout)
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
+        proc.wait()
         raise
-    return subprocess.CompletedProcess(proc.args, proc.returncode, "", err)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, "", stderr.read_text())
+
+
+def run(args: list[str], stderr: Path, timeout: float = 300, **kw: object
+        ) -> subprocess.CompletedProcess:
+    return finish(start(args, stderr, **kw), stderr, timeout)
 
 
 def _stat(pid: int) -> list[str] | None:
@@ -117,30 +128,39 @@ def reference(tmp_path_factory) -> dict[str, Path]:
     """Each command run through, on the serial executor."""
     base = tmp_path_factory.mktemp("reference")
     for name, args in COMMANDS.items():
-        done = run(*args, "--out", str(base / name), "--executor", "serial")
+        done = run([*args, "--out", str(base / name), "--executor", "serial"],
+                   base / f"{name}.err")
         assert done.returncode == 0, done.stderr
     return {name: base / name for name in COMMANDS}
 
 
-def interrupt(args: list[str], out: Path, sig: int, *, group: bool
+@pytest.fixture
+def reap() -> Iterator[list[tuple[set[tuple[int, str]], int]]]:
+    """Processes to SIGKILL after the test if they are still alive (a failed test's)."""
+    started: list[tuple[set[tuple[int, str]], int]] = []
+    yield started
+    for seen, pid in started:
+        for p in survivors(seen, pid):
+            with contextlib.suppress(OSError):
+                os.kill(p, signal.SIGKILL)
+
+
+def interrupt(args: list[str], out: Path, sig: int, *, group: bool, reap: list
               ) -> tuple[subprocess.CompletedProcess, set[tuple[int, str]], int]:
     """Start the command, send ``sig`` once two runs are stored (to its process group, as a
     terminal's Ctrl-C does, or to the command alone, as ``kill`` does); its result, every
     process it had started, and its pid."""
-    proc = locoframe(*args, "--out", str(out), "--workers", "2")
+    err = out.with_name(f"{out.name}.err")
+    proc = start([*args, "--out", str(out), "--workers", "2"], err)
     seen: set[tuple[int, str]] = set()
+    reap.append((seen, proc.pid))
     deadline = time.time() + 120
     while stored(out) < 2 and proc.poll() is None and time.time() < deadline:
         seen |= family(proc.pid)
         time.sleep(0.02)
     seen |= family(proc.pid)
     (os.killpg if group else os.kill)(proc.pid, sig)
-    try:
-        _, err = proc.communicate(timeout=60)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        _, err = proc.communicate()
-    return subprocess.CompletedProcess(proc.args, proc.returncode, "", err), seen, proc.pid
+    return finish(proc, err, timeout=60), seen, proc.pid
 
 
 @pytest.mark.parametrize(("command", "sig", "group", "status"), [
@@ -150,9 +170,9 @@ def interrupt(args: list[str], out: Path, sig: int, *, group: bool
     ("search", signal.SIGTERM, False, 143),
 ])
 def test_a_signal_stops_the_command_in_one_line_and_it_resumes(
-        command, sig, group, status, reference, tmp_path) -> None:
+        command, sig, group, status, reference, reap, tmp_path) -> None:
     out = tmp_path / command
-    done, seen, pid = interrupt(COMMANDS[command], out, sig, group=group)
+    done, seen, pid = interrupt(COMMANDS[command], out, sig, group=group, reap=reap)
     assert done.returncode == status, done.stderr
     assert "Traceback" not in done.stderr, done.stderr
     lines = [line for line in done.stderr.splitlines() if "interrupted" in line]
@@ -162,15 +182,16 @@ def test_a_signal_stops_the_command_in_one_line_and_it_resumes(
     assert int(match[1]) == stored(out) < int(match[2]) == TOTAL[command], lines[0]
     assert len(seen) >= 3, "the command and its two workers were seen"
     assert not survivors(seen, pid), "a process of the command outlived it"
-    resumed = run(*COMMANDS[command], "--out", str(out), "--workers", "2")
+    resumed = run([*COMMANDS[command], "--out", str(out), "--workers", "2"],
+                  tmp_path / "resumed.err")
     assert resumed.returncode == 0, resumed.stderr
     same_results(out, reference[command])
 
 
-def test_workers_die_with_a_sigkilled_parent(tmp_path) -> None:
+def test_workers_die_with_a_sigkilled_parent(reap, tmp_path) -> None:
     """SIGKILL to the command alone (no handler runs): the kernel ends its workers."""
     done, seen, pid = interrupt(COMMANDS["stability"], tmp_path / "s", signal.SIGKILL,
-                                group=False)
+                                group=False, reap=reap)
     assert done.returncode == -signal.SIGKILL
     assert len(seen) >= 3
     deadline = time.time() + 5  # the kernel's SIGKILL to each worker, and their exit
@@ -218,8 +239,8 @@ def test_a_ray_address_without_a_cluster_is_one_line_within_seconds(case, tmp_pa
     env["RAY_TMPDIR"] = str(tmp_path)  # no cluster recorded by `ray start` here
     given = address()
     start = time.time()
-    done = run(*COMMANDS["stability"], "--out", str(tmp_path / "s"), "--executor", "ray",
-               "--address", given, timeout=15, env=env)
+    done = run([*COMMANDS["stability"], "--out", str(tmp_path / "s"), "--executor", "ray",
+                "--address", given], tmp_path / "err", timeout=15, env=env)
     assert time.time() - start < 15
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
@@ -261,16 +282,17 @@ def test_a_ray_cluster_losing_a_node_mid_sweep_gives_the_serial_records(referenc
         out = tmp / "sweep"
         args = [*COMMANDS["stability"], "--out", str(out), "--executor", "ray", "--address",
                 address, "--workers", "2"]
-        proc = locoframe(*args, env=env)
+        proc = start(args, tmp / "err", env=env)
         while stored(out) < 2 and proc.poll() is None:
             time.sleep(0.05)
         helper.stdin.write("remove\n")
         helper.stdin.flush()
         assert helper.stdout.readline().strip() == "removed"
-        _, err = proc.communicate(timeout=120)
-        if proc.returncode != 0:  # stopped cleanly: one line, then the rerun resumes
-            assert proc.returncode == 1 and len(err.strip().splitlines()) == 1, err
-            assert run(*args, env=env).returncode == 0
+        done = finish(proc, tmp / "err", timeout=120)
+        if done.returncode != 0:  # stopped cleanly: one line, then the rerun resumes
+            lines = done.stderr.strip().splitlines()
+            assert done.returncode == 1 and len(lines) == 1, done.stderr
+            assert run(args, tmp / "err", env=env).returncode == 0
         same_results(out, reference["stability"])
     finally:
         helper.stdin.close()
