@@ -22,6 +22,7 @@ import ctypes
 import os
 import signal
 import sys
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from types import FrameType
@@ -82,8 +83,12 @@ def _handler(signum: int, frame: FrameType | None) -> None:
 
 @contextlib.contextmanager
 def handling_signals() -> Iterator[None]:
-    """SIGINT and SIGTERM raise :class:`Interrupted` inside the block (main thread only);
-    the previous handlers are restored after it."""
+    """SIGINT and SIGTERM raise :class:`Interrupted` inside the block; the previous handlers
+    are restored after it. Outside the main thread (where Python cannot handle signals) the
+    block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     previous = {s: signal.getsignal(s) for s in SIGNALS}
     _STATE.owner, _STATE.stopping, _STATE.shield, _STATE.pending = os.getpid(), False, 0, None
     _STATE.active = True
@@ -99,7 +104,8 @@ def handling_signals() -> Iterator[None]:
 def retake_signals() -> None:
     """Install the handlers again inside :func:`handling_signals` after a library replaced
     them (``ray.init`` sets a SIGTERM handler of its own)."""
-    if _STATE.active and os.getpid() == _STATE.owner:
+    if (_STATE.active and os.getpid() == _STATE.owner
+            and threading.current_thread() is threading.main_thread()):
         for s in SIGNALS:
             signal.signal(s, _handler)
 

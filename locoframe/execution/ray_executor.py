@@ -20,6 +20,7 @@ interrupted one (:class:`ClusterLost`): the finished runs are stored and rerunni
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import itertools
 import os
@@ -177,7 +178,8 @@ class RayExecutor(Executor):
                 yield from results
         finally:
             for ref in running:
-                ray.cancel(ref, force=True)
+                with contextlib.suppress(Exception):  # e.g. a cluster that is gone
+                    ray.cancel(ref, force=True)
 
     def _result(self, ref: Any, index: int) -> tuple[int, Any]:
         try:
