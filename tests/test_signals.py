@@ -145,13 +145,11 @@ def reap() -> Iterator[list[tuple[set[tuple[int, str]], int]]]:
                 os.kill(p, signal.SIGKILL)
 
 
-def interrupt(args: list[str], out: Path, sig: int, *, group: bool, reap: list
-              ) -> tuple[subprocess.CompletedProcess, set[tuple[int, str]], int]:
-    """Start the command, send ``sig`` once two runs are stored (to its process group, as a
-    terminal's Ctrl-C does, or to the command alone, as ``kill`` does); its result, every
-    process it had started, and its pid."""
-    err = out.with_name(f"{out.name}.err")
-    proc = start([*args, "--out", str(out), "--workers", "2"], err)
+def two_stored(args: list[str], out: Path, reap: list, **kw: object
+               ) -> tuple[subprocess.Popen, set[tuple[int, str]]]:
+    """Start the command on ``out`` and return once two runs are stored: the process, and
+    every process it had started by then."""
+    proc = start([*args, "--out", str(out)], out.with_name(f"{out.name}.err"), **kw)
     seen: set[tuple[int, str]] = set()
     reap.append((seen, proc.pid))
     deadline = time.time() + 120
@@ -159,8 +157,17 @@ def interrupt(args: list[str], out: Path, sig: int, *, group: bool, reap: list
         seen |= family(proc.pid)
         time.sleep(0.02)
     seen |= family(proc.pid)
+    return proc, seen
+
+
+def interrupt(args: list[str], out: Path, sig: int, *, group: bool, reap: list
+              ) -> tuple[subprocess.CompletedProcess, set[tuple[int, str]], int]:
+    """Send ``sig`` to the command once two runs are stored (to its process group, as a
+    terminal's Ctrl-C does, or to the command alone, as ``kill`` does); its result, every
+    process it had started, and its pid."""
+    proc, seen = two_stored([*args, "--workers", "2"], out, reap)
     (os.killpg if group else os.kill)(proc.pid, sig)
-    return finish(proc, err, timeout=60), seen, proc.pid
+    return finish(proc, out.with_name(f"{out.name}.err"), timeout=60), seen, proc.pid
 
 
 @pytest.mark.parametrize(("command", "sig", "group", "status"), [
@@ -257,43 +264,65 @@ worker = cluster.add_node(num_cpus=1)
 cluster.wait_for_nodes()
 print(cluster.address, flush=True)
 for line in sys.stdin:
-    if line.strip() == "remove":
+    if line.strip() == "remove-worker":
         cluster.remove_node(worker)
-        print("removed", flush=True)
+    elif line.strip() == "kill-head":
+        cluster.remove_node(cluster.head_node, allow_graceful=False)
+    print("done", flush=True)
 cluster.shutdown()
 """
+#: Ray's own log lines (its C++ core sends errors to the driver's stderr), not locoframe's.
+RAY_LOG = re.compile(r"^\[\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3} [DIWEF] \d+ \d+\] \S+:\d+: ")
+LOST = re.compile(r"^locoframe: interrupted: lost the Ray cluster at (\S+) \(its head stopped "
+                  r"answering\); (\d+) of 10 runs stored; rerun the same command to resume "
+                  r"once the cluster is back, or with another --executor$")
 
 
 @needs_ray
 @pytest.mark.slow
-def test_a_ray_cluster_losing_a_node_mid_sweep_gives_the_serial_records(reference) -> None:
-    """Two nodes on this machine (ray.cluster_utils.Cluster, as Ray's own tests do); the node
-    without the driver is removed after two runs: its tasks are retried on the other, or the
-    sweep stops in one line and a rerun resumes. Either way: the serial executor's records."""
+def test_a_ray_cluster_losing_a_node_then_its_head_keeps_the_serial_records(
+        reference, reap) -> None:
+    """Two nodes on this machine (``ray.cluster_utils.Cluster``, as Ray's own tests do).
+    A sweep loses the node without the driver after two runs: its tasks are retried on the
+    head (or the sweep stops in one line and a rerun resumes). A second sweep loses the head:
+    it stops in one line of locoframe's (exit 1; Ray may log its own before it) with its
+    finished runs, nothing left running, and resumes on the processes executor. Both end
+    with the serial executor's records."""
     tmp = Path(tempfile.mkdtemp(prefix="lf-ray-", dir="/tmp"))  # short: Ray's socket paths
     env = {**os.environ, "RAY_TMPDIR": str(tmp)}  # the cluster is recorded here, not in /tmp
     env.pop("RAY_ADDRESS", None)
     helper = subprocess.Popen([sys.executable, "-c", CLUSTER], stdin=subprocess.PIPE,
                               stdout=subprocess.PIPE, text=True, env=env,
                               start_new_session=True)
+
+    def cluster(command: str) -> None:
+        helper.stdin.write(f"{command}\n")
+        helper.stdin.flush()
+        assert helper.stdout.readline().strip() == "done"
+
     try:
         address = helper.stdout.readline().strip()
         assert address, "the cluster did not start"
-        out = tmp / "sweep"
-        args = [*COMMANDS["stability"], "--out", str(out), "--executor", "ray", "--address",
-                address, "--workers", "2"]
-        proc = start(args, tmp / "err", env=env)
-        while stored(out) < 2 and proc.poll() is None:
-            time.sleep(0.05)
-        helper.stdin.write("remove\n")
-        helper.stdin.flush()
-        assert helper.stdout.readline().strip() == "removed"
-        done = finish(proc, tmp / "err", timeout=120)
-        if done.returncode != 0:  # stopped cleanly: one line, then the rerun resumes
-            lines = done.stderr.strip().splitlines()
-            assert done.returncode == 1 and len(lines) == 1, done.stderr
-            assert run(args, tmp / "err", env=env).returncode == 0
-        same_results(out, reference["stability"])
+        ray = [*COMMANDS["stability"], "--executor", "ray", "--address", address,
+               "--workers", "2"]
+        for out, loss in ((tmp / "node", "remove-worker"), (tmp / "head", "kill-head")):
+            proc, seen = two_stored(ray, out, reap, env=env)
+            cluster(loss)
+            done = finish(proc, out.with_name(f"{out.name}.err"), timeout=120)
+            if loss == "kill-head":
+                lines = [x for x in done.stderr.strip().splitlines() if not RAY_LOG.match(x)]
+                assert done.returncode == 1 and len(lines) == 1, done.stderr
+                match = LOST.match(lines[0])
+                assert match and match[1] == address, lines[0]
+                assert int(match[2]) == stored(out)
+                assert not survivors(seen, proc.pid)
+                again = [*COMMANDS["stability"], "--out", str(out), "--workers", "2"]
+            else:  # retried on the head; had it stopped instead, it would resume on the head
+                assert done.returncode in (0, 1), done.stderr
+                again = [*ray, "--out", str(out)]
+            if done.returncode:
+                assert run(again, tmp / "again.err", env=env).returncode == 0
+            same_results(out, reference["stability"])
     finally:
         helper.stdin.close()
         helper.wait(60)

@@ -35,6 +35,8 @@ class Interrupted(KeyboardInterrupt):
     """The command was stopped (a signal, or a lost cluster): nothing more is run, what was
     stored is kept. A ``KeyboardInterrupt`` so that ``except Exception`` never swallows it."""
 
+    resume = "rerun the same command to resume"  # how to go on, in the message
+
     def __init__(self, signum: int | None = None, reason: str | None = None):
         super().__init__(reason or (signal.Signals(signum).name if signum else "interrupted"))
         self.signum, self.reason = signum, reason
@@ -52,7 +54,7 @@ class Interrupted(KeyboardInterrupt):
         if self.total is None:
             return f"interrupted{what}"
         return (f"interrupted{what}{';' if what else ':'} {self.stored} of {self.total} runs "
-                "stored; rerun the same command to resume")
+                f"stored; {self.resume}")
 
 
 @dataclass

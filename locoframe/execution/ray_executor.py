@@ -27,6 +27,7 @@ import os
 import signal
 import socket
 import sys
+import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -49,6 +50,8 @@ _H2_SETTINGS = 4
 class ClusterLost(Interrupted):
     """The cluster stopped answering, or could not run a job: the batch stops, the finished
     runs are kept (exit status 1)."""
+
+    resume = "rerun the same command to resume once the cluster is back, or with another --executor"
 
     def __init__(self, reason: str):
         super().__init__(None, reason)
@@ -133,6 +136,10 @@ class RayExecutor(Executor):
         self._ray = ray
         if not connected:
             self._init(target)
+        if self._head is None:  # a Ray started here: its head's address, probed all the same
+            gcs = ray.get_runtime_context().gcs_address or ""
+            host, _, port = gcs.rpartition(":")
+            self._head = (host, int(port), gcs) if port.isdigit() else None
         if self.workers is None:
             self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
         self._task = ray.remote(num_cpus=1, max_retries=RETRIES)(call_job)
@@ -166,12 +173,13 @@ class RayExecutor(Executor):
                 running[self._task.remote((i, fn, spec, payload))] = i
 
         submit()
-        silent = 0  # probes of the head without an answer, in a row
+        silent, probed = 0, time.monotonic()  # probes of the head without an answer, in a row
         try:
             while running:
                 done, _ = ray.wait(list(running), num_returns=1, timeout=WAIT_S)
+                if time.monotonic() - probed >= WAIT_S:  # results may come without a head
+                    silent, probed = self._check_head(silent), time.monotonic()
                 if not done:
-                    silent = self._check_head(silent)
                     continue
                 results = [self._result(ref, running.pop(ref)) for ref in done]
                 submit()
@@ -189,27 +197,24 @@ class RayExecutor(Executor):
             raise ClusterLost(f"Ray could not run job {index} ({type(exc).__name__}: "
                               f"{first})") from None
 
-    def _check_head(self, silent: int) -> int:
-        """Probe the head; two failures in a row: :class:`ClusterLost`."""
-        head = self._head or self._local_head()
-        if head is None:
+    def _check_head(self, silent: int, *, allowed: int = 2) -> int:
+        """Probe the head; ``allowed`` failures in a row: :class:`ClusterLost` (Ray itself ends
+        the process a minute after it loses the head)."""
+        if self._head is None:
             return 0
         try:
-            probe(*head, timeout=WAIT_S)
+            probe(*self._head, timeout=WAIT_S)
         except ConfigError:
-            if silent + 1 >= 2:
-                raise ClusterLost(f"lost the Ray cluster at {head[2]} (its head stopped "
+            if silent + 1 >= allowed:
+                raise ClusterLost(f"lost the Ray cluster at {self._head[2]} (its head stopped "
                                   "answering)") from None
             return silent + 1
         return 0
 
-    def _local_head(self) -> tuple[str, int, str] | None:
-        gcs = self._ray.get_runtime_context().gcs_address or ""
-        host, _, port = gcs.rpartition(":")
-        return (host, int(port), gcs) if port.isdigit() else None
-
     def describe(self) -> dict[str, Any]:
-        """Workers and the number of live hosts in the cluster."""
+        """Workers and the number of live hosts in the cluster (:class:`ClusterLost` if its
+        head does not answer: Ray's query would wait for it)."""
+        self._check_head(0, allowed=1)
         hosts = sum(1 for n in self._ray.nodes() if n.get("Alive"))
         return {"executor": self.name, "workers": self.workers, "hosts": hosts,
                 "address": self.address or "local"}
