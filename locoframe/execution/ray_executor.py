@@ -13,8 +13,9 @@ one :class:`~locoframe.errors.ConfigError` naming the address and how to start a
 
 Jobs are tasks of one CPU, at most ``workers`` in flight; Ray reuses its worker processes, so
 each keeps its loaded sessions. A task whose worker or node died is run again elsewhere (up
-to :data:`RETRIES` times). While no result comes, the cluster's head is probed every
-:data:`WAIT_S`; when it stops answering, or a job cannot be run at all, the batch stops like an
+to :data:`RETRIES` times). During a batch the head is probed every :data:`WAIT_S` (tasks
+may still finish on other nodes without it, and Ray ends the process a minute after losing
+it); when it stops answering, or a job cannot be run at all, the batch stops like an
 interrupted one (:class:`ClusterLost`): the finished runs are stored and rerunning resumes.
 """
 
@@ -37,7 +38,7 @@ from locoframe.execution.executors import Executor, Job, WorkerSpec, call_job
 from locoframe.execution.interrupt import Interrupted, retake_signals
 
 PROBE_S = 3.0  # each probe of the head's port, s
-WAIT_S = 2.0  # the head is probed after this long without a result, s
+WAIT_S = 2.0  # the head is probed this often during a batch, s
 RETRIES = 3  # runs of a task whose worker or node died
 HINT = ("start a cluster with `ray start --head` (then --address HOST:6379, or auto on its "
         "machines), or leave out --address to run Ray on this machine only")
@@ -122,7 +123,7 @@ class RayExecutor(Executor):
         super().__init__(workers, address)
         if importlib.util.find_spec("ray") is None:
             raise LocoframeError('the ray executor needs Ray: pip install "locoframe[ray]"')
-        self._head: tuple[str, int, str] | None = None  # probed while waiting for results
+        self._head: tuple[str, int, str] | None = None  # (host, port, name), probed in batches
         target = None
         if address is not None:
             target, host, port, shown = resolve_address(address)
