@@ -811,11 +811,18 @@ _python_showwarning = warnings.showwarning
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Console entry point: errors the user can fix exit with status 2 and no traceback."""
+    """Console entry point: errors the user can fix exit with status 2 and no traceback;
+    SIGINT and SIGTERM stop the command with one line and 130 or 143 (docs/execution.md §5)."""
+    from locoframe.execution.interrupt import Interrupted, handling_signals
+
     with warnings.catch_warnings():
         warnings.showwarning = _show_warning
         try:
-            status = run(argv)
+            with handling_signals():
+                status = run(argv)
+        except Interrupted as exc:
+            print(f"locoframe: {exc.message()}", file=sys.stderr)
+            status = exc.exit_status
         except LocoframeError as exc:
             print(f"locoframe: error: {' '.join(str(exc).splitlines())}", file=sys.stderr)
             status = 2

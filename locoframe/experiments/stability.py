@@ -47,6 +47,7 @@ from locoframe.execution import (
     JobError,
     RunStore,
     WorkerSpec,
+    counted,
     make_executor,
     run_seed,
 )
@@ -196,17 +197,19 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
         with RunStore(out, spec, ignore=("runs",), inputs=inputs,  # more runs: fine
                       record=StabilityRecord) as store:
             asked, runs = runs, _runs_per_level(store, runs)
-            # run-major order: a sweep stopped part-way has every force level, with fewer runs
-            done = store.finished()
-            jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
-                     "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
-                    for r in range(runs) for k, f in enumerate(spec["forces"])
-                    if run_id(k, r) not in done]
-            store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-            _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
-                      total=len(forces) * runs, progress=progress)
-            store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-            summary = summarise(store, asked=asked)
+            wanted = {run_id(k, r) for r in range(runs) for k in range(len(forces))}
+            with counted(lambda: len(store.finished() & wanted), len(wanted)):
+                # run-major order: a sweep stopped part-way has every force level, with fewer runs
+                done = store.finished()
+                jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
+                         "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
+                        for r in range(runs) for k, f in enumerate(spec["forces"])
+                        if run_id(k, r) not in done]
+                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
+                _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
+                          total=len(forces) * runs, progress=progress)
+                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
+                summary = summarise(store, asked=asked)
     finally:
         if own:
             ex.close()
@@ -236,7 +239,7 @@ def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict
               *, total: int, progress: bool) -> None:
     """Run ``jobs``, writing each result to the store as it arrives."""
     with BatchProgress(total, total - len(jobs), enabled=progress, label="pushed walks") as bar:
-        for i, result in ex.map_unordered(pushed_walk, [(worker, j) for j in jobs]):
+        for i, result in ex.run_batch(pushed_walk, [(worker, j) for j in jobs]):
             job = jobs[i]
             rid = run_id(job["k"], job["r"])
             if isinstance(result, JobError):

@@ -13,7 +13,14 @@ from pathlib import Path
 from typing import Any
 
 from locoframe.errors import ConfigError
-from locoframe.execution import Executor, JobError, RunStore, WorkerSpec, make_executor
+from locoframe.execution import (
+    Executor,
+    JobError,
+    RunStore,
+    WorkerSpec,
+    counted,
+    make_executor,
+)
 from locoframe.experiments.records import TransferRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.experiments.walk import run_walk
@@ -58,9 +65,11 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
-        with (RunStore(out, config, inputs=robot_inputs(robot, gaits=gaits),
-                       record=TransferRecord)
-              if out is not None else contextlib.nullcontext()) as store:
+        opened = (RunStore(out, config, inputs=robot_inputs(robot, gaits=gaits),
+                           record=TransferRecord)
+                  if out is not None else contextlib.nullcontext())
+        with opened as store, (counted(lambda: len(store.finished()), len(cells))
+                               if store is not None else contextlib.nullcontext()):
             if store is not None:
                 store.write_manifest({**versions(names), **ex.describe(), **(provenance or {})})
             done = store.finished() if store is not None else set()
@@ -71,7 +80,7 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
             todo = [(g, b) for g, b in cells if cell_id(g, b) not in done]
             jobs = [(WorkerSpec(b, robot), {"gait": g, "duration_s": duration_s, "seed": seed})
                     for g, b in todo]
-            for i, result in ex.map_unordered(walk_gait, jobs):
+            for i, result in ex.run_batch(walk_gait, jobs):
                 g, b = todo[i]
                 if isinstance(result, JobError):
                     result = {"failed": True, "error": result.error}
