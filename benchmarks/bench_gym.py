@@ -17,7 +17,7 @@ the machine is shared and noisy, so only ratios measured side by side mean anyth
 * ``abs``: absolute joint targets (``controller=None``) holding the standing posture, defaults;
 * ``rec``: the walk loop recording the video's frames (``walk --video``, ``walk --out``).
 
-Target (issue 13): env / walk >= 0.8. ``render ms/frame``: one 320x240 frame (TinyRenderer,
+Target: env / walk >= 0.8. ``render ms/frame``: one 320x240 frame (TinyRenderer,
 ground, shadows, overlays; CPU time) rendered from a recording of the walk.
 """
 

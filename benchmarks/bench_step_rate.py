@@ -20,7 +20,7 @@ only ratios measured side by side mean anything), in CPU seconds of this process
 Ratios are the median over the repeats of the ratio within each repeat (the two rates measured
 side by side), which is steadier on a shared machine than the ratio of medians.
 
-Targets (issue 8): sine/engine >= 0.8 (MuJoCo) or 0.9 (PyBullet, DART); feedback/sine >= 0.7;
+Targets: sine/engine >= 0.8 (MuJoCo) or 0.9 (PyBullet, DART); feedback/sine >= 0.7;
 sampling <= 10 % of the loop. A sweep's runs do not go through this loop on MuJoCo (the
 open-loop runner): ``bench_sweep.py`` and ``bench_thesis_batch.py`` time those.
 """

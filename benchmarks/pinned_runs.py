@@ -1,4 +1,4 @@
-"""Numbers measured from runs, per installed engine, that the tests no longer pin.
+"""Numbers measured from runs, per installed engine, that the tests do not pin.
 
     python benchmarks/pinned_runs.py [--backends mujoco,pybullet,dart] [--duration 20]
 

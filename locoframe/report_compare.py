@@ -1,4 +1,4 @@
-"""Several stability sweeps side by side (issue 12, part 5): ``locoframe report A B … --out C``.
+"""Several stability sweeps side by side: ``locoframe report A B … --out C``.
 
 Typically the same experiment on each engine, with each engine's own gait and with the shared
 robust gait. From each folder's ``summary.json`` (written by ``locoframe stability``, also part

@@ -1,4 +1,4 @@
-"""Bad input (issue 9): one line ``locoframe: error: ...`` naming the file, the field, the bad
+"""Bad input: one line ``locoframe: error: ...`` naming the file, the field, the bad
 value and what was allowed; exit status 2; no traceback; nothing simulated.
 
 Every case runs :func:`locoframe.cli.main` in this process with ``_run`` (where the commands

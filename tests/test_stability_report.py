@@ -1,4 +1,4 @@
-"""Issue 12 parts 1-3, 6, 7: the force grid option, the push direction, and one small real
+"""The force grid option, the push direction, and one small real
 sweep (MuJoCo) that writes summary.json with its documented keys, success.csv with intervals,
 the indicator ranking and a self-contained report.html."""
 

@@ -268,7 +268,7 @@ def test_a_resume_across_versions_keeps_the_old_provenance_and_warns(folders, in
 
 def test_a_folder_without_input_hashes_resumes_and_records_them(folders, inputs, tmp_path,
                                                                 capsys) -> None:
-    """A folder written before inputs were hashed: resumed with a warning, hashed from now."""
+    """A folder that records no input hashes: resumed with a warning, hashed from then on."""
     out = copy(folders, "sweep", tmp_path)
     config = json.loads((out / "config.json").read_text())
     hashes = config.pop("inputs")

@@ -22,7 +22,7 @@ last), then by the AUC, the number of pairs behind it and ρ; a row with neither
 every ranked row. The bound is Wilson's score bound with the AUC's largest possible variance, A
 (1 − A) / min(m, n) for m runs that fell and n that did not (Birnbaum and Klose 1957), combined
 over the force levels with the pairs' weights w_k: the effective count is 1 / Σ w_k² / min(m_k,
-n_k). So an AUC of 1 over a single pair (bound 0.21) no longer ranks above 0.87 over 186 pairs
+n_k). So an AUC of 1 over a single pair (bound 0.21) ranks below 0.87 over 186 pairs
 (bound 0.59; a 20-run sweep).
 """
 

@@ -1,7 +1,7 @@
 """``locoframe pick DIR``: the best gait of a finished search that also walks a longer horizon.
 
 A search scores candidates over a short horizon (10–20 s); a gait that is to be shipped must walk
-longer (issue 11: 60 s on its own engine without a fall). :func:`pick_gait` takes the search's
+longer (60 s on its own engine without a fall). :func:`pick_gait` takes the search's
 ``top`` best distinct candidates (fitness over the search's horizon; with ``--backends``, the
 minimum over its engines), walks each for ``duration_s`` on every engine of the search, and picks
 the one that falls on none of them with the largest forward distance (the minimum over the

@@ -159,7 +159,7 @@ class SearchRun:
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
                   "keys": list(keys), "iterations": iterations,
                   **({"task": task, "gait": gait} if task != "gait" else {}),
-                  # a robot's own gait bounds (Table 2.1's are not written: resumable as before)
+                  # a robot's own gait bounds (Table 2.1's are not written: a folder resumes)
                   **({"bounds": {k: list(v) for k, v in self._gait_defaults["bounds"].items()}}
                      if task == "gait" and self._gait_defaults["bounds"] != BOUNDS else {}),
                   **({"optimizer": optimizer} if optimizer != "pso" else {}),

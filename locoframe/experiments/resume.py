@@ -70,8 +70,8 @@ def check_same_config(path: Path, old: dict[str, Any], config: dict[str, Any], *
 def check_same_inputs(path: Path, old: dict[str, dict[str, str]],
                       new: dict[str, dict[str, str]]) -> None:
     """Each input file must have the content it had when the folder's runs were made: a
-    :class:`ConfigError` naming the file otherwise. Roles without an earlier hash (a folder
-    from before they were recorded) are warned about and recorded from now on."""
+    :class:`ConfigError` naming the file otherwise. Roles the folder records no hash for are
+    warned about and recorded from then on."""
     folder = path.parent
     unknown = [now["file"] for role, now in new.items() if role not in old]
     if unknown:

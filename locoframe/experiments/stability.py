@@ -131,7 +131,8 @@ MAX_WEIGHT_FRACTION = 1.0
 def sweep_forces(forces: list[float], unit: str, robot: str) -> dict[str, Any]:
     """The sweep's force levels in newtons, ``{"forces": [...]}``, and for ``unit`` ``weight``
     (``forces`` fractions of M g) also ``force_unit``, ``force_fractions`` and ``weight_n``,
-    the keys the sweep's configuration records (absent for newtons: older folders resume)."""
+    the keys the sweep's configuration records (absent for newtons, so folders written
+    without them resume)."""
     if unit not in FORCE_UNITS:
         raise ConfigError(f"force unit {unit!r}; allowed: {', '.join(FORCE_UNITS)}",
                           field="force_unit")
@@ -184,7 +185,7 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     if push_direction not in ("horizontal", "perpendicular"):
         raise ConfigError(f"push direction {push_direction!r}; allowed: horizontal, "
                           "perpendicular", field="push_direction")
-    if push_direction != "horizontal":  # absent means horizontal: older folders still resume
+    if push_direction != "horizontal":  # absent means horizontal: folders without the key resume
         spec["push_direction"] = push_direction
     if record_poses:  # absent means not recorded: likewise
         spec["record_poses"] = True
@@ -295,7 +296,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
                      f"stored: all {spec['runs']} are kept and summarised")
     success = success_table(records, forces, steps_per_run=2 * cycles, confidence=confidence,
                             seed=spec["seed"])
-    success["success"] = success["no_fall"]  # the earlier column name, kept for its readers
+    success["success"] = success["no_fall"]  # a second name, for that column's readers
     write_table(out / "success.csv", success)
     levels = success_levels(forces, success["steps_fraction"], success["steps_fraction_lo"],
                             success["steps_fraction_hi"])
