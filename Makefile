@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 BACKENDS := $(wildcard plugins/*_backend)
 
-.PHONY: setup demo test bench lint
+.PHONY: setup demo test test-fast bench lint
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -21,7 +21,14 @@ demo: setup
 # The whole test suite: core, every backend's conformance suite, examples; one worker per core
 # (pytest-xdist; a test class and its class-scoped engine stay on one worker).
 test: setup
-	$(BIN)/python -m pytest -n auto --dist loadscope
+	$(BIN)/python -m pytest -n auto --dist loadscope --durations=15
+
+# The core of the suite while working: every test not marked slow, engines on MuJoCo only
+# (tests parametrized over engines run on MuJoCo; the MuJoCo plugin's conformance suite on the
+# HOAP-2). `make test` stays the whole suite.
+test-fast: setup
+	LOCOFRAME_TEST_BACKENDS=mujoco $(BIN)/python -m pytest -n auto --dist loadscope -m "not slow" \
+		--durations=10 tests plugins/mujoco_backend
 
 bench: setup
 	$(BIN)/python benchmarks/bench_step_rate.py

@@ -77,6 +77,7 @@ def test_walk_is_reproducible() -> None:
         assert a[k] == b[k]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_check_passes(backend) -> None:
     c = cli_json("check", "--backend", backend)

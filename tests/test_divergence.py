@@ -213,6 +213,7 @@ def cli(*args: str) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=600)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", ["stand", "check", "walk"])
 @pytest.mark.parametrize("backend_name", BACKENDS)
 def test_cli_reports_divergence_as_failed_with_exit_1(backend_name, command, tmp_path) -> None:

@@ -47,6 +47,7 @@ def test_mass_com_inertia_agree_across_engines(hoap2) -> None:
         np.testing.assert_allclose(sa.bodies.inertia, sb.bodies.inertia[order], atol=1e-12)
 
 
+@pytest.mark.slow
 def test_compare_json_lists_every_installed_backend() -> None:
     out = subprocess.run([sys.executable, "-m", "locoframe", "compare", "--duration", "1",
                           "--json"], capture_output=True, text=True, timeout=900)

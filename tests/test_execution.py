@@ -57,6 +57,7 @@ def _executors() -> list[str]:
     return [*names, "ray"]
 
 
+@pytest.mark.slow
 def test_executors_give_identical_sweeps_and_searches(tmp_path) -> None:
     """serial = processes (1 and 2 workers) = ray (local), bit for bit."""
     results = {}

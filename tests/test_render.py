@@ -161,6 +161,7 @@ finally:
 """
 
 
+@pytest.mark.slow
 @pytest.mark.skipif("mujoco" not in BACKENDS, reason="MuJoCo is not installed")
 def test_mujoco_renderer_shows_the_robot_where_tinyrenderer_does(recorded, tmp_path) -> None:
     """``--renderer mujoco`` (EGL): the robot's pixels under the same camera cover the same

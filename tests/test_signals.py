@@ -170,6 +170,7 @@ def interrupt(args: list[str], out: Path, sig: int, *, group: bool, reap: list
     return finish(proc, out.with_name(f"{out.name}.err"), timeout=60), seen, proc.pid
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("command", "sig", "group", "status"), [
     ("stability", signal.SIGINT, True, 130),  # Ctrl-C: the whole foreground group
     ("stability", signal.SIGTERM, False, 143),
@@ -195,6 +196,7 @@ def test_a_signal_stops_the_command_in_one_line_and_it_resumes(
     same_results(out, reference[command])
 
 
+@pytest.mark.slow
 def test_workers_die_with_a_sigkilled_parent(reap, tmp_path) -> None:
     """SIGKILL to the command alone (no handler runs): the kernel ends its workers."""
     done, seen, pid = interrupt(COMMANDS["stability"], tmp_path / "s", signal.SIGKILL,

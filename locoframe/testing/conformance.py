@@ -303,7 +303,8 @@ class BackendConformance:
         if reason is not None:
             request.applymarker(pytest.mark.xfail(reason=reason, strict=True))
 
-    @pytest.fixture(scope="class", params=bundled_robots())
+    @pytest.fixture(scope="class", params=[
+        pytest.param(n, marks=() if n == "hoap2" else pytest.mark.slow) for n in bundled_robots()])
     @classmethod
     def robot(cls, request: pytest.FixtureRequest) -> Robot:
         return load_robot(get_registry().robot_path(request.param))

@@ -345,6 +345,7 @@ def walks(engine, hoap2, gait) -> dict[str, object]:
     return out
 
 
+@pytest.mark.slow
 def test_cpg_walks_as_the_sine_it_encodes(request, walks) -> None:
     """RK4 and the phase-space form reproduce the sine targets to 1e-9 rad (above), so the walk
     is the sine's: the same outcome (fall or not), and the distance within the 1 % goal."""
