@@ -237,6 +237,15 @@ class RobotCommandConfig(CommandConfig):
     asset_root: list[str] = Field(default_factory=list)
     target: str | None = None
     backends: list[str] | None = Field(None, min_length=1)
+    gait: bool = Field(False, description="robot init: then robot gait on the new spec")
+    backend: str = "mujoco"
+    frequency: float | None = Field(None, gt=0, le=5, description="Hz (default: Froude)")
+    particles: int | None = Field(None, ge=2)
+    iterations: int | None = Field(None, ge=1)
+    duration: float | None = Field(None, gt=0, le=MAX_RUN_S, description="search and pick, s")
+    top: int | None = Field(None, ge=1, description="best distinct candidates picked from")
+    seed: int = Field(0, ge=0)
+    workers: int | None = Field(None, ge=1)
 
 
 COMMAND_CONFIGS["robot"] = RobotCommandConfig
@@ -419,11 +428,34 @@ def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
                           help="stand and check on every installed engine")
     chk.add_argument("target", help="robot name or path to a robot.toml")
     chk.add_argument("--backends", type=_names, help="comma-separated (default: all installed)")
+    init.add_argument("--gait", action="store_const", const=True,
+                      help="then find a default gait (robot gait, its default budget)")
+    gait = rsub.add_parser("gait", parents=[common],
+                           help="find a default gait that walks (docs/servo_and_gaits.md §10)")
+    gait.add_argument("target", help="robot name or path to a robot.toml")
+    gait.add_argument("--backend", help="physics engine (default mujoco)")
+    gait.add_argument("--frequency", type=float, help="Hz (default: the HOAP-2's 0.75 Hz at "
+                                                      "equal Froude number)")
+    for opt, text in (("--particles", "swarm size (default 16)"),
+                      ("--iterations", "PSO iterations (default 10)"),
+                      ("--top", "best candidates pick re-walks (default 10)"),
+                      ("--seed", "random seed (default 0)"),
+                      ("--workers", "processes (default: one per core)")):
+        gait.add_argument(opt, type=int, help=text)
+    gait.add_argument("--duration", type=float, help="search and pick horizon, s (default 20)")
+    gait.add_argument("--out", help="keep the search in this folder (resumes; default: a "
+                                    "temporary one)")
+    gait.add_argument("--name", help="the gait's name (default <backend>-<frequency>hz)")
+    gait.add_argument("--force", action="store_const", const=True,
+                      help="replace the gait file and the robot's default_gait")
 
 
-def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
+def _robot_command(cfg: RobotCommandConfig, argv: list[str]) -> tuple[dict[str, Any], int]:
+    from locoframe.experiments.robot_gait import gait_command
     from locoframe.output import print_summary
 
+    if cfg.robot_command == "gait":
+        return gait_command(cfg, cfg.target, "locoframe " + " ".join(argv))
     if cfg.robot_command == "init":
         from locoframe.robot_init import robot_init
 
@@ -439,6 +471,9 @@ def _robot_command(cfg: RobotCommandConfig) -> tuple[dict[str, Any], int]:
             print(f"stand on MuJoCo: {result.get('mujoco_stand')}")
             print(f"next: pip install {result['package']} && locoframe robot check "
                   f"{result['robot']}")
+        if cfg.gait:  # robot gait on the new spec, its default budget
+            found, status = gait_command(cfg, result["spec"], "locoframe " + " ".join(argv))
+            return result | {"gait": found}, status
         return result, 0
     from locoframe.experiments.robot_check import check_robot
 
@@ -631,7 +666,7 @@ def _report(cfg: Any) -> dict[str, str]:
 
 def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) -> int:
     if args.command == "robot":
-        result, status = _robot_command(cfg)
+        result, status = _robot_command(cfg, args.argv)
         if json_out is not None:
             json_out.write(json.dumps(json_safe(result)) + "\n")
         return status

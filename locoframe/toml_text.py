@@ -66,3 +66,27 @@ def toml_value(v: Any) -> str:
 def toml_pair(key: str, value: Any) -> str:
     """One ``key = value`` line."""
     return f"{toml_key(key)} = {toml_value(value)}"
+
+
+_TABLE_LINE = re.compile(r"\s*\[")
+_KEY_LINE = re.compile(r"\s*(?:[A-Za-z0-9_-]+|\"[^\"]*\")\s*=")
+
+
+def with_top_level_pair(text: str, key: str, value: Any) -> str:
+    """``text`` (a TOML file's) with ``key = value`` in its root table: the line of ``key``
+    there replaced, or a line added after the root table's last ``key = ...`` line. Comments
+    and every other line are kept as they are. The caller parses the result to confirm it (a
+    multi-line value in the root table can mislead this line-wise edit)."""
+    lines = text.splitlines(keepends=True)
+    end = next((i for i, line in enumerate(lines) if _TABLE_LINE.match(line)), len(lines))
+    pair = toml_pair(key, value) + "\n"
+    own = re.compile(rf"\s*{re.escape(toml_key(key))}\s*=")
+    for i in range(end):
+        if own.match(lines[i]):
+            lines[i] = pair
+            return "".join(lines)
+    last = max((i for i in range(end) if _KEY_LINE.match(lines[i])), default=-1)
+    if last >= 0 and not lines[last].endswith("\n"):
+        lines[last] += "\n"
+    lines.insert(last + 1, pair)
+    return "".join(lines)

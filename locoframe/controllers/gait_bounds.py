@@ -1,12 +1,20 @@
-"""The sine gait's search bounds for a robot: Table 2.1 (the HOAP-2's), scaled or given.
+"""The sine gait's search bounds for a robot: Table 2.1 (the HOAP-2's), derived or given.
 
-Table 2.1 bounds joint angles. Two robots that are geometrically similar walk alike at equal
-angles (and at equal Froude number, f ∝ sqrt(g / l)), so the pitch bounds carry over as they
-are. The lateral hip does not: it must sway the CoM over the stance foot, an angle of about
-atan(w / l) for half the feet's spacing ``w`` and the leg length ``l``. So the hip-roll bound is
-scaled by (w / l) / (w / l) of the HOAP-2 (docs/servo_and_gaits.md §9). A robot's spec can
-instead give any bound itself (``[gait.bounds]``), or scale every amplitude (``[gait]
-bounds_scale``).
+Table 2.1 bounds joint angles; each bound is derived from the robot so that the HOAP-2's own
+numbers give Table 2.1 exactly (docs/servo_and_gaits.md §9):
+
+* geometry: two robots that are geometrically similar walk alike at equal angles (and at equal
+  Froude number, f ∝ sqrt(g / l)), so the pitch bounds carry over; the lateral hip must sway
+  the CoM over the stance foot, an angle of about atan(w / l) for half the feet's spacing
+  ``w`` and the leg length ``l``, so the hip-roll bound is scaled by (w / l) / (w / l) of the
+  HOAP-2;
+* mass and torque: a joint that swings by A moves the body's weight over a lever of about
+  l A, so the angle a servo can carry scales with its torque-to-weight ratio tau / (M g l):
+  each amplitude bound is scaled by that ratio over the HOAP-2's (at most 1);
+* joint ranges: an amplitude is at most half its joint's range, an offset within it.
+
+A robot's spec can instead give any bound itself (``[gait.bounds]``), or scale every amplitude
+(``[gait] bounds_scale``, which replaces the geometry and torque scales).
 """
 
 from __future__ import annotations
@@ -17,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from locoframe.backend import GRAVITY
 from locoframe.controllers.sine_gait import BOUNDS
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
@@ -29,11 +38,25 @@ HOAP2_SWAY_RATIO = 0.1622  # 0.039 m / 0.2405 m
 HOAP2_LEG_M = 0.2405
 #: Limits of the derived hip-roll scale (a robot far outside them should give its bounds).
 SCALE_RANGE = (0.5, 2.0)
+#: The HOAP-2's torque-to-weight ratio tau / (M g l): 9 N m / (7.16 kg g 0.2405 m);
+#: tests/test_gait_bounds.py recomputes it from the bundled model.
+HOAP2_TORQUE_RATIO = 0.5328
+#: Limits of the derived torque scale: never wider than Table 2.1, and never narrower than a
+#: quarter of it (torque limits that low are more often a model's placeholder than the servo's).
+TORQUE_SCALE_RANGE = (0.25, 1.0)
+#: The joints (roles without the side) each joint's sine drives: the ankle roll follows the hip
+#: roll. The first one's torque limit scales the amplitude; all of their ranges bound it.
+DRIVES = {"hip_roll": ("hip_roll", "ankle_roll"), "hip_pitch": ("hip_pitch",),
+          "knee": ("knee",), "ankle_pitch": ("ankle_pitch",)}
 
 
 def leg_geometry(robot: Robot) -> tuple[float, float]:
     """Half the lateral spacing of the sole centres and the hip-pitch joints' mean height above
     the soles, at the standing posture, m."""
+    missing = [f"{s}_hip_pitch" for s in "lr" if f"{s}_hip_pitch" not in robot.spec.joints]
+    if missing:
+        raise ConfigError(f"no {' or '.join(missing)} role: the leg length is measured at the "
+                          "hip pitch joints", file=str(robot.spec_path), field="joints")
     q = dict(zip(robot.joint_names, robot.standing_joints, strict=True))
     poses = robot.urdf.link_poses(q)
     soles, hips = [], []
@@ -58,6 +81,61 @@ def sway_scale(robot: Robot) -> float:
     return min(max(scale, SCALE_RANGE[0]), SCALE_RANGE[1])
 
 
+def torque_scale(robot: Robot, joint: str) -> float:
+    """A joint's amplitude scale from its torque-to-weight ratio: min over the legs of
+    tau / (M g l), over ``HOAP2_TORQUE_RATIO``, rounded to 0.01, within ``TORQUE_SCALE_RANGE``
+    (1 when the robot lacks the joint: the gait cannot drive it anyway)."""
+    taus = [robot.spec.joints[r].torque_limit for r in (f"l_{joint}", f"r_{joint}")
+            if r in robot.spec.joints]
+    if not taus:
+        return 1.0
+    ratio = min(taus) / (robot.mass * GRAVITY * leg_geometry(robot)[1])
+    scale = round(ratio / HOAP2_TORQUE_RATIO, 2)
+    return min(max(scale, TORQUE_SCALE_RANGE[0]), TORQUE_SCALE_RANGE[1])
+
+
+def joint_range(robot: Robot, joint: str) -> tuple[float, float, float]:
+    """(half width, low, high) of the range the sine of ``joint`` may use, role convention,
+    rad: over both legs and every joint it drives (``DRIVES``), the smallest half width and the
+    intersection of the ranges."""
+    half, lo, hi = math.inf, -math.inf, math.inf
+    for part in DRIVES[joint]:
+        for role in (f"l_{part}", f"r_{part}"):
+            if role not in robot.role_index:
+                continue
+            i = robot.role_index[role]
+            a, b = sorted((robot.sign[i] * robot.joint_lower[i],
+                           robot.sign[i] * robot.joint_upper[i]))
+            half, lo, hi = min(half, (b - a) / 2), max(lo, a), min(hi, b)
+    return half, lo, hi
+
+
+def derived_bounds(robot: Robot) -> dict[str, tuple[float, float]]:
+    """Table 2.1 made the robot's (module doc): each amplitude's upper bound times the sway
+    scale (hip roll) and its joint's torque scale, then at most half its joint's range; each
+    offset's range intersected with its joint's; phases as they are."""
+    out: dict[str, tuple[float, float]] = {}
+    for key, (lo, hi) in BOUNDS.items():
+        joint, attr = key.split(".")
+        half, low, high = joint_range(robot, joint)
+        if attr == "amplitude":
+            scale = torque_scale(robot, joint) * (sway_scale(robot) if joint == "hip_roll"
+                                                  else 1.0)
+            lo, hi = lo, min(hi * scale, half)
+        elif attr == "offset":
+            lo, hi = max(lo, low), min(hi, high)
+            if not lo < hi:
+                raise ConfigError(f"the {joint} range [{math.degrees(low):.1f}, "
+                                  f"{math.degrees(high):.1f}] deg (role convention) leaves "
+                                  f"no room for Table 2.1's {key} "
+                                  f"[{math.degrees(BOUNDS[key][0]):g}, "
+                                  f"{math.degrees(BOUNDS[key][1]):g}] deg: check the role's "
+                                  "sign, or give [gait.bounds]", file=str(robot.spec_path),
+                                  field=f"joints.l_{joint}")
+        out[key] = (float(lo), float(hi))
+    return out
+
+
 def froude_frequency(robot: Robot, hoap2_hz: float) -> float:
     """The frequency at which ``robot`` walks at the Froude number of the HOAP-2 at
     ``hoap2_hz`` (f ∝ sqrt(g / l)), Hz."""
@@ -68,20 +146,18 @@ def gait_bounds(robot: Robot) -> dict[str, tuple[float, float]]:
     """Search bounds of ``robot``'s sine gait (keys of ``BOUNDS``), rad.
 
     ``[gait.bounds]`` in the spec sets bounds by key; ``[gait] bounds_scale`` multiplies every
-    amplitude's upper bound; otherwise the hip-roll amplitude is scaled by :func:`sway_scale`.
+    amplitude's upper bound of Table 2.1; otherwise :func:`derived_bounds`.
     """
     spec: Mapping[str, Any] = robot.spec.gait
-    out = dict(BOUNDS)
     if "bounds_scale" in spec:
         scale = spec["bounds_scale"]
         if not isinstance(scale, int | float) or not 0 < scale <= 3:
             raise ConfigError(f"bounds_scale must be a number in (0, 3] (got {scale!r})",
                               file=str(robot.spec_path), field="gait.bounds_scale")
         out = {k: (lo, hi * scale) if k.endswith("amplitude") else (lo, hi)
-               for k, (lo, hi) in out.items()}
+               for k, (lo, hi) in BOUNDS.items()}
     else:
-        lo, hi = out["hip_roll.amplitude"]
-        out["hip_roll.amplitude"] = (lo, hi * sway_scale(robot))
+        out = derived_bounds(robot)
     for key, pair in dict(spec.get("bounds", {})).items():
         out[key] = _given_bound(robot, key, pair)
     return out

@@ -10,6 +10,7 @@ from pydantic import Field
 
 from locoframe.controller import Controller, ControllerParams, Observation
 from locoframe.controllers.gait_bounds import gait_bounds
+from locoframe.controllers.gait_posture import lean_offset
 from locoframe.controllers.sine_gait import HIP_ROLL_PHASE, SineGait
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
@@ -25,9 +26,14 @@ GAIT_DEFAULT_KEYS = ("torso_pitch_rad", "hip_pitch_offset_rad")
 
 def robot_gait_defaults(robot: Robot) -> dict[str, Any]:
     """The fixed gait values a robot's spec sets (``[gait]``) and its gait bounds
-    (:func:`~locoframe.controllers.gait_bounds.gait_bounds`), for ``SineGait.from_vector``."""
+    (:func:`~locoframe.controllers.gait_bounds.gait_bounds`), for ``SineGait.from_vector``.
+    A spec that sets no ``hip_pitch_offset_rad`` gets the one at which the robot leans as the
+    HOAP-2 does (:func:`~locoframe.controllers.gait_posture.lean_offset`; 0 for the HOAP-2)."""
     fixed: dict[str, Any] = {k: float(v) for k, v in robot.spec.gait.items()
                              if k in GAIT_DEFAULT_KEYS}
+    if "hip_pitch_offset_rad" not in fixed:
+        torso = fixed.get("torso_pitch_rad", SineGait.model_fields["torso_pitch_rad"].default)
+        fixed["hip_pitch_offset_rad"] = lean_offset(robot, torso)
     return {**fixed, "bounds": gait_bounds(robot)}
 
 
