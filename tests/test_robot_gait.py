@@ -4,6 +4,7 @@ search that writes a gait and ``default_gait``, and the refusals before any sear
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 from pathlib import Path
@@ -35,11 +36,12 @@ def _robot(name: str) -> Robot:
     return load_robot(get_registry().robot_path(name))
 
 
-def run_cli(capsys, *args: str) -> tuple[int, str, str]:
-    """``locoframe ARGS`` in this process: exit status, stdout, stderr."""
+def run_cli(capture, *args: str) -> tuple[int, str, str]:
+    """``locoframe ARGS`` in this process: exit status, stdout, stderr (``capture``: capsys, or
+    capfd for ``--json``, which writes to the file descriptor)."""
     with pytest.raises(SystemExit) as exc:
         cli.main([str(a) for a in args])
-    out = capsys.readouterr()
+    out = capture.readouterr()
     return exc.value.code, out.out, out.err
 
 
@@ -164,3 +166,21 @@ def test_robot_gait_refuses_before_any_search(tmp_path, capsys, edit, args, mess
     assert status == 2 and err.startswith("locoframe: error: ") and err.count("\n") == 1, err
     assert message in err
     assert {p: p.read_bytes() for p in spec.parent.rglob("*") if p.is_file()} == files
+
+
+def test_robot_init_gait_writes_a_default_gait_into_the_new_package(tmp_path, capfd) -> None:
+    """``robot init --gait``: the draft, then robot gait on its spec (the budget from
+    ``--config``); the JSON result holds both."""
+    config = tmp_path / "tiny.toml"
+    config.write_text("particles = 2\niterations = 1\nduration = 1.0\ntop = 2\nworkers = 1\n")
+    model = TODDLERBOT / "model" / "toddlerbot_active.urdf"
+    status, out, err = run_cli(capfd, "robot", "init", model, "--out", tmp_path / "pkg",
+                               "--name", "tb", "--no-verify", "--gait", "--config", config,
+                               "--json")
+    assert status == 0, err
+    result = json.loads(out)
+    spec = tmp_path / "pkg" / "locoframe_robot_tb" / "robot.toml"
+    assert result["spec"] == str(spec) and result["gait"]["picked"]["fell"] is False
+    name = result["gait"]["gait"]
+    assert load_robot(spec).spec.default_gait == name == "mujoco-0.69hz"
+    assert (spec.parent / "gaits" / f"{name}.toml").is_file()
