@@ -51,9 +51,10 @@ def lean(robot: Robot, hip_pitch: float, torso_pitch: float) -> float:
 
 def lean_offset(robot: Robot, torso_pitch: float) -> float:
     """The hip-pitch offset at which ``lean`` is the HOAP-2's, rad, rounded to 0.01 and within
-    ±``HIP_PITCH_OFFSET_MAX`` (bisection: a forward lean grows as the hip pitch falls)."""
+    ±``HIP_PITCH_OFFSET_MAX`` (bisection to 2.6e-4 rad: a forward lean grows as the hip pitch
+    falls)."""
     lo, hi = -HIP_PITCH_OFFSET_MAX, HIP_PITCH_OFFSET_MAX
-    for _ in range(30):
+    for _ in range(12):
         mid = (lo + hi) / 2
         lo, hi = (mid, hi) if lean(robot, mid, torso_pitch) > HOAP2_LEAN else (lo, mid)
     return round((lo + hi) / 2, 2)

@@ -33,6 +33,7 @@ from typing import Any
 
 from locoframe.config import tomllib
 from locoframe.controllers.gait_bounds import (
+    DRIVES,
     HOAP2_LEG_M,
     froude_frequency,
     gait_bounds,
@@ -40,7 +41,7 @@ from locoframe.controllers.gait_bounds import (
     sway_scale,
     torque_scale,
 )
-from locoframe.controllers.sine import REQUIRED_ROLES
+from locoframe.controllers.sine import REQUIRED_ROLES, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, load_gait
 from locoframe.errors import ConfigError
 from locoframe.execution.store import write_atomic
@@ -162,18 +163,29 @@ class GaitPlan:
     name: str
     path: Path
 
+    def rules(self) -> dict[str, str]:
+        """Where the frequency, the bounds and the hip-pitch offset come from, in words."""
+        robot, spec = self.robot, self.robot.spec.gait
+        leg = leg_geometry(robot)[1]
+        froude = default_frequency(robot) == self.frequency_hz
+        offset = robot_gait_defaults(robot)["hip_pitch_offset_rad"]
+        return {
+            "frequency": (f"{HOAP2_HZ} Hz * sqrt({HOAP2_LEG_M} m / {leg:.4f} m), equal Froude "
+                          "number" if froude else "given"),
+            "bounds": ("the spec's [gait] bounds_scale or bounds" if {"bounds", "bounds_scale"}
+                       & set(spec) else f"derived (docs/servo_and_gaits.md §9): sway scale "
+                       f"{sway_scale(robot):g}, torque scales " + ", ".join(
+                           f"{j} {torque_scale(robot, j):g}" for j in DRIVES)),
+            "hip_pitch_offset": (f"{offset:g} rad, " + ("the spec's" if "hip_pitch_offset_rad"
+                                 in spec else "leaning as the HOAP-2 (§10)"))}
+
     def describe(self) -> dict[str, Any]:
-        """The robot's figures, the rules' values and the files (JSON)."""
-        robot = self.robot
-        half_width, leg = leg_geometry(robot)
-        return {"robot": robot.name, "spec": str(robot.spec_path), "backend": self.backend,
-                "mass_kg": robot.mass, "leg_m": leg, "half_width_m": half_width,
-                "frequency_hz": self.frequency_hz,
-                "frequency_rule": f"{HOAP2_HZ} Hz * sqrt({HOAP2_LEG_M} m / {leg:.4f} m)",
-                "sway_scale": sway_scale(robot),
-                "torque_scale": {j: torque_scale(robot, j) for j in
-                                 ("hip_roll", "hip_pitch", "knee", "ankle_pitch")},
-                "bounds": {k: list(v) for k, v in self.bounds.items()},
+        """The robot's figures, the rules and the files (JSON)."""
+        half_width, leg = leg_geometry(self.robot)
+        return {"robot": self.robot.name, "spec": str(self.robot.spec_path),
+                "backend": self.backend, "mass_kg": self.robot.mass, "leg_m": leg,
+                "half_width_m": half_width, "frequency_hz": self.frequency_hz,
+                "rules": self.rules(), "bounds": {k: list(v) for k, v in self.bounds.items()},
                 "gait": self.name, "gait_file": str(self.path)}
 
 
@@ -243,11 +255,9 @@ def robot_gait(target: str, *, backend: str = "mujoco", budget: Budget | None = 
 
 def _header(plan: GaitPlan, budget: Budget, seeds: list[str]) -> str:
     """The gait file's own provenance lines (pick's follow)."""
-    d = plan.describe()
-    lines = [f"robot gait: frequency {plan.frequency_hz:g} Hz = {d['frequency_rule']} (equal "
-             "Froude number); bounds derived from the robot (docs/servo_and_gaits.md §9): "
-             f"sway scale {d['sway_scale']:g}, torque scales "
-             + ", ".join(f"{j} {s:g}" for j, s in d["torque_scale"].items()),
+    rules = plan.rules()
+    lines = [f"robot gait: frequency {plan.frequency_hz:g} Hz ({rules['frequency']}); bounds "
+             f"{rules['bounds']}; hip pitch offset {rules['hip_pitch_offset']}",
              f"seeds: the HOAP-2 gaits {', '.join(seeds)}, amplitudes scaled as the bounds",
              f"budget: {budget.particles} particles x {budget.iterations} iterations at "
              f"{budget.horizon_s:g} s, then pick over the {budget.top} best "
@@ -273,8 +283,11 @@ def print_gait(result: dict[str, Any]) -> None:
            for k, pair in result["bounds"].items()}
     b = result["budget"]
     print(f"robot {result['robot']!r}: {result['mass_kg']:.3f} kg, leg {result['leg_m']:.4f} m")
-    print(f"frequency {result['frequency_hz']:g} Hz ({result['frequency_rule']})")
-    print("bounds (deg; phases rad): " + ", ".join(f"{k} {v}" for k, v in deg.items()))
+    rules = result["rules"]
+    print(f"frequency {result['frequency_hz']:g} Hz ({rules['frequency']}); hip pitch offset "
+          f"{rules['hip_pitch_offset']}")
+    print(f"bounds {rules['bounds']} (deg; phases rad): "
+          + ", ".join(f"{k} {v}" for k, v in deg.items()))
     print(f"budget: {b['particles']} x {b['iterations']} at {b['horizon_s']:g} s + pick of "
           f"{b['top']} = {b['evaluations']} walks; seeds {', '.join(result['seeds'])}")
     if result["picked"]:
