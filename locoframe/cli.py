@@ -224,8 +224,8 @@ COMMAND_CONFIGS: dict[str, type[CommandConfig]] = {
 
 
 class RobotCommandConfig(CommandConfig):
-    """``robot init`` and ``robot check`` (:mod:`locoframe.robot_init`,
-    :mod:`locoframe.experiments.robot_check`)."""
+    """``robot init``, ``robot check`` and ``robot gait`` (:mod:`locoframe.robot_init`,
+    :mod:`locoframe.experiments.robot_check`, :mod:`locoframe.experiments.robot_gait`)."""
 
     robot_command: str
     model: str | None = None
@@ -407,8 +407,8 @@ def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
 
 
 def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
-    """``robot init MODEL --out DIR`` and ``robot check R``."""
-    rob = sub.add_parser("robot", help="bring in a robot: init (draft a package), check")
+    """``robot init MODEL --out DIR``, ``robot check R`` and ``robot gait R``."""
+    rob = sub.add_parser("robot", help="bring in a robot: init (draft a package), check, gait")
     rsub = rob.add_subparsers(dest="robot_command", required=True)
     init = rsub.add_parser("init", parents=[common],
                            help="draft an installable robot package from a URDF or MJCF")
@@ -451,10 +451,11 @@ def _robot_commands(sub: Any, common: argparse.ArgumentParser) -> None:
 
 
 def _robot_command(cfg: RobotCommandConfig, argv: list[str]) -> tuple[dict[str, Any], int]:
-    from locoframe.experiments.robot_gait import gait_command
     from locoframe.output import print_summary
 
     if cfg.robot_command == "gait":
+        from locoframe.experiments.robot_gait import gait_command
+
         return gait_command(cfg, cfg.target, "locoframe " + " ".join(argv))
     if cfg.robot_command == "init":
         from locoframe.robot_init import robot_init
@@ -472,6 +473,8 @@ def _robot_command(cfg: RobotCommandConfig, argv: list[str]) -> tuple[dict[str, 
             print(f"next: pip install {result['package']} && locoframe robot check "
                   f"{result['robot']}")
         if cfg.gait:  # robot gait on the new spec, its default budget
+            from locoframe.experiments.robot_gait import gait_command
+
             found, status = gait_command(cfg, result["spec"], "locoframe " + " ".join(argv))
             return result | {"gait": found}, status
         return result, 0

@@ -200,13 +200,13 @@ def plan_gait(target: str, *, backend: str = "mujoco", frequency: float | None =
     name = name or f"{backend}-{freq:g}hz"
     if safe_file_name(name) != name or name.endswith(".toml"):
         raise ConfigError(f"gait name {name!r}: expected letters, digits, '.', '_' and '-', "
-                          "no .toml", field="gait_name")
+                          "no .toml", field="name")
     path = robot.gaits_dir / f"{name}.toml"
     if os.path.lexists(robot.gaits_dir) and not robot.gaits_dir.is_dir():
-        raise ConfigError(f"{robot.gaits_dir} is not a folder", field="gait_name")
+        raise ConfigError(f"{robot.gaits_dir} is not a folder", field="name")
     if os.path.lexists(path) and (path.is_dir() or not force):
         raise ConfigError(f"{path} exists; robot gait does not overwrite a gait file "
-                          "(--force replaces it)", field="gait_name")
+                          "(--force replaces it)", field="name")
     spec_with_default_gait(robot.spec_path, name, force)
     return GaitPlan(robot, backend, freq, bounds, name, path)
 
@@ -271,7 +271,7 @@ def _write(plan: GaitPlan, text: str, force: bool) -> None:
     spec_text = spec_with_default_gait(plan.robot.spec_path, plan.name, force)
     if os.path.lexists(plan.path) and not force:
         raise ConfigError(f"{plan.path} appeared during the search; robot gait does not "
-                          "overwrite a gait file (--force replaces it)", field="gait_name")
+                          "overwrite a gait file (--force replaces it)", field="name")
     plan.path.parent.mkdir(exist_ok=True)
     write_atomic(plan.path, text)
     write_atomic(plan.robot.spec_path, spec_text)
