@@ -50,8 +50,10 @@ def check_command(command: str, cfg: Any) -> None:
         return
     reg = get_registry()
     dt = 0.001
-    if hasattr(cfg, "backend"):
+    if hasattr(cfg, "backend_settings"):
         dt = _backend_settings(reg, cfg).timestep
+    elif hasattr(cfg, "backend"):  # robot gait: the engine only, at its own settings
+        _named(cfg, "backend", lambda: reg.get("backends", cfg.backend))
     if getattr(cfg, "backends", None) is not None:  # compare, search, transfer, robot check
         _backends(reg, cfg)
     if getattr(cfg, "video", None) is not None:  # walk, render

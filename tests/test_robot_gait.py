@@ -182,5 +182,7 @@ def test_robot_init_gait_writes_a_default_gait_into_the_new_package(tmp_path, ca
     spec = tmp_path / "pkg" / "locoframe_robot_tb" / "robot.toml"
     assert result["spec"] == str(spec) and result["gait"]["picked"]["fell"] is False
     name = result["gait"]["gait"]
-    assert load_robot(spec).spec.default_gait == name == "mujoco-0.69hz"
+    leg = leg_geometry(load_robot(spec))[1]
+    assert load_robot(spec).spec.default_gait == name \
+        == f"mujoco-{round(0.75 * math.sqrt(0.2405 / leg), 2):g}hz"
     assert (spec.parent / "gaits" / f"{name}.toml").is_file()

@@ -44,7 +44,7 @@ from locoframe.controllers.gait_bounds import (
 from locoframe.controllers.sine import REQUIRED_ROLES, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, load_gait
 from locoframe.errors import ConfigError
-from locoframe.execution.store import write_atomic
+from locoframe.execution.files import write_atomic
 from locoframe.experiments.gait_pick import pick_gait
 from locoframe.experiments.gait_search import run_search
 from locoframe.registry import get_registry
