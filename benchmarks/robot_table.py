@@ -1,4 +1,4 @@
-"""From a model file to a walking, checked robot: the robot-independence table (docs/robots.md §7).
+"""From a model file to a walking, checked robot: the robot-independence table (docs/robots.md §6).
 
     python benchmarks/robot_table.py --models DIR --out table.jsonl [--work DIR]
         [--robots toddlerbot,booster_t1] [--budget small|default] [--backends mujoco,pybullet,dart]
@@ -41,6 +41,8 @@ ROBOTS: dict[str, tuple[str, list[str]]] = {
     "talos": ("{repo}/robots/talos/model/talos_reduced_box.urdf", ["--no-visual-meshes"]),
     "booster_t1": ("{models}/booster/resources/T1/T1_locomotion.xml",
                    ["--asset-root", "{models}/booster"]),
+    "booster_t1_urdf": ("{models}/booster/resources/T1/T1_locomotion.urdf",
+                        ["--no-visual-meshes"]),
     "bhl": ("{models}/bhl/data/mjcf/berkeley_humanoid_lite.xml",
             ["--asset-root", "{models}/bhl"]),
     "h1": ("{models}/unitree/robots/h1_description/urdf/h1.urdf", ["--no-visual-meshes"]),
@@ -145,6 +147,8 @@ def markdown(rows: list[dict[str, Any]], backends: list[str]) -> str:
         chk = row.get("check", {})
         sweep = row.get("sweep") or {}
         curve = ", ".join(f"{fmt(f, 'g')}: {fmt(v, '.2f')}" for f, v in sweep.get("success", []))
+        if curve:
+            curve += "; falls with force" if sweep["falls_with_force"] else "; NOT falling"
         times = [row.get("init_s"), row.get("gait_s"),
                  sum(c["wall_s"] for c in chk.values()) if chk else None, sweep.get("wall_s")]
         cells = [row["robot"], fmt(row.get("mass_kg"), ".2f"),
