@@ -7,11 +7,14 @@ BACKENDS := $(wildcard plugins/*_backend)
 .PHONY: setup demo test test-fast bench lint
 
 $(BIN)/python:
-	$(PY) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
+	@$(PY) -m venv $(VENV)
+	@$(BIN)/python -m pip install -q --upgrade pip > $(VENV)/setup.log 2>&1 || (cat $(VENV)/setup.log; exit 1)
 
+# pip's own output goes to .venv/setup.log (printed only if the install fails).
 setup: $(BIN)/python
-	$(BIN)/pip install -q -e ".[test,ray,gym,video]" $(foreach b,$(BACKENDS),-e $(b))
+	@echo "setup: locoframe, its engine plugins ($(notdir $(BACKENDS))) and the test tools into $(VENV)/"
+	@$(BIN)/pip install -e ".[test,ray,gym,video]" $(foreach b,$(BACKENDS),-e $(b)) \
+		> $(VENV)/setup.log 2>&1 || (cat $(VENV)/setup.log; exit 1)
 
 # The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
 # engine, side by side.

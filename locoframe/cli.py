@@ -271,8 +271,12 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="locoframe", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
+    p = _Parser(prog="locoframe", usage="locoframe [-h] COMMAND ...",
+                description="Biped locomotion experiments (the thesis' sine and CPG gaits, "
+                "stability under pushes) on MuJoCo, PyBullet and DART.",
+                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                           help=argparse.SUPPRESS)
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--config", help="TOML file with the same keys as the options")
     common.add_argument("--json", action="store_const", const=True, default=None,
@@ -399,7 +403,27 @@ def _parser() -> argparse.ArgumentParser:
     tr.add_argument("--out", help="folder for the table's run store (resumes)")
     tr.add_argument("--workers", type=int, help="processes (default: one per core)")
     _executor_options(tr)
+    p.epilog = _command_groups(sub)
     return p
+
+
+#: The commands of ``locoframe --help``, grouped.
+COMMAND_GROUPS = {
+    "run": ("stand", "walk", "check", "compare", "search", "stability", "transfer"),
+    "analyse": ("report", "pick", "render", "cpg-plot"),
+    "robots": ("robot",),
+    "plugins": ("plugins",),
+}
+
+
+def _command_groups(sub: argparse._SubParsersAction) -> str:
+    """The grouped command list, one line each (``locoframe COMMAND --help`` for its options)."""
+    helps = {a.dest: a.help for a in sub._choices_actions}
+    lines = ["commands (locoframe COMMAND --help for its options):"]
+    for group, names in COMMAND_GROUPS.items():
+        lines.append(f"  {group}:")
+        lines += [f"    {n:<11} {' '.join(str(helps[n]).split())}" for n in names]
+    return "\n".join(lines)
 
 
 def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:

@@ -3,6 +3,7 @@ skipped without the MuJoCo backend) and, where the engine is a choice, on every 
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -129,3 +130,18 @@ def test_bad_gait_file(tmp_path) -> None:
                  '[ankle_pitch]\namplitude = 0.0\nphase = 0.0\noffset = 0.0\n')
     out = cli("walk", "--gait", str(g))
     assert out.returncode == 2 and str(g) in out.stderr and "knee.amplitude" in out.stderr
+
+
+def test_help_lists_every_command_once_in_a_group() -> None:
+    """``locoframe --help``: each command the parser has, once, under one of the groups."""
+    from locoframe.cli import COMMAND_GROUPS, _parser
+
+    parser = _parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    grouped = [n for names in COMMAND_GROUPS.values() for n in names]
+    assert sorted(grouped) == sorted(sub.choices)
+    text = parser.format_help()
+    for group, names in COMMAND_GROUPS.items():
+        assert f"  {group}:\n" in text
+        for name in names:
+            assert sum(line.split()[:1] == [name] for line in text.splitlines()) == 1, name
