@@ -15,6 +15,10 @@ setup: $(BIN)/python
 	@echo "setup: locoframe, its engine plugins ($(notdir $(BACKENDS))) and the test tools into $(VENV)/"
 	@$(BIN)/pip install -e ".[test,ray,gym,video]" $(foreach b,$(BACKENDS),-e $(b)) \
 		> $(VENV)/setup.log 2>&1 || (cat $(VENV)/setup.log; exit 1)
+	@# compile the numba kernels once (cached beside their modules), not in the first walk
+	@for b in mujoco pybullet dart; do $(BIN)/locoframe walk --backend $$b --controller cpg \
+		--feedback-gains 0.5,0.5 --duration 0.1 --json > $(VENV)/warm.log 2>&1 \
+		|| { cat $(VENV)/warm.log; exit 1; }; done
 
 # The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
 # engine, side by side.
