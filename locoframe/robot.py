@@ -149,6 +149,14 @@ class Robot:
         (:mod:`locoframe.model.engine_file`)."""
         return engine_model_path(self.urdf)
 
+    @cached_property
+    def engine_urdf_path(self) -> Path:
+        """The URDF engines without an MJCF reader load: the URDF normalised for them, or the
+        URDF of an MJCF model (:mod:`locoframe.model.engine_file`)."""
+        from locoframe.model.engine_file import engine_urdf
+
+        return engine_urdf(self.urdf)
+
     def engine_settings(self, backend: str) -> dict[str, Any]:
         """The spec's settings for ``backend`` (``[engines.<backend>]``), possibly empty."""
         return dict(self.spec.engines.get(backend, {}))

@@ -17,6 +17,8 @@ Every rule is in ``docs/robots.md`` §2; in short:
   kp_max = KP_PER_MGH · M g h and kd_max = kp_max · 0.01 s (h the standing height of the COM
   above the soles: the HOAP-2's 300 and 3 scaled by its gravity stiffness M g h); then all kd
   (kp) are scaled down together until dt·λmax(M⁻¹Kd) <= 1 (dt²·λmax(M⁻¹Kp) <= 0.5);
+* a foot whose collision geometry has a mesh collides as a box on its sole rectangle in the
+  package's model (:mod:`locoframe.model.foot_boxes`);
 * torque and velocity limits: the model's, else TAU_PER_MGH · M g h and 5 rad/s (noted);
 * fall criterion: torso origin below half its standing height, or tilted more than 1 rad;
 * inertias that no rigid body has are a load error, or repaired on request
@@ -43,6 +45,8 @@ from locoframe.model import inertia as inertia_check
 from locoframe.model import read_model
 from locoframe.model.assets import AssetRoots
 from locoframe.model.dynamics import free_joint_inertia, mass_matrix
+from locoframe.model.foot_boxes import foot_boxes
+from locoframe.model.geometry import Geom
 from locoframe.model.poses import file_standing_pose
 from locoframe.model.reframe import shift_root
 from locoframe.model.tree import RobotModel
@@ -50,6 +54,7 @@ from locoframe.robot_cpg import cpg_network_text
 from locoframe.robot_package import check_out, slug, spec_text, write_package
 from locoframe.robot_pose import center_com, crouch
 from locoframe.robot_roles import Roles, assign_roles, find_feet
+from locoframe.urdf import matrix_rpy
 
 __all__ = ["Draft", "draft", "robot_init", "spec_text", "write_package"]
 
@@ -91,6 +96,7 @@ class Draft:
     root_shift: np.ndarray | None = None  # the torso origin's move in the copy, root frame
     license: Path | None = None  # the model's licence file, copied beside the spec
     cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
+    foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -105,13 +111,8 @@ class Draft:
 
 
 def _rpy(r: np.ndarray) -> list[float]:
-    """URDF roll-pitch-yaw of a rotation matrix (R = Rz Ry Rx)."""
-    pitch = math.asin(-max(-1.0, min(1.0, r[2, 0])))
-    if abs(r[2, 0]) < 1 - 1e-9:
-        roll, yaw = math.atan2(r[2, 1], r[2, 2]), math.atan2(r[1, 0], r[0, 0])
-    else:
-        roll, yaw = math.atan2(-r[1, 2], r[1, 1]), 0.0
-    return [_clean(roll), _clean(pitch), _clean(yaw)]
+    """URDF roll-pitch-yaw of a rotation matrix (R = Rz Ry Rx), rounded."""
+    return [_clean(v) for v in matrix_rpy(r)]
 
 
 def _clean(v: float, nd: int = 6) -> float:
@@ -301,6 +302,7 @@ def draft(model_path: str | Path, name: str | None = None,
         notes.append("no torso_pitch role: the sine gait leaves the torso as it stands")
     for f in soles.values():
         f.pop("_world_rect")
+    boxes = foot_boxes(model, q, list(soles.values()), notes)
     fall = {"min_torso_height_m": _sig(0.5 * height), "max_tilt_rad": 1.0}
     robot = slug(name or model.name)
     if robot != (name or model.name):
@@ -319,7 +321,7 @@ def draft(model_path: str | Path, name: str | None = None,
                  standing=standing, fall=fall, standing_height=height, com_height=com_height,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
                  assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
-                 cpg_network=network)
+                 cpg_network=network, foot_boxes=boxes)
 
 
 def _sig(v: float, digits: int = 4) -> float:
@@ -342,6 +344,8 @@ def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
     stands: dict[str, dict[str, Any]] = {}
 
     def stand_everywhere(spec: Path) -> None:
+        from locoframe.experiments.robot_check import standing_disagreements
+
         stands.update(_verify_stand(spec, d))
         for backend, res in stands.items():
             if res.get("fell"):
@@ -349,6 +353,7 @@ def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
                 d.undecided.append(f"the standing posture ({d.standing_source}) falls on "
                                    f"{backend} within {VERIFY_S:g} s ({why}): set [standing] "
                                    "by hand")
+        d.undecided.extend(standing_disagreements(stands))
 
     spec = write_package(d, out, visual_meshes=visual_meshes, force=force,
                          verify=stand_everywhere if verify else None)

@@ -30,7 +30,8 @@ import numpy as np
 
 from locoframe.errors import ConfigError
 from locoframe.model.assets import AssetRoots
-from locoframe.model.geometry import is_collada, mesh_stl
+from locoframe.model.foot_boxes import replace_foot_geometry
+from locoframe.model.geometry import Geom, is_collada, mesh_stl
 from locoframe.model.reframe import shift_root_xml
 from locoframe.model.tree import RobotModel
 from locoframe.toml_text import toml_comment, toml_key, toml_pair
@@ -77,13 +78,17 @@ class ModelCopy:
 
 def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool,
                     inertias: dict[str, np.ndarray] | None = None,
-                    root_shift: np.ndarray | None = None) -> ModelCopy:
+                    root_shift: np.ndarray | None = None,
+                    foot_boxes: dict[str, Geom] | None = None) -> ModelCopy:
     """Resolve and check every file the model names (nothing is written); the copy's tree
     names each by its place in ``model/meshes/`` (a ``.dae`` as its ``.stl``), holds
     ``inertias`` (link -> inertia (3, 3) about the COM in the link frame) in place of the
-    file's, and has its root origin moved by ``root_shift`` (:mod:`locoframe.model.reframe`)."""
+    file's, ``foot_boxes`` (link -> box) as the only collision geometry of those links
+    (:mod:`locoframe.model.foot_boxes`), and has its root origin moved by ``root_shift``
+    (:mod:`locoframe.model.reframe`)."""
     tree, name, files = _copy_tree(model, roots, visual_meshes)
     _set_inertias(tree, model.format, inertias or {})
+    replace_foot_geometry(tree, model.format, foot_boxes or {})
     if root_shift is not None:
         shift_root_xml(tree, model.format, model.root, root_shift)
     return ModelCopy(tree, name, files)
@@ -252,7 +257,7 @@ def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
                           field="name")
     check_out(out, force)
     copy = plan_model_copy(d.model, d.roots or AssetRoots.of(d.model.path), visual_meshes,
-                           d.inertias, d.root_shift)
+                           d.inertias, d.root_shift, d.foot_boxes)
     license_file = license_file or d.license
     pkg = f"locoframe_robot_{d.name}"
     root = out / pkg

@@ -129,6 +129,15 @@ def rpy_matrix(rpy: np.ndarray) -> np.ndarray:
     return rz @ ry @ rx
 
 
+def matrix_rpy(r: np.ndarray) -> tuple[float, float, float]:
+    """URDF roll-pitch-yaw of a rotation matrix (3, 3), the inverse of :func:`rpy_matrix`
+    (yaw 0 at the gimbal lock, pitch ±pi/2)."""
+    pitch = math.asin(-max(-1.0, min(1.0, float(r[2, 0]))))
+    if abs(r[2, 0]) < 1 - 1e-9:
+        return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
+    return math.atan2(-r[1, 2], r[1, 1]), pitch, 0.0
+
+
 def _vec(el: ET.Element | None, attr: str, default: str) -> np.ndarray:
     text = default if el is None else el.get(attr, default)
     return np.array([float(v) for v in text.split()], dtype=float)

@@ -2,9 +2,10 @@
 
 For each backend: ``stand`` (3 s; it must not fall, and the normal force must carry the weight
 within 1 %) and ``check`` (every identity of docs/physics.md §2, scaled to the robot: every
-scenario's values, a fall with its time, and what the robot's roles left out as notes). A
-backend that cannot load the robot (e.g. an MJCF model on an engine without an MJCF reader) is
-reported with the reason.
+scenario's values, a fall with its time, and what the robot's roles left out as notes); then the
+engines' stands must agree on the torso's height and the normal force
+(:func:`standing_disagreements`). A backend that cannot load the robot (e.g. an MJCF model on a
+third-party engine without an MJCF reader) is reported with the reason.
 """
 
 from __future__ import annotations
@@ -19,10 +20,15 @@ from locoframe.session import Session
 
 STAND_S = 3.0
 WEIGHT_RTOL = 0.01
+#: Engines that stand the same robot must agree on the torso's height to this much, m, and on
+#: the normal force to WEIGHT_RTOL of the weight (docs/engines.md §6, where they come from).
+HEIGHT_ATOL_M = 2e-3
 
 
 def check_robot(robot: str, backends: list[str] | None = None) -> dict[str, Any]:
-    """``{"robot", "engines": {backend: {"stand", "check", "passed", "failures"}}, "passed"}``."""
+    """``{"robot", "engines": {backend: {"stand", "check", "passed", "failures"}},
+    "disagreements", "passed"}``; the engines' stands must agree
+    (:func:`standing_disagreements`)."""
     names = backends or sorted(get_registry().classes("backends"))
     out: dict[str, Any] = {"robot": robot, "engines": {}}
     for name in names:
@@ -50,7 +56,30 @@ def check_robot(robot: str, backends: list[str] | None = None) -> dict[str, Any]
         row["notes"] = check.get("notes", [])
         row["passed"] = not row["failures"]
         out["engines"][name] = row
-    out["passed"] = all(r["passed"] for r in out["engines"].values())
+    out["disagreements"] = standing_disagreements(
+        {name: row["stand"] for name, row in out["engines"].items() if "stand" in row})
+    out["passed"] = all(r["passed"] for r in out["engines"].values()) and not out[
+        "disagreements"]
+    return out
+
+
+def standing_disagreements(stands: dict[str, dict[str, Any]]) -> list[str]:
+    """What the engines that stood the robot (backend -> ``stand`` result; a fall or a failure
+    is left out) disagree on: the torso's height by more than :data:`HEIGHT_ATOL_M`, the
+    normal force by more than :data:`WEIGHT_RTOL` of the weight."""
+    stood = {b: s for b, s in sorted(stands.items())
+             if not (s.get("fell") or s.get("failed")) and s.get("normal_force_n") is not None}
+    if len(stood) < 2:
+        return []
+    out = []
+    for key, what, unit, tol in (
+            ("base_height_m", "the torso stands at", "m", HEIGHT_ATOL_M),
+            ("normal_force_n", "the normal force is", "N",
+             WEIGHT_RTOL * max(s["weight_n"] for s in stood.values()))):
+        values = {b: float(s[key]) for b, s in stood.items()}
+        if max(values.values()) - min(values.values()) > tol:
+            listed = ", ".join(f"{v:.4f} {unit} on {b}" for b, v in values.items())
+            out.append(f"engines disagree: {what} {listed} (more than {tol:.3g} {unit} apart)")
     return out
 
 
@@ -85,4 +114,4 @@ def report_lines(result: dict[str, Any]) -> list[str]:
         if values:
             lines.append("  check: " + ", ".join(f"{k} {v:.3g}" for k, v in values.items()))
         lines += [f"  note: {n}" for n in row.get("notes", [])]
-    return lines
+    return lines + result.get("disagreements", [])

@@ -65,8 +65,12 @@ def _needs_copy(root: ET.Element, model: RobotModel) -> bool:
 
 
 def engine_urdf(model: RobotModel) -> Path:
-    """The URDF the engines should load for ``model`` (a URDF model): itself or a normalised
-    copy (see the module docstring)."""
+    """The URDF the engines should load for ``model``: a URDF model itself or a normalised copy
+    (see the module docstring), an MJCF model's URDF (:mod:`locoframe.model.mjcf_urdf`)."""
+    if model.format == "mjcf":
+        from locoframe.model.mjcf_urdf import mjcf_urdf_text
+
+        return _cached(model.path.stem, mjcf_urdf_text(model))
     root = ET.parse(model.path).getroot()
     if not _needs_copy(root, model):
         return model.path
@@ -107,10 +111,14 @@ def engine_urdf(model: RobotModel) -> Path:
         if extra.tag not in ("link", "joint", "mujoco", "material"):
             out.append(copy.deepcopy(extra))
     ET.indent(out)
-    text = ET.tostring(out, encoding="unicode") + "\n"
+    return _cached(model.path.stem, ET.tostring(out, encoding="unicode") + "\n")
+
+
+def _cached(stem: str, text: str) -> Path:
+    """``text`` as ``<cache>/models/<stem>-<digest>.urdf``, written once, atomically."""
     digest = hashlib.sha256(text.encode()).hexdigest()[:16]
     folder = cache_dir() / "models"
-    target = folder / f"{model.path.stem}-{digest}.urdf"
+    target = folder / f"{stem}-{digest}.urdf"
     if not target.is_file():
         folder.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")

@@ -39,7 +39,8 @@ def _vec(text: str | None) -> np.ndarray:
     return np.array([float(v) for v in (text or "0 0 0").split()])
 
 
-def _text(v: np.ndarray) -> str:
+def xml_floats(v: np.ndarray) -> str:
+    """Numbers as an XML attribute value: space-separated, each exact (``repr``)."""
     return " ".join(repr(float(x)) for x in v)
 
 
@@ -53,9 +54,9 @@ def shift_root_xml(tree: ET.ElementTree, fmt: str, root: str, c: np.ndarray) -> 
                 continue
             if "fromto" in el.attrib:
                 ft = _vec(el.get("fromto"))
-                el.set("fromto", _text(np.concatenate([ft[:3] - c, ft[3:] - c])))
+                el.set("fromto", xml_floats(np.concatenate([ft[:3] - c, ft[3:] - c])))
             elif el.tag in ("inertial", "geom", "site", "body", "camera", "light", "frame"):
-                el.set("pos", _text(_vec(el.get("pos")) - c))
+                el.set("pos", xml_floats(_vec(el.get("pos")) - c))
         return
     link = next(el for el in top.findall("link") if el.get("name") == root)
     places = [*link.findall("inertial"), *link.findall("visual"), *link.findall("collision")]
@@ -65,4 +66,4 @@ def shift_root_xml(tree: ET.ElementTree, fmt: str, root: str, c: np.ndarray) -> 
         origin = el.find("origin")
         if origin is None:
             origin = ET.SubElement(el, "origin")
-        origin.set("xyz", _text(_vec(origin.get("xyz")) - c))
+        origin.set("xyz", xml_floats(_vec(origin.get("xyz")) - c))

@@ -93,12 +93,24 @@ def box_stl(path: Path, size=(0.1, 0.06, 0.02)) -> Path:
     return path
 
 
+#: MJCF sole geoms: a box, or two capsules across the foot (heel and toe) as wide as the box.
+MJCF_SOLES = {
+    "box": '<geom name="{side}_sole" type="box" pos="0.01 0 -0.02" size="0.05 0.03 0.01" '
+           'density="500"/>',
+    "capsules": "".join(f'<geom name="{{side}}_sole{k}" type="capsule" fromto="{x} -0.02 -0.02 '
+                        f'{x} 0.02 -0.02" size="0.01" density="500"/>'
+                        for k, x in enumerate((-0.035, 0.055)))}
+
+
 def biped_mjcf(path: Path, *, root_drop: float = 0.0, keyframes: str = "",
-               inertia: str = "2e-3 2e-3 2e-3") -> Path:
+               inertia: str = "2e-3 2e-3 2e-3", sole: str = "box",
+               knee_pos: str = "0 0 0") -> Path:
     """The biped as MJCF: degrees, a default class, euler and quat orientations, a free joint,
     two hinges in one body (the hip), geoms giving the mass of the feet. ``root_drop``: the
     torso body's origin that far below the hips (the same robot); ``keyframes``: the
-    ``<keyframe>`` block's content; ``inertia``: the torso's ``diaginertia``."""
+    ``<keyframe>`` block's content; ``inertia``: the torso's ``diaginertia``; ``sole``: a key
+    of :data:`MJCF_SOLES`; ``knee_pos``: the knee axis' point in the shank body (the shank
+    body's origin stays 0.12 m below the hip)."""
     legs = []
     for side, y in (("l", 0.04), ("r", -0.04)):
         legs.append(f"""
@@ -109,14 +121,13 @@ def biped_mjcf(path: Path, *, root_drop: float = 0.0, keyframes: str = "",
         <geom type="capsule" fromto="0 0 0 0 0 -0.1" size="0.015" class="visual"/>
         <body name="{side}_shank" pos="0 0 -{LEG}" euler="0 0 0">
           <inertial pos="0 0 -0.06" mass="0.15" diaginertia="1e-4 1e-4 1e-4"/>
-          <joint name="{side}_knee" axis="0 1 0"/>
+          <joint name="{side}_knee" axis="0 1 0" pos="{knee_pos}"/>
           <body name="{side}_ankle" pos="0 0 -{LEG}" quat="1 0 0 0">
             <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
             <joint name="{side}_ankle_pitch" axis="0 1 0"/>
             <body name="{side}_foot">
               <joint name="{side}_ankle_roll" axis="1 0 0"/>
-              <geom name="{side}_sole" type="box" pos="0.01 0 -0.02" size="0.05 0.03 0.01"
-                    density="500"/>
+              {MJCF_SOLES[sole].format(side=side)}
             </body>
           </body>
         </body>

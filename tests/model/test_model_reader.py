@@ -136,22 +136,20 @@ def test_urdf_models_stand_on_mujoco_without_edits(tmp_path, foot) -> None:
     assert res["base_height_m"] == pytest.approx(STANDING, abs=2e-3)
 
 
-def test_mjcf_model_on_mujoco_and_a_clear_message_elsewhere(tmp_path) -> None:
-    if not _installed("mujoco"):
-        pytest.skip("mujoco backend not installed")
+@pytest.mark.parametrize("backend", ["mujoco", "pybullet", "dart"])
+def test_mjcf_model_on_every_engine(tmp_path, backend) -> None:
+    """MuJoCo reads the MJCF, PyBullet and DART its URDF (locoframe.model.mjcf_urdf)."""
+    if not _installed(backend):
+        pytest.skip(f"{backend} backend not installed")
     from locoframe.experiments.stand import run_stand
 
     spec = spec_for(biped_mjcf(tmp_path / "b.xml"))
-    backend = _load("mujoco", spec)
-    robot = backend.robot
-    _masses_match(backend, robot)
-    res = run_stand(backend, robot, duration_s=1.0)
+    b = _load(backend, spec)
+    robot = b.robot
+    _masses_match(b, robot)
+    res = run_stand(b, robot, duration_s=1.0)
     assert not res["fell"] and res["normal_force_n"] == pytest.approx(res["weight_n"], rel=0.02)
-    for other in ("pybullet", "dart"):
-        if _installed(other):
-            with pytest.raises(ModelLoadError, match=r"cannot load MJCF.*backends that can: "
-                                                     r".*mujoco"):
-                _load(other, spec)
+    assert res["base_height_m"] == pytest.approx(STANDING, abs=2e-3)
 
 
 @pytest.mark.parametrize("backend", ["pybullet", "dart"])

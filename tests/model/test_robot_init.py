@@ -15,7 +15,7 @@ from locoframe.robot_init import KD_SPECTRAL, draft, write_package
 from locoframe.robot_pose import CROUCH_FRACTION
 
 sys.path.insert(0, str(Path(__file__).parent))
-from lf_test_models import FOOT_DROP, LEG, biped_mjcf, biped_urdf
+from lf_test_models import FOOT_DROP, LEG, MJCF_SOLES, biped_mjcf, biped_urdf
 
 #: The biped's standing height: the crouch rule drops its hips CROUCH_FRACTION of 2 LEG.
 STANDING = 2 * LEG * (1 - CROUCH_FRACTION) + FOOT_DROP
@@ -115,7 +115,9 @@ def test_meshes_with_the_same_name_in_different_folders_stay_apart(tmp_path) -> 
     text = path.read_text()
     i = text.index('<link name="r_foot">')
     path.write_text(text[:i] + text[i:].replace("meshes/left/", "meshes/right/", 1))
-    spec = write_package(draft(path, name="twins"), tmp_path / "pkg", visual_meshes=False)
+    d = draft(path, name="twins")
+    d.foot_boxes.clear()  # the meshes stay the feet's collision geometry (foot_boxes aside)
+    spec = write_package(d, tmp_path / "pkg", visual_meshes=False)
     names = sorted(p.name for p in (spec.parent / "model" / "meshes").iterdir())
     assert names == ["right_sole.stl", "sole.stl"]
     copied = read_model(spec.parent / "model" / "b.urdf")
@@ -147,8 +149,7 @@ def test_an_mjcf_with_included_meshes_is_copied_whole(tmp_path) -> None:
                                     '<compiler angle="degree" meshdir="assets"/>\n'
                                     '  <include file="assets.xml"/>')
     for side, mesh in (("l", "sole"), ("r", "rsole")):
-        box = (f'<geom name="{side}_sole" type="box" pos="0.01 0 -0.02" '
-               'size="0.05 0.03 0.01"\n                    density="500"/>')
+        box = MJCF_SOLES["box"].format(side=side)
         assert box in text
         text = text.replace(box, '<inertial pos="0.01 0 -0.02" mass="0.06" diaginertia='
                                  f'"1e-4 1e-4 1e-4"/><geom name="{side}_sole" type="mesh" '

@@ -348,18 +348,21 @@ def test_a_drafted_robot_walks_with_the_cpg_controller(tmp_path, capsys) -> None
 
 @needs_mujoco
 def test_an_engine_that_cannot_load_the_draft_is_a_load_error(tmp_path, capsys) -> None:
-    """PLY feet: the model reader reads them, MuJoCo has no decoder for them. One error line
+    """A PLY torso: the model reader reads it, MuJoCo has no decoder for it. One error line
     naming the model, the engine and the mesh; nothing written."""
     import trimesh
 
     from locoframe.cli import main
 
-    trimesh.creation.box(extents=(0.1, 0.06, 0.02)).export(tmp_path / "sole.ply")
-    model = biped_urdf(tmp_path / "b.urdf", foot="mesh", mesh="sole.ply")
+    trimesh.creation.box(extents=(0.08, 0.12, 0.1)).export(tmp_path / "torso.ply")
+    model = biped_urdf(tmp_path / "b.urdf")
+    text = model.read_text()
+    assert text.count('<box size="0.08 0.12 0.1"/>') == 1
+    model.write_text(text.replace('<box size="0.08 0.12 0.1"/>', '<mesh filename="torso.ply"/>'))
     out = tmp_path / "pkg"
     with pytest.raises(SystemExit) as exit_:
         main(["robot", "init", str(model), "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
     assert exit_.value.code == 2 and len(err) == 1, err
-    assert str(model) in err[0] and "mujoco cannot load" in err[0] and "sole.ply" in err[0]
+    assert str(model) in err[0] and "mujoco cannot load" in err[0] and "torso.ply" in err[0]
     assert "falls" not in err[0] and not out.exists()

@@ -59,6 +59,7 @@ class PybulletBackend(BackendCore):
 
     name = "pybullet"
     distribution = "locoframe-pybullet"
+    model_formats = ("urdf", "mjcf")  # MJCF as locoframe's URDF of it (locoframe.model)
     Settings = PybulletSettings
     settings: PybulletSettings
 

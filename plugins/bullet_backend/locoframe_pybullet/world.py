@@ -43,10 +43,7 @@ def build_world(client: int, settings: PybulletSettings, robot: Robot) -> tuple[
     flags = p.URDF_USE_INERTIA_FROM_FILE
     if s.self_collision:
         flags |= p.URDF_USE_SELF_COLLISION
-    from locoframe.model import require_format
-
-    require_format("pybullet", robot.urdf, ("urdf",))  # loadMJCF is unusable (ENGINE_NOTES)
-    path = robot.engine_model_path  # the URDF normalised for engines (locoframe.model)
+    path = robot.engine_urdf_path  # a URDF normalised for engines (locoframe.model)
     try:
         rid = p.loadURDF(str(path), useFixedBase=False, flags=flags, physicsClientId=c)
     except p.error as exc:

@@ -32,7 +32,13 @@ from locoframe_dart.contacts import decode_contacts
 from locoframe_dart.engine import dartpy
 from locoframe_dart.rotations import _quat_from_rotvec, _rotvec_from_quat
 from locoframe_dart.settings import DartSettings
-from locoframe_dart.world import GROUND_SIZE, configure_skeleton, make_ground, make_world
+from locoframe_dart.world import (
+    GROUND_SIZE,
+    choose_detector,
+    configure_skeleton,
+    make_ground,
+    make_world,
+)
 
 __all__ = ["DEFAULT_LINK_MASS", "GROUND_SIZE", "DartBackend", "DartSettings"]
 
@@ -46,6 +52,7 @@ class DartBackend(BackendCore):
 
     name = "dart"
     distribution = "locoframe-dart"
+    model_formats = ("urdf", "mjcf")  # MJCF as locoframe's URDF of it (locoframe.model)
     Settings = DartSettings
     settings: DartSettings
 
@@ -64,10 +71,11 @@ class DartBackend(BackendCore):
         opts.mDefaultInertia = dartpy.dynamics.Inertia(
             DEFAULT_LINK_MASS, np.zeros(3), DEFAULT_LINK_MASS * 1e-3 * np.eye(3))
         loader.setOptions(opts)
-        from locoframe.model import require_format
-
-        require_format("dart", robot.urdf, ("urdf",))  # DART's MJCF reader: ENGINE_NOTES
-        path = robot.engine_model_path  # the URDF normalised for engines (locoframe.model)
+        # ``auto`` is resolved per robot, and the settings record the detector that runs
+        self._asked = getattr(self, "_asked", self.settings)
+        self.settings = self._asked.model_copy(
+            update={"collision_detector": choose_detector(self._asked, robot)})
+        path = robot.engine_urdf_path  # a URDF normalised for engines (locoframe.model)
         try:
             skel = loader.parseSkeleton(str(path))
         except Exception as exc:

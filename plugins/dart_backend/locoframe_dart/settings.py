@@ -14,8 +14,9 @@ class DartSettings(BackendSettings):
 
     friction: float = Field(1.0, ge=0, description="Coulomb friction coefficient (all shapes)")
     restitution: float = Field(0.0, ge=0, le=1, description="restitution coefficient")
-    collision_detector: Literal["dart", "fcl", "bullet", "ode"] = Field(
-        "dart", description="DART's collision detector")
+    collision_detector: Literal["auto", "dart", "fcl", "bullet", "ode"] = Field(
+        "auto", description="DART's collision detector; auto: fcl if a foot has a collision "
+        "mesh (DART's own sinks meshes into the ground), else dart")
     ground_shape: Literal["box", "plane"] = Field(
         "box", description="ground collision shape (plane: not with the dart detector)")
     fcl_primitive_shapes: bool = Field(

@@ -8,6 +8,7 @@ import numpy as np
 
 from locoframe.backend import GRAVITY
 from locoframe.errors import ModelLoadError
+from locoframe.robot import Robot
 from locoframe_dart.engine import dartpy
 from locoframe_dart.rotations import _isometry
 from locoframe_dart.settings import DartSettings
@@ -19,6 +20,36 @@ _DETECTORS = {"dart": dartpy.simulation.CollisionDetectorType.DART,
 _LCP_TYPES = {"dantzig": "DantzigBoxedLcpSolver", "pgs": "PgsBoxedLcpSolver"}
 _GROUND_NAME = "locoframe_ground"
 GROUND_SIZE = (20.0, 20.0, 1.0)  # m, the ground box; its top face is z = 0
+
+
+def mesh_feet(robot: Robot) -> list[str]:
+    """The links of the feet, and of everything mounted below them, that have a collision
+    mesh."""
+    model = robot.urdf
+    children = model.children()
+    todo = [f.link for f in robot.spec.feet]
+    found = []
+    while todo:
+        link = todo.pop()
+        if any(g.kind == "mesh" for g in getattr(model, "geoms", {}).get(link, ())):
+            found.append(link)
+        todo += [j.child for j in children.get(link, ())]
+    return sorted(found)
+
+
+def choose_detector(settings: DartSettings, robot: Robot) -> str:
+    """The collision detector a world for ``robot`` uses: ``auto`` is fcl when the ground is a
+    plane or a foot has a collision mesh, else DART's own; DART's own with a mesh foot is
+    refused, because it lets meshes sink into the ground (docs/engines.md §4)."""
+    meshes = mesh_feet(robot)
+    if settings.collision_detector == "auto":
+        return "fcl" if meshes or settings.ground_shape == "plane" else "dart"
+    if settings.collision_detector == "dart" and meshes:
+        raise ModelLoadError(
+            f"{robot.spec_path}: collision_detector 'dart' with collision meshes on the feet "
+            f"({', '.join(meshes)}): DART's own detector lets meshes sink into the ground; use "
+            "'auto' or 'fcl', or the box feet of `locoframe robot init`")
+    return settings.collision_detector
 
 
 def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings) -> None:
