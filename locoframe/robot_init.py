@@ -21,6 +21,7 @@ Every rule is in ``docs/robots.md`` §2; in short:
   package's model (:mod:`locoframe.model.foot_boxes`);
 * torque and velocity limits: the model's, else TAU_PER_MGH · M g h and 5 rad/s (noted);
 * fall criterion: torso origin below half its standing height, or tilted more than 1 rad;
+* engine settings: DART's contact CFM 1e-3 (:data:`ENGINES`);
 * inertias that no rigid body has are a load error, or repaired on request
   (:mod:`locoframe.model.inertia`);
 * a CPG network over the leg roles (:mod:`locoframe.robot_cpg`).
@@ -72,6 +73,11 @@ KD_SPECTRAL = 1.0
 KP_SPECTRAL = 0.5
 LOW_ROOT = 0.5  # a torso origin below this fraction of the COM height is moved to its COM
 VERIFY_S = 3.0  # the verifying stand, s
+#: Engine settings of every draft: DART's contact CFM. The plugin's 5e-3 (tuned on the HOAP-2,
+#: docs/engines.md §4) lets the feet of heavier robots creep into the ground until they tip
+#: over: the Booster T1 (32 kg) falls 36 s into the check's static scenario, the H1-2 (67 kg)
+#: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
+ENGINES = {"dart": {"contact_cfm": 1e-3}}
 
 
 @dataclass
@@ -97,6 +103,7 @@ class Draft:
     license: Path | None = None  # the model's licence file, copied beside the spec
     cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
     foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
+    engines: dict[str, dict[str, Any]] = field(default_factory=dict)  # [engines.<backend>]
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -321,7 +328,8 @@ def draft(model_path: str | Path, name: str | None = None,
                  standing=standing, fall=fall, standing_height=height, com_height=com_height,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
                  assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
-                 cpg_network=network, foot_boxes=boxes)
+                 cpg_network=network, foot_boxes=boxes,
+                 engines={b: dict(s) for b, s in ENGINES.items()})
 
 
 def _sig(v: float, digits: int = 4) -> float:

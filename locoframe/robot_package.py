@@ -327,6 +327,10 @@ def spec_text(d: Draft, model_ref: str) -> str:
         lines += [f"[joints.{toml_key(role)}]",
                   *(toml_pair(k, x) + ("  # not in the model: assumed (docs/robots.md §2)"
                                        if k in assumed else "") for k, x in v.items()), ""]
+    for backend, settings in d.engines.items():
+        lines += ["# engine settings for this robot (docs/robots.md §2)",
+                  f"[engines.{toml_key(backend)}]",
+                  *(toml_pair(k, x) for k, x in settings.items()), ""]
     return "\n".join(lines)
 
 

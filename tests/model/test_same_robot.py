@@ -55,6 +55,16 @@ def test_robot_init_stands_the_draft_alike_on_every_engine(tmp_path, model) -> N
     assert len(boxed) == (2 if "mesh" in model else 0)
 
 
+def test_a_draft_stands_on_darts_stiffer_contact(tmp_path) -> None:
+    """DART's contact CFM in the spec (robot_init.ENGINES: heavier robots creep on 5e-3), and
+    the engine runs with it."""
+    res = robot_init(MODELS["mjcf"](tmp_path), tmp_path / "pkg", verify=False)
+    robot = load_robot(res["spec"])
+    assert robot.engine_settings("dart") == {"contact_cfm": 1e-3}
+    if "dart" in BACKENDS:
+        assert make_backend("dart", robot).describe()["contact_constraint"]["cfm"] == 1e-3
+
+
 @needs_engines
 @pytest.mark.parametrize("model", list(MODELS))
 def test_a_hand_written_spec_stands_alike_on_every_engine(tmp_path, model) -> None:
