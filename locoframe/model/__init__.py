@@ -2,7 +2,8 @@
 
 :func:`read_model` reads either format into a :class:`RobotModel`; the engines then load
 :func:`engine_model_path` (a URDF normalised for them, or the MJCF itself on engines that read
-MJCF). What is supported and what each engine is given: ``docs/robots.md``.
+MJCF) or :func:`~locoframe.model.engine_file.engine_urdf` (a URDF in any case). What is
+supported and what each engine is given: ``docs/robots.md``.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from locoframe.model.geometry import Geom
 from locoframe.model.tree import MASSLESS_KG, RobotModel
 
 __all__ = ["MASSLESS_KG", "Geom", "RobotModel", "engine_model_path", "model_format",
-           "read_model", "require_format"]
+           "read_model"]
 
 
 def model_format(path: str | Path) -> str:
@@ -54,20 +55,3 @@ def engine_model_path(model: RobotModel) -> Path:
     from locoframe.model.engine_file import engine_urdf
 
     return engine_urdf(model)
-
-
-def require_format(backend: str, model: RobotModel, formats: tuple[str, ...]) -> None:
-    """Raise :class:`ModelLoadError` if ``backend`` (reading ``formats``) cannot load ``model``,
-    naming the installed backends that can."""
-    if model.format in formats:
-        return
-    from locoframe.registry import get_registry
-
-    able = []
-    for name, cls in sorted(get_registry().classes("backends").items()):
-        if model.format in getattr(cls, "model_formats", ("urdf",)):
-            able.append(name)
-    raise ModelLoadError(
-        f"{model.path}: {backend} cannot load {model.format.upper()} models (it reads "
-        f"{', '.join(f.upper() for f in formats)}); backends that can: "
-        f"{', '.join(able) or 'none installed'} (or convert the model to URDF)")

@@ -18,7 +18,9 @@ atomically, so parallel workers share it) in which:
   ``assetdir`` and gains ``strippath="false"`` and ``fusestatic="false"`` (one MuJoCo body per
   URDF link, like the other engines).
 
-A URDF that needs none of it is loaded as it is (the bundled HOAP-2).
+A URDF that needs none of it is loaded as it is (the bundled HOAP-2). An MJCF model gets the
+URDF of :mod:`locoframe.model.mjcf_urdf`, cached the same way, for the engines that do not read
+MJCF.
 """
 
 from __future__ import annotations
