@@ -253,7 +253,7 @@ def test_an_mjcf_that_includes_itself_is_an_error(tmp_path, capsys, case) -> Non
 
 #: A name holding what could end a TOML string or line, start a table or set a key.
 HOSTILE = 'q"\nhacked = 1\n[x]\r\ny = "2" ]=\\u0041 #\x7f'
-SPEC_KEYS = {"name", "description", "model", "torso_link", "cpg_network", "fall", "feet",
+SPEC_KEYS = {"name", "description", "model", "torso_link", "cpg_network", "fall", "feet", "engines",
              "standing", "joints"}
 
 
