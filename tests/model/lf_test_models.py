@@ -93,8 +93,13 @@ def box_stl(path: Path, size=(0.1, 0.06, 0.02)) -> Path:
     return path
 
 
-#: MJCF sole geoms: a box, or two capsules across the foot (heel and toe) as wide as the box.
+#: MJCF sole geoms: a box, two capsules across the foot (heel and toe) as wide as the box, or
+#: the box as the mesh ``sole.stl`` beside the model (:func:`box_stl`), rotated a quarter turn
+#: about x in the body with its size turned to match.
 MJCF_SOLES = {
+    "mesh": '<inertial pos="0.01 0 -0.02" mass="0.06" diaginertia="1e-4 1e-4 1e-4"/>'
+            '<geom name="{side}_sole" type="mesh" mesh="sole" pos="0.01 0 -0.02" '
+            'euler="90 0 0"/>',
     "box": '<geom name="{side}_sole" type="box" pos="0.01 0 -0.02" size="0.05 0.03 0.01" '
            'density="500"/>',
     "capsules": "".join(f'<geom name="{{side}}_sole{k}" type="capsule" fromto="{x} -0.02 -0.02 '
@@ -138,6 +143,7 @@ def biped_mjcf(path: Path, *, root_drop: float = 0.0, keyframes: str = "",
     <joint range="-80 80" actuatorfrcrange="-4 4"/>
     <default class="visual"><geom contype="0" conaffinity="0" group="2"/></default>
   </default>
+  <asset>{'<mesh name="sole" file="sole.stl"/>' if sole == "mesh" else ""}</asset>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.1"/>
     <body name="torso" pos="0 0 0.3">

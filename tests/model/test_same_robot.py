@@ -27,13 +27,16 @@ BACKENDS = sorted(get_registry().classes("backends"))
 needs_engines = pytest.mark.skipif(len(BACKENDS) < 2, reason="needs two backends")
 
 #: name -> the model file written into a folder: mesh feet (a box STL), an MJCF with box
-#: soles, an MJCF with capsule soles whose knees turn about a point off the shank's origin.
+#: soles, an MJCF with capsule soles whose knees turn about a point off the shank's origin, an
+#: MJCF with rotated mesh soles.
 MODELS = {
     "urdf_mesh_feet": lambda d: biped_urdf(d / "b.urdf", foot="mesh",
                                           mesh=str(box_stl(d / "sole.stl"))),
     "mjcf": lambda d: biped_mjcf(d / "m.xml"),
     "mjcf_capsule_soles_off_axis_knees": lambda d: biped_mjcf(
         d / "m.xml", sole="capsules", knee_pos="0.02 0 0.01"),
+    "mjcf_mesh_soles": lambda d: biped_mjcf(
+        (box_stl(d / "sole.stl", (0.1, 0.02, 0.06)), d / "m.xml")[1], sole="mesh"),
 }
 
 
@@ -50,6 +53,8 @@ def test_robot_init_stands_the_draft_alike_on_every_engine(tmp_path, model) -> N
     assert sorted(res["stand"]) == BACKENDS
     assert standing_disagreements(res["stand"]) == []
     assert not any(s["fell"] for s in res["stand"].values())
+    for s in res["stand"].values():  # where the draft's geometry puts it (a box feet's too)
+        assert s["base_height_m"] == pytest.approx(res["standing_height_m"], abs=HEIGHT_ATOL_M)
     assert not [u for u in res["undecided"] if "disagree" in u]
     boxed = [n for n in res["notes"] if "is a box in the package's model" in n]
     assert len(boxed) == (2 if "mesh" in model else 0)

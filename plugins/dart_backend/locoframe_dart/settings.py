@@ -16,7 +16,7 @@ class DartSettings(BackendSettings):
     restitution: float = Field(0.0, ge=0, le=1, description="restitution coefficient")
     collision_detector: Literal["auto", "dart", "fcl", "bullet", "ode"] = Field(
         "auto", description="DART's collision detector; auto: fcl if a foot has a collision "
-        "mesh (DART's own sinks meshes into the ground), else dart")
+        "mesh (DART's own lets meshes sink into the ground) or the ground is a plane, else dart")
     ground_shape: Literal["box", "plane"] = Field(
         "box", description="ground collision shape (plane: not with the dart detector)")
     fcl_primitive_shapes: bool = Field(
@@ -39,6 +39,6 @@ class DartSettings(BackendSettings):
     @model_validator(mode="after")
     def _plane_needs_a_plane_detector(self) -> DartSettings:
         if self.ground_shape == "plane" and self.collision_detector == "dart":
-            raise ValueError("ground_shape 'plane' needs collision_detector fcl, bullet or ode "
-                             "(DART's own detector has no plane collisions)")
+            raise ValueError("ground_shape 'plane' needs collision_detector auto, fcl, bullet or "
+                             "ode (DART's own detector has no plane collisions)")
         return self
