@@ -17,8 +17,11 @@ Every rule is in ``docs/robots.md`` §2; in short:
   kp_max = KP_PER_MGH · M g h and kd_max = kp_max · 0.01 s (h the standing height of the COM
   above the soles: the HOAP-2's 300 and 3 scaled by its gravity stiffness M g h); then all kd
   (kp) are scaled down together until dt·λmax(M⁻¹Kd) <= 1 (dt²·λmax(M⁻¹Kp) <= 0.5);
+* a foot whose collision geometry has a mesh collides as a box on its sole rectangle in the
+  package's model (:mod:`locoframe.model.foot_boxes`);
 * torque and velocity limits: the model's, else TAU_PER_MGH · M g h and 5 rad/s (noted);
 * fall criterion: torso origin below half its standing height, or tilted more than 1 rad;
+* engine settings: DART's contact CFM 1e-3 (:data:`ENGINES`);
 * inertias that no rigid body has are a load error, or repaired on request
   (:mod:`locoframe.model.inertia`);
 * a CPG network over the leg roles (:mod:`locoframe.robot_cpg`).
@@ -43,6 +46,8 @@ from locoframe.model import inertia as inertia_check
 from locoframe.model import read_model
 from locoframe.model.assets import AssetRoots
 from locoframe.model.dynamics import free_joint_inertia, mass_matrix
+from locoframe.model.foot_boxes import foot_boxes
+from locoframe.model.geometry import Geom
 from locoframe.model.poses import file_standing_pose
 from locoframe.model.reframe import shift_root
 from locoframe.model.tree import RobotModel
@@ -50,6 +55,7 @@ from locoframe.robot_cpg import cpg_network_text
 from locoframe.robot_package import check_out, slug, spec_text, write_package
 from locoframe.robot_pose import center_com, crouch
 from locoframe.robot_roles import Roles, assign_roles, find_feet
+from locoframe.urdf import matrix_rpy
 
 __all__ = ["Draft", "draft", "robot_init", "spec_text", "write_package"]
 
@@ -67,6 +73,11 @@ KD_SPECTRAL = 1.0
 KP_SPECTRAL = 0.5
 LOW_ROOT = 0.5  # a torso origin below this fraction of the COM height is moved to its COM
 VERIFY_S = 3.0  # the verifying stand, s
+#: Engine settings of every draft: DART's contact CFM. The plugin's 5e-3 (tuned on the HOAP-2,
+#: docs/engines.md §4) lets the feet of heavier robots creep into the ground until they tip
+#: over: the Booster T1 (32 kg) falls 36 s into the check's static scenario, the H1-2 (67 kg)
+#: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
+ENGINES = {"dart": {"contact_cfm": 1e-3}}
 
 
 @dataclass
@@ -91,6 +102,8 @@ class Draft:
     root_shift: np.ndarray | None = None  # the torso origin's move in the copy, root frame
     license: Path | None = None  # the model's licence file, copied beside the spec
     cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
+    foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
+    engines: dict[str, dict[str, Any]] = field(default_factory=dict)  # [engines.<backend>]
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -105,13 +118,8 @@ class Draft:
 
 
 def _rpy(r: np.ndarray) -> list[float]:
-    """URDF roll-pitch-yaw of a rotation matrix (R = Rz Ry Rx)."""
-    pitch = math.asin(-max(-1.0, min(1.0, r[2, 0])))
-    if abs(r[2, 0]) < 1 - 1e-9:
-        roll, yaw = math.atan2(r[2, 1], r[2, 2]), math.atan2(r[1, 0], r[0, 0])
-    else:
-        roll, yaw = math.atan2(-r[1, 2], r[1, 1]), 0.0
-    return [_clean(roll), _clean(pitch), _clean(yaw)]
+    """URDF roll-pitch-yaw of a rotation matrix (R = Rz Ry Rx), rounded."""
+    return [_clean(v) for v in matrix_rpy(r)]
 
 
 def _clean(v: float, nd: int = 6) -> float:
@@ -301,6 +309,7 @@ def draft(model_path: str | Path, name: str | None = None,
         notes.append("no torso_pitch role: the sine gait leaves the torso as it stands")
     for f in soles.values():
         f.pop("_world_rect")
+    boxes = foot_boxes(model, q, list(soles.values()), notes)
     fall = {"min_torso_height_m": _sig(0.5 * height), "max_tilt_rad": 1.0}
     robot = slug(name or model.name)
     if robot != (name or model.name):
@@ -319,7 +328,8 @@ def draft(model_path: str | Path, name: str | None = None,
                  standing=standing, fall=fall, standing_height=height, com_height=com_height,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
                  assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
-                 cpg_network=network)
+                 cpg_network=network, foot_boxes=boxes,
+                 engines={b: dict(s) for b, s in ENGINES.items()})
 
 
 def _sig(v: float, digits: int = 4) -> float:
@@ -342,6 +352,8 @@ def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
     stands: dict[str, dict[str, Any]] = {}
 
     def stand_everywhere(spec: Path) -> None:
+        from locoframe.experiments.robot_check import standing_disagreements
+
         stands.update(_verify_stand(spec, d))
         for backend, res in stands.items():
             if res.get("fell"):
@@ -349,6 +361,7 @@ def robot_init(model: str | Path, out: str | Path, *, name: str | None = None,
                 d.undecided.append(f"the standing posture ({d.standing_source}) falls on "
                                    f"{backend} within {VERIFY_S:g} s ({why}): set [standing] "
                                    "by hand")
+        d.undecided.extend(standing_disagreements(stands))
 
     spec = write_package(d, out, visual_meshes=visual_meshes, force=force,
                          verify=stand_everywhere if verify else None)
