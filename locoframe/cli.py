@@ -275,7 +275,7 @@ def _parser() -> argparse.ArgumentParser:
                 description="Biped locomotion experiments (the thesis' sine and CPG gaits, "
                 "stability under pushes) on MuJoCo, PyBullet and DART.",
                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", prog="locoframe",
                            help=argparse.SUPPRESS)
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--config", help="TOML file with the same keys as the options")
