@@ -194,7 +194,8 @@ def mesh_vertices(path: Path) -> np.ndarray:
     mesh = _mesh(path)
     v = np.asarray(mesh.vertices, dtype=float)
     if len(v) > 64:
-        # degenerate (flat) meshes have no hull: keep every vertex
+        # the hull only thins the vertices (the same extremes, lowest point and bounds); a flat
+        # mesh has none, and trimesh's hull needs scipy: then every vertex is kept
         with contextlib.suppress(Exception):
             v = np.asarray(mesh.convex_hull.vertices, dtype=float)
     return v
