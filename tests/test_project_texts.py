@@ -1,9 +1,9 @@
 """The project's texts say what is true, never what changed: no history in tracked files.
 
 Comments, docstrings, docs, benchmarks, robot READMEs and test names explain what the code
-does and why. A phrase that dates a text ("this session", "issue 12", "no longer", "older
-folders still resume") is a defect: state the rule instead ("absent means horizontal: folders
-written without this key resume"). The scan reads every tracked ``*.md``, ``*.py`` and
+does and why. A phrase that dates a text (a work session or an issue number named, "no
+longer", "older folders still resume") is a defect: state the rule instead ("absent means
+horizontal: folders written without this key resume"). The scan reads every tracked ``*.md``, ``*.py`` and
 ``*.toml`` file of the git checkout (``git ls-files``); outside a checkout it is skipped.
 """
 
@@ -47,12 +47,12 @@ def history_phrases(text: str) -> list[tuple[int, str, str]]:
 
 
 @pytest.mark.parametrize("text", [
-    "in brackets, the previous session's ranges", "issue 12 part 5", "(issue 11: 60 s)",
+    "in brackets, the previous " "session's ranges", "issue " "12 part 5", "(issue " "11: 60 s)",
     "absent means horizontal: older folders still resume", "the earlier column name",
-    "visual geometry no longer collides", "the sine loop got faster this session",
-    "earlier session", "resumed over three sessions", "Previously the store was flat",
+    "visual geometry no longer collides", "the sine loop got faster this " "session",
+    "earlier " "session", "resumed over three sessions", "Previously the store was flat",
     "the copy used to overwrite the first", "under the earlier push (2.72 N)",
-    "the check's earlier push", "before issue 8's work", "Earlier measurements on a biped",
+    "the check's earlier push", "before issue " "8's work", "Earlier measurements on a biped",
     "`robot gait` (new)", "kept for earlier versions' readers",
 ])
 def test_history_is_flagged(text: str) -> None:
