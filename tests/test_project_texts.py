@@ -3,8 +3,9 @@
 Comments, docstrings, docs, benchmarks, robot READMEs and test names explain what the code
 does and why. A phrase that dates a text (a work session or an issue number named, "no
 longer", "older folders still resume") is a defect: state the rule instead ("absent means
-horizontal: folders written without this key resume"). The scan reads every tracked ``*.md``, ``*.py`` and
-``*.toml`` file of the git checkout (``git ls-files``); outside a checkout it is skipped.
+horizontal: folders written without this key resume"). The scan reads every tracked
+``*.md``, ``*.py`` and ``*.toml`` file of the git checkout (``git ls-files``); outside a
+checkout it is skipped.
 """
 
 from __future__ import annotations
