@@ -23,7 +23,7 @@ setup: $(BIN)/python
 # The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
 # engine, side by side.
 demo: setup
-	$(BIN)/locoframe compare
+	@$(BIN)/locoframe compare
 
 # The whole test suite: core, every backend's conformance suite, examples; one worker per core
 # (pytest-xdist; a test class and its class-scoped engine stay on one worker).
