@@ -5,8 +5,8 @@
         [--workers 1]
 
 For each robot of ``ROBOTS`` whose model file is present (the upstream trees fetched into
-``--models``; ToddlerBot and TALOS come from this repository's ``robots/``), through the
-``locoframe`` CLI with ``--json``, each command timed:
+``--models``: ToddlerBot from github.com/hshi74/toddlerbot, TALOS and Romeo from
+example-robot-data), through the ``locoframe`` CLI with ``--json``, each command timed:
 
 1. ``robot init MODEL --out WORK/<robot>`` with the options the model needs;
 2. ``robot gait SPEC`` at ``--budget`` (``default``: robot gait's own; ``small``: 8 x 5 + 5);
@@ -36,9 +36,10 @@ WALK_S = 20.0
 
 # name: (model file, options; "{models}" / "{repo}" are the two roots)
 ROBOTS: dict[str, tuple[str, list[str]]] = {
-    "toddlerbot": ("{repo}/robots/toddlerbot/model/toddlerbot_active.urdf",
-                   ["--no-visual-meshes"]),
-    "talos": ("{repo}/robots/talos/model/talos_reduced_box.urdf", ["--no-visual-meshes"]),
+    "toddlerbot": ("{models}/toddlerbot/toddlerbot/descriptions/toddlerbot_active/"
+                   "toddlerbot_active.urdf", ["--no-visual-meshes"]),
+    "talos": ("{models}/example-robot-data/robots/talos_data/robots/talos_reduced_box.urdf",
+              ["--no-visual-meshes"]),
     "booster_t1": ("{models}/booster/resources/T1/T1_locomotion.xml",
                    ["--asset-root", "{models}/booster"]),
     "booster_t1_urdf": ("{models}/booster/resources/T1/T1_locomotion.urdf",

@@ -1,7 +1,8 @@
 """The check scaled to the robot (docs/robots.md §4) on robots of our own making: the push rule
 against its closed form, a 43 kg HOAP-2 the HOAP-2's push fraction toppled, every scenario
-reported through a fall (text and --json), a robot without ankle roll, and ``search`` refusing
-it before anything runs. MuJoCo."""
+reported through a fall (text and --json), a robot without ankle roll (checked and searched
+over the roles it has), and ``search`` refusing one without hip roll before anything runs.
+MuJoCo."""
 
 from __future__ import annotations
 
@@ -162,10 +163,11 @@ def test_every_scenario_is_reported_when_one_falls(heavy, old_push, capfd) -> No
     assert "FAILED" in text
 
 
-def test_robot_check_without_ankle_roll(tmp_path, capfd) -> None:
+def test_robot_check_and_search_without_ankle_roll(tmp_path, capfd) -> None:
     """No ankle roll: ``robot check`` runs (the sway without its roll, said in a note) and
-    passes on MuJoCo; ``search`` refuses the robot before anything runs (exit 2, the missing
-    roles named, no folder)."""
+    passes on MuJoCo; ``search`` runs the sine gait over the roles the robot has (the ankle
+    roll term dropped, docs/robots.md §4) and writes a best gait; a robot without a hip roll
+    is refused before anything runs (exit 2, the missing roles named, no folder)."""
     robot = no_ankle_roll_robot(tmp_path)
     assert cli.run(["robot", "check", str(robot), "--backends", "mujoco", "--json"]) == 0
     row = json.loads(capfd.readouterr().out)["engines"]["mujoco"]
@@ -173,10 +175,18 @@ def test_robot_check_without_ankle_roll(tmp_path, capfd) -> None:
     assert row["notes"] == ["no l_ankle_roll, r_ankle_roll role: the sway scenario leaves out "
                             "the lateral roll"]
     out = tmp_path / "search"
+    tiny = ["--particles", "2", "--iterations", "1", "--duration", "1", "--executor", "serial"]
+    assert cli.run(["search", "--robot", str(robot), "--out", str(out), *tiny]) == 0
+    capfd.readouterr()
+    assert (out / "best.toml").is_file()
+    spec = robot.read_text()
+    no_hip_roll = robot.parent / "robot_nohiproll.toml"
+    no_hip_roll.write_text(spec.replace("[joints.l_hip_roll]", "[joints.l_hip_x]")
+                           .replace("[joints.r_hip_roll]", "[joints.r_hip_x]"))
+    out = tmp_path / "search2"
     with pytest.raises(SystemExit) as exc:
-        cli.main(["search", "--robot", str(robot), "--out", str(out), "--particles", "2",
-                  "--iterations", "1", "--duration", "1", "--executor", "serial"])
+        cli.main(["search", "--robot", str(no_hip_roll), "--out", str(out), *tiny])
     assert exc.value.code == 2
     err = capfd.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "l_ankle_roll, r_ankle_roll" in err[0] and "robot.toml" in err[0]
+    assert len(err) == 1 and "l_hip_roll, r_hip_roll" in err[0] and "robot_nohiproll" in err[0]
     assert not out.exists()

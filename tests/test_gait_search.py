@@ -146,3 +146,28 @@ def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> No
     session.close()
     with pytest.raises(ConfigError, match=r"config\.json"):
         cli_run(["pick", str(tmp_path / "nothing")])
+
+
+def test_a_forward_fall_scores_only_what_was_walked_before_it(tmp_path) -> None:
+    """The fitness of every evaluation of a real search is max(forward − h, 0) × survived for
+    a walk that fell (h: the torso origin's standing height, the furthest a fall carries it
+    forward) and max(forward, 0) × survived for one that did not; the search, seeded with the
+    HOAP-2's default gait, has walks of both kinds."""
+    from locoframe.experiments.gait_search import walk_fitness
+    from locoframe.robot import load_robot
+
+    hoap2 = load_robot(get_registry().robot_path("hoap2"))
+    h = hoap2.standing_base_height()
+    walker = load_gait(hoap2.gaits_dir / f"{hoap2.spec.default_gait}.toml").to_vector()
+    run_search(tmp_path, iterations=2, frequency=0.75, initial=[walker],
+               **{**TINY, "particles": 6, "horizon_s": 4.0})
+    rows = _index(tmp_path)
+    assert {r["fell"] for r in rows} == {True, False}
+    assert any(r["fell"] and r["forward_m"] > 0.0 for r in rows)  # the old rule would credit it
+    for r in rows:
+        credited = r["forward_m"] - h if r["fell"] else r["forward_m"]
+        assert r["fitness"] == pytest.approx(max(credited, 0.0) * r["sim_time_s"] / 4.0,
+                                             rel=1e-12, abs=1e-15)
+    assert walk_fitness(0.8, True, 0.5, 1.0) == 0.0
+    assert walk_fitness(1.5, True, 0.5, 1.0) == 0.25
+    assert walk_fitness(0.8, False, 1.0, 1.0) == 0.8

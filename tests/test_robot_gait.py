@@ -148,9 +148,9 @@ NO_DEFAULT = ('default_gait = "robust-0.75hz"\n', "")
 
 
 @pytest.mark.parametrize("edit, args, message", [
-    # ankle roll joints under other role names: the sine gait cannot drive the robot
-    (("[joints.l_ankle_roll]", "[joints.l_foot_x]"), [],
-     "lacks roles the sine gait drives: l_ankle_roll;"),
+    # a hip roll joint under another role name: the sine gait cannot drive the robot
+    (("[joints.l_hip_roll]", "[joints.l_hip_x]"), [],
+     "lacks roles the sine gait drives: l_hip_roll;"),
     (NO_DEFAULT, ["--name", "starter"], "starter.toml exists; robot gait does not overwrite"),
     (("", ""), ["--name", "new"], "default_gait is 'robust-0.75hz'; robot gait replaces it "
                                   "only with --force"),

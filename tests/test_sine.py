@@ -94,3 +94,26 @@ def test_shipped_gaits_load(hoap2) -> None:
 
 def test_sine_is_registered() -> None:
     assert get_registry().get("controllers", "sine") is SineController
+
+
+def test_without_ankle_roll_the_other_roles_move_as_with_it(hoap2, tmp_path) -> None:
+    """A robot without ankle roll roles (the HOAP-2 with its ankle rolls fixed): the sine gait
+    drives every role it has exactly as on the full robot, and nothing else."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_check_scaling import no_ankle_roll_robot
+
+    from locoframe.robot import load_robot
+
+    noroll = load_robot(no_ankle_roll_robot(tmp_path))
+    assert "l_ankle_roll" not in noroll.role_index and "l_hip_roll" in noroll.role_index
+    full, part = SineController({"gait": GAIT}), SineController({"gait": GAIT})
+    full.reset(hoap2, np.random.default_rng(0), dt=0.001, q0=hoap2.standing_roles)
+    part.reset(noroll, np.random.default_rng(0), dt=0.001, q0=noroll.standing_roles)
+    for t in (0.1, 0.4, 1.0, 3.3):
+        a, b = full.targets(t), part.targets(t)
+        assert b.shape == (len(noroll.roles),)
+        for role, i in noroll.role_index.items():
+            assert b[i] == pytest.approx(a[hoap2.role_index[role]], abs=1e-12), role

@@ -21,10 +21,12 @@ from locoframe.errors import ConfigError
 from locoframe.robot import Robot
 
 REQUIRED_ROLES = tuple(f"{s}_{j}" for s in "lr" for j in
-                       ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"))
-#: Driven when the robot has it (pitched forward by the gait's torso_pitch_rad); a robot
-#: without a torso pitch joint keeps its torso as it stands.
-OPTIONAL_ROLES = ("torso_pitch",)
+                       ("hip_roll", "hip_pitch", "knee", "ankle_pitch"))
+#: Driven when the robot has them: the torso pitch (pitched forward by the gait's
+#: torso_pitch_rad; a robot without one keeps its torso as it stands) and the ankle rolls (each
+#: turned against its hip roll to keep the sole flat; a robot without them, as the Unitree H1,
+#: walks with that term dropped: its soles tilt by the hip roll, docs/robots.md §4).
+OPTIONAL_ROLES = ("torso_pitch", "l_ankle_roll", "r_ankle_roll")
 #: Keys of a robot spec's ``[gait]`` table that set the fixed values of a searched gait.
 GAIT_DEFAULT_KEYS = ("torso_pitch_rad", "hip_pitch_offset_rad")
 
@@ -52,24 +54,32 @@ def robot_gait_defaults(robot: Robot) -> dict[str, Any]:
 
 def require_sine_roles(robot: Robot) -> None:
     """Raise :class:`ConfigError` naming the roles of :data:`REQUIRED_ROLES` the robot lacks
-    (the sine gait drives each of them: without ankle roll it cannot keep the soles flat)."""
+    (the sine gait drives each of them; the ankle rolls are optional, :data:`OPTIONAL_ROLES`)."""
     missing = [r for r in REQUIRED_ROLES if r not in robot.role_index]
     if missing:
         raise ConfigError(f"robot {robot.name!r} lacks the roles the sine gait drives: "
-                          f"{', '.join(missing)} (it needs hip roll, hip pitch, knee, ankle pitch "
-                          "and ankle roll on both legs)", file=str(robot.spec_path),
-                          field="joints")
+                          f"{', '.join(missing)} (it needs hip roll, hip pitch, knee and ankle "
+                          "pitch on both legs; ankle roll and torso pitch when present)",
+                          file=str(robot.spec_path), field="joints")
+
+
+def dropped_roles(robot: Robot) -> list[str]:
+    """The optional roles of :data:`OPTIONAL_ROLES` the robot lacks (their terms dropped)."""
+    return [r for r in OPTIONAL_ROLES if r not in robot.role_index]
 
 
 def role_arrays(robot: Robot, gait: SineGait, q0: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Amplitude, phase, offset (n,) over the robot's roles: the gait's sines, the torso pitch,
-    and the start posture ``q0`` for every role the gait does not drive."""
+    """Amplitude, phase, offset (n,) over the robot's roles: the gait's sines (those of the
+    optional roles the robot has), the torso pitch, and the start posture ``q0`` for every role
+    the gait does not drive."""
     require_sine_roles(robot)
     n = len(robot.roles)
     amp, phase = np.zeros(n), np.zeros(n)
     offset = np.array(q0, dtype=float)
     for role, (a, phi, c) in gait.role_sines().items():
+        if role not in robot.role_index:  # an optional role the robot lacks: term dropped
+            continue
         i = robot.role_index[role]
         amp[i], phase[i], offset[i] = a, phi, c
     if "torso_pitch" in robot.role_index:

@@ -62,6 +62,15 @@ def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]]
     return lo, hi, periodic
 
 
+def walk_fitness(forward_m: float, fell: bool, survived: float, lunge_m: float) -> float:
+    """max(forward, 0) x the fraction of the horizon survived (docs/servo_and_gaits.md §5); a
+    walk that fell is credited its forward distance less ``lunge_m``, the torso origin's
+    standing height: the furthest forward a fall pivoting about the feet carries it, so a
+    candidate that lunges forward and falls scores only what it walked before the fall."""
+    credited = forward_m - lunge_m if fell else forward_m
+    return max(credited, 0.0) * survived
+
+
 def evaluate(session: Session, job: Any) -> dict[str, Any]:
     """Walk one candidate for the horizon (a job of the execution layer): fitness and figures.
 
@@ -78,9 +87,9 @@ def evaluate(session: Session, job: Any) -> dict[str, Any]:
     # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
     res = run_unobserved(backend, robot, controller, duration_s=horizon, seed=seed,
                          chunk_s=0.5)
-    survived = res.sim_time_s / horizon
     failed = res.diverged is not None
-    fitness = 0.0 if failed else max(res.forward_m, 0.0) * survived
+    fitness = 0.0 if failed else walk_fitness(res.forward_m, res.fell, res.sim_time_s / horizon,
+                                              robot.standing_base_height())
     return {"x": list(x), "fitness": fitness, "forward_m": res.forward_m,
             "lateral_m": res.lateral_m, "fell": res.fell, "sim_time_s": res.sim_time_s,
             "failed": failed, **({"error": res.diverged} if failed else {})}

@@ -122,9 +122,9 @@ def check_roles(robot: Robot) -> None:
     if missing:
         raise ConfigError(f"robot {robot.name!r} lacks roles the sine gait drives: "
                           f"{', '.join(missing)}; robot gait searches the sine gait, which "
-                          "needs hip roll, hip pitch, knee, ankle pitch and ankle roll in "
-                          "each leg (docs/servo_and_gaits.md §4)", file=str(robot.spec_path),
-                          field="joints")
+                          "needs hip roll, hip pitch, knee and ankle pitch in each leg "
+                          "(ankle roll when present; docs/servo_and_gaits.md §4)",
+                          file=str(robot.spec_path), field="joints")
 
 
 def spec_with_default_gait(spec: Path, name: str, force: bool) -> str:
