@@ -48,6 +48,7 @@ from locoframe.model.assets import AssetRoots
 from locoframe.model.dynamics import free_joint_inertia, mass_matrix
 from locoframe.model.foot_boxes import foot_boxes
 from locoframe.model.geometry import Geom
+from locoframe.model.lock import LOCK_MASS_FRACTION, light_joints
 from locoframe.model.poses import file_standing_pose
 from locoframe.model.reframe import shift_root
 from locoframe.model.tree import RobotModel
@@ -71,6 +72,8 @@ DEFAULT_VELOCITY = 5.0  # rad/s
 #: Bounds on the spectral radius of the explicit servo: dt·λmax(M⁻¹Kd), dt²·λmax(M⁻¹Kp).
 KD_SPECTRAL = 1.0
 KP_SPECTRAL = 0.5
+#: A joint takes part in a mode when its eigenvector component is this share of the largest.
+MODE_SHARE = 0.1
 LOW_ROOT = 0.5  # a torso origin below this fraction of the COM height is moved to its COM
 VERIFY_S = 3.0  # the verifying stand, s
 #: Engine settings of every draft: DART's contact CFM. The plugin's 5e-3 (tuned on the HOAP-2,
@@ -104,6 +107,7 @@ class Draft:
     cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
     foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
     engines: dict[str, dict[str, Any]] = field(default_factory=dict)  # [engines.<backend>]
+    locked: dict[str, float] = field(default_factory=dict)  # joint -> angle, fixed (lock)
 
     def summary(self) -> dict[str, Any]:
         """The JSON summary of ``robot init``."""
@@ -221,20 +225,59 @@ def _gains(model: RobotModel, roles: Roles, q: dict[str, float], mgh: float,
     kps = np.minimum(kp_max, 0.3 * inertia / DT**2)
     kds = np.minimum(kp_max * 0.01, 0.6 * inertia / DT)
     # coupled joints: the explicit servo's stability is set by the eigenvalues of M^-1 K, not
-    # by its diagonal; scale all gains down until dt lambda(M^-1 Kd) <= KD_SPECTRAL and
-    # dt^2 lambda(M^-1 Kp) <= KP_SPECTRAL
+    # by its diagonal; scale the gains of the joints of each mode above the bound until
+    # dt lambda(M^-1 Kd) <= KD_SPECTRAL and dt^2 lambda(M^-1 Kp) <= KP_SPECTRAL
     a = np.linalg.inv(mass_matrix(model, names, q))[6:, 6:]
-    rho_d = float(np.max(np.linalg.eigvals(a @ np.diag(kds)).real)) * DT
-    rho_p = float(np.max(np.linalg.eigvals(a @ np.diag(kps)).real)) * DT**2
-    if rho_d > KD_SPECTRAL:
-        kds *= KD_SPECTRAL / rho_d
-        notes.append(f"servo damping scaled by {KD_SPECTRAL / rho_d:.3f} (coupled joints: "
-                     f"dt λmax(M⁻¹Kd) was {rho_d:.3f})")
-    if rho_p > KP_SPECTRAL:
-        kps *= KP_SPECTRAL / rho_p
-        notes.append(f"servo stiffness scaled by {KP_SPECTRAL / rho_p:.3f} (coupled joints: "
-                     f"dt² λmax(M⁻¹Kp) was {rho_p:.3f})")
+    for gains, bound, power, what in ((kds, KD_SPECTRAL, 1, "damping"),
+                                      (kps, KP_SPECTRAL, 2, "stiffness")):
+        rho, scale = _mode_scaling(a, gains, bound, DT**power)
+        if rho > bound:
+            gains *= scale
+            scaled = [n for n, s in zip(names, scale, strict=True) if s < 1.0]
+            sym = "dt λmax(M⁻¹Kd)" if power == 1 else "dt² λmax(M⁻¹Kp)"
+            notes.append(f"servo {what} of {len(scaled)} coupled joint(s) scaled by "
+                         f"{scale.min():.3f} to {scale[scale < 1].max():.3f} ({sym} was "
+                         f"{rho:.3f}; the joints of the modes above {bound:g}): "
+                         f"{_listed(scaled)}")
     return kps, kds
+
+
+def _mode_scaling(a: np.ndarray, gains: np.ndarray, bound: float, dt_power: float
+                  ) -> tuple[float, np.ndarray]:
+    """(dt_power·λmax(a·diag(gains)) before, per-joint scale (n,)): while the largest
+    eigenvalue is above ``bound``, the gains of the joints taking part in its mode (|v_i| at
+    least :data:`MODE_SHARE` of the largest component of its eigenvector) are scaled by
+    bound / λ; the joints of the other modes keep theirs."""
+    scale = np.ones_like(gains)
+    first = None
+    for _ in range(100):
+        w, v = np.linalg.eig(a @ np.diag(gains * scale))
+        i = int(np.argmax(w.real))
+        rho = float(w.real[i]) * dt_power
+        first = rho if first is None else first
+        if rho <= bound * (1 + 1e-9):
+            break
+        part = np.abs(v[:, i].real)
+        scale = np.where(part >= MODE_SHARE * part.max(), scale * bound / rho, scale)
+    return first, scale
+
+
+def _lock(model: RobotModel, roles: Roles, q: dict[str, float], feet: list[str],
+          notes: list[str]) -> tuple[Roles, dict[str, float]]:
+    """(roles without the joints fixed, joint -> standing angle of each joint fixed): the
+    light joints off the legs (:mod:`locoframe.model.lock`), in a URDF model."""
+    light = light_joints(model, [j.name for j, _ in roles.values()], feet)
+    if not light:
+        return roles, {}
+    share = f"{LOCK_MASS_FRACTION:.1%} of the robot's mass"
+    if model.format != "urdf":
+        notes.append(f"{len(light)} joint(s) off the legs move less than {share} and keep "
+                     f"their servos (an MJCF model's joints are not fixed): {_listed(light)}")
+        return roles, {}
+    notes.append(f"{len(light)} joint(s) off the legs moving less than {share} fixed at "
+                 f"their standing angle in the package's model: {_listed(light)}")
+    kept = {r: (j, sign) for r, (j, sign) in roles.items() if j.name not in light}
+    return kept, {name: float(q.get(name, 0.0)) for name in light}
 
 
 def _listed(names: list[str]) -> str:
@@ -298,6 +341,7 @@ def draft(model_path: str | Path, name: str | None = None,
     if centred is not q:
         q = centred
         soles = {s: _sole(model, q, link, undecided) for s, link in feet.items()}
+    roles, locked = _lock(model, roles, q, list(feet.values()), notes)
     standing = {role: _clean(sign * q[j.name]) for role, (j, sign) in roles.items()
                 if q[j.name] != 0.0}
     height = -model.lowest_z(q)
@@ -328,7 +372,7 @@ def draft(model_path: str | Path, name: str | None = None,
                  standing=standing, fall=fall, standing_height=height, com_height=com_height,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
                  assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
-                 cpg_network=network, foot_boxes=boxes,
+                 cpg_network=network, foot_boxes=boxes, locked=locked,
                  engines={b: dict(s) for b, s in ENGINES.items()})
 
 

@@ -32,6 +32,7 @@ from locoframe.errors import ConfigError
 from locoframe.model.assets import AssetRoots
 from locoframe.model.foot_boxes import replace_foot_geometry
 from locoframe.model.geometry import Geom, is_collada, mesh_stl
+from locoframe.model.lock import lock_urdf
 from locoframe.model.reframe import shift_root_xml
 from locoframe.model.tree import RobotModel
 from locoframe.toml_text import toml_comment, toml_key, toml_pair
@@ -79,14 +80,18 @@ class ModelCopy:
 def plan_model_copy(model: RobotModel, roots: AssetRoots, visual_meshes: bool,
                     inertias: dict[str, np.ndarray] | None = None,
                     root_shift: np.ndarray | None = None,
-                    foot_boxes: dict[str, Geom] | None = None) -> ModelCopy:
+                    foot_boxes: dict[str, Geom] | None = None,
+                    locked: dict[str, float] | None = None) -> ModelCopy:
     """Resolve and check every file the model names (nothing is written); the copy's tree
     names each by its place in ``model/meshes/`` (a ``.dae`` as its ``.stl``), holds
     ``inertias`` (link -> inertia (3, 3) about the COM in the link frame) in place of the
     file's, ``foot_boxes`` (link -> box) as the only collision geometry of those links
     (:mod:`locoframe.model.foot_boxes`), and has its root origin moved by ``root_shift``
-    (:mod:`locoframe.model.reframe`)."""
+    (:mod:`locoframe.model.reframe`), and the ``locked`` joints (name -> standing angle) fixed
+    (:mod:`locoframe.model.lock`; URDF)."""
     tree, name, files = _copy_tree(model, roots, visual_meshes)
+    if locked:
+        lock_urdf(tree, model, locked)
     _set_inertias(tree, model.format, inertias or {})
     replace_foot_geometry(tree, model.format, foot_boxes or {})
     if root_shift is not None:
@@ -257,7 +262,7 @@ def write_package(d: Draft, out: str | Path, *, visual_meshes: bool = True,
                           field="name")
     check_out(out, force)
     copy = plan_model_copy(d.model, d.roots or AssetRoots.of(d.model.path), visual_meshes,
-                           d.inertias, d.root_shift, d.foot_boxes)
+                           d.inertias, d.root_shift, d.foot_boxes, d.locked)
     license_file = license_file or d.license
     pkg = f"locoframe_robot_{d.name}"
     root = out / pkg
