@@ -159,7 +159,8 @@ class SearchConfig(_EngineConfig):
     task: Literal["gait", "startup"] = Field(
         "gait", description="the sine gait, or the CPG start-up for --gait (thesis §4.4.2)")
     gait: str | None = Field(None, description="--task startup: the gait the CPG encodes")
-    frequency: float = Field(1.0, gt=0, le=5, description="Hz")
+    frequency: float | None = Field(None, gt=0, le=5, description="Hz (default: 1.0 Hz at "
+                                    "the robot's leg length, equal Froude number)")
     particles: int = Field(40, ge=2)
     iterations: int = Field(100, ge=1)
     duration: float = Field(10.0, gt=0, le=MAX_RUN_S, description="evaluation horizon, s")
@@ -327,7 +328,9 @@ def _parser() -> argparse.ArgumentParser:
     search = sub.add_parser("search", parents=[sim],
                             help="evolve a sine gait with the thesis' PSO (resumes in --out)")
     search.add_argument("--out", required=True, help="folder for evaluations, state, best.toml")
-    search.add_argument("--frequency", type=float, help="gait frequency, Hz (default 1.0)")
+    search.add_argument("--frequency", type=float, help="gait frequency, Hz (default: the "
+                        "HOAP-2's 1.0 Hz at the robot's leg length l, equal Froude number: "
+                        "1.0 Hz * sqrt(0.2405 m / l), rounded to 0.01 Hz; HOAP-2 1.0 Hz)")
     search.add_argument("--task", help="gait (default: the sine gait) or startup (the CPG's "
                                        "start from six postures for --gait, thesis §4.4.2)")
     search.add_argument("--gait", help="--task startup: gait name or .toml path (default: the "

@@ -171,3 +171,21 @@ def test_a_forward_fall_scores_only_what_was_walked_before_it(tmp_path) -> None:
     assert walk_fitness(0.8, True, 0.5, 1.0) == 0.0
     assert walk_fitness(1.5, True, 0.5, 1.0) == 0.25
     assert walk_fitness(0.8, False, 1.0, 1.0) == 0.8
+
+
+def test_the_default_frequency_is_1_hz_at_the_robots_leg_length(tmp_path) -> None:
+    """Without a frequency a search runs at 1.0 Hz sqrt(0.2405 m / l) (equal Froude number
+    with the HOAP-2 at 1.0 Hz), rounded to 0.01 Hz: the HOAP-2 gets 1.0 Hz back, the ToddlerBot
+    its own; best.toml and config.json carry it."""
+    import math
+
+    from locoframe.controllers.gait_bounds import leg_geometry
+    from locoframe.robot import load_robot
+
+    for name in ("hoap2", "toddlerbot"):
+        robot = load_robot(get_registry().robot_path(name))
+        want = round(1.0 * math.sqrt(0.2405 / leg_geometry(robot)[1]), 2)
+        run_search(tmp_path / name, iterations=1, robot=name, **{**TINY, "particles": 2})
+        assert load_gait(tmp_path / name / "best.toml").frequency_hz == want
+        assert json.loads((tmp_path / name / "config.json").read_text())["frequency_hz"] == want
+        assert (want == 1.0) == (name == "hoap2")

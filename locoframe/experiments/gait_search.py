@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from locoframe.analysis.search_plots import plot_convergence
+from locoframe.controllers.gait_bounds import froude_frequency
 from locoframe.controllers.sine import SineController, require_sine_roles, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.errors import ConfigError, LocoframeWarning
@@ -44,6 +45,7 @@ from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.records import SearchRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.registry import get_registry
+from locoframe.robot import Robot
 from locoframe.session import Session
 from locoframe.toml_text import toml_pair
 
@@ -60,6 +62,17 @@ def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]]
     hi = np.where(amp, hi * amplitude_scale, hi)
     periodic = np.array([k in ("knee.phase", "ankle_pitch.phase") for k in SEARCH_KEYS])
     return lo, hi, periodic
+
+
+#: The search's default frequency on the HOAP-2 (the thesis' searches at 1.0 Hz), Hz.
+SEARCH_HZ = 1.0
+
+
+def search_frequency(robot: Robot) -> float:
+    """The default search frequency: :data:`SEARCH_HZ` at ``robot``'s leg length, at equal
+    Froude number, f = 1.0 Hz · sqrt(0.2405 m / l), rounded to 0.01 Hz (the HOAP-2: 1.0 Hz;
+    docs/servo_and_gaits.md §5)."""
+    return round(froude_frequency(robot, SEARCH_HZ), 2)
 
 
 def walk_fitness(forward_m: float, fell: bool, survived: float, lunge_m: float) -> float:
@@ -113,7 +126,7 @@ class SearchRun:
     """
 
     def __init__(self, out: Path, *, backend: str = "mujoco", robot: str = "hoap2",
-                 frequency: float = 1.0, particles: int = 40, iterations: int = 100,
+                 frequency: float | None = None, particles: int = 40, iterations: int = 100,
                  horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
                  settings: dict[str, Any] | None = None, backends: list[str] | None = None,
                  initial: list[list[float]] | None = None, optimizer: str = "pso",
@@ -122,6 +135,7 @@ class SearchRun:
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
         ``initial``: start vectors for the first particles (e.g. known gaits).
         ``optimizer``: a registered optimiser (``pso``, the thesis', or ``cma``).
+        ``frequency``: Hz; by default :func:`search_frequency` (1.0 Hz on the HOAP-2).
         ``task``: ``gait`` (the sine gait at ``frequency``) or ``startup`` (the CPG start-up
         parameters for ``gait``, :mod:`locoframe.experiments.startup`; the frequency is the
         gait's; the network's own start-up is the first particle)."""
@@ -150,6 +164,8 @@ class SearchRun:
             keys: tuple[str, ...] = startup.STARTUP_KEYS
         elif task == "gait":
             require_sine_roles(model)  # before anything runs: a clear error, not fitness 0
+            if frequency is None:
+                self.frequency = frequency = search_frequency(model)
             lo, hi, periodic = search_bounds(amplitude_scale, self._gait_defaults["bounds"])
             start = seeded_particles(rng, particles // 3, lo, hi)
             keys = SEARCH_KEYS
