@@ -65,3 +65,11 @@ def locoframe_register_executors() -> list[type]:
     from locoframe.execution.ray_executor import RayExecutor
 
     return [SerialExecutor, ProcessExecutor, RayExecutor]
+
+
+@hookimpl
+def locoframe_register_commands() -> list[type]:
+    """The ``locoframe`` commands (docs/usage.md), one module each in :mod:`locoframe.commands`."""
+    from locoframe.commands import builtin_commands
+
+    return builtin_commands()

@@ -60,3 +60,9 @@ def locoframe_register_optimizers() -> list[type]:
 @hookspec
 def locoframe_register_executors() -> list[type]:
     """Executor classes (:class:`locoframe.execution.Executor`, each with a ``name``)."""
+
+
+@hookspec
+def locoframe_register_commands() -> list[type]:
+    """Command classes (subclasses of :class:`locoframe.commands.base.Command`, each with a
+    ``name``: ``locoframe NAME``; two words make a sub-command). docs/architecture.md."""

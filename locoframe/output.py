@@ -32,30 +32,9 @@ def print_plugins(table: dict[str, list[dict[str, Any]]]) -> None:
         console.print(t)
 
 
-def print_summary(command: str, result: dict[str, Any]) -> None:
-    """A key/value table; ``check`` gets one row per identity."""
-    if command == "check":
-        _print_check(result)
-        return
-    if command == "stability":
-        _print_stability(result)
-        return
-    if command == "report":
-        console.print(f"wrote {escape(result['html'])} and {escape(result['md'])}")
-        return
-    if command == "pick":
-        _print_pick(result)
-        return
-    if command == "search" and "postures" in result:
-        _print_startup(result)
-        return
-    if command == "stability-grid":
-        _print_grid(result)
-        return
-    if command == "transfer":
-        print_transfer(result)
-        return
-    t = Table(title=command)
+def print_table(title: str, result: dict[str, Any]) -> None:
+    """A key/value table of ``result`` (its ``engine``: backend and version)."""
+    t = Table(title=title)
     t.add_column("key")
     t.add_column("value")
     for k, v in result.items():
@@ -67,7 +46,7 @@ def print_summary(command: str, result: dict[str, Any]) -> None:
     console.print(t)
 
 
-def _print_check(result: dict[str, Any]) -> None:
+def print_check(result: dict[str, Any]) -> None:
     """``check``: the scenarios (a fall with its time), one row per identity, the notes."""
     title = f"check: {result['backend']} / {result['robot']}"
     if result.get("failed"):
@@ -144,7 +123,7 @@ def _interval(pair: Any) -> str:
 RANKING_ROWS = 10
 
 
-def _print_stability(result: dict[str, Any]) -> None:
+def print_stability(result: dict[str, Any]) -> None:
     """Success per force with intervals, the success-level table and the indicator ranking
     (a sweep that has nothing to rank: its warning first)."""
     if result.get("warning"):
@@ -191,7 +170,7 @@ def _print_stability(result: dict[str, Any]) -> None:
         console.print(escape(note))
 
 
-def _print_grid(result: dict[str, Any]) -> None:
+def print_grid(result: dict[str, Any]) -> None:
     """Per (γ_l, γ_f): the success-level forces and the paired tests against open loop."""
     levels = [f"{x:g}" for x in result["levels"]]
     base = ", ".join(_num(result["open_loop"]["success_levels"][k], "g") for k in levels)
@@ -210,7 +189,7 @@ def _print_grid(result: dict[str, Any]) -> None:
                       "): no success level or test; see each sweep's summary.json")
 
 
-def _print_pick(result: dict) -> None:
+def print_pick(result: dict) -> None:
     """``pick``: each re-checked candidate, and the one written."""
     t = Table(title=f"{result['search']}: {result['duration_s']:g} s on "
                     f"{', '.join(result['engines'])}")
@@ -229,7 +208,7 @@ def _print_pick(result: dict) -> None:
     console.print(f"wrote {escape(picked['file'])}" if picked else result["note"])
 
 
-def _print_startup(result: dict) -> None:
+def print_startup(result: dict) -> None:
     """``search --task startup``: the best, then every posture before and after."""
     console.print(f"{result['out']}: {result['iterations']} iterations, best fitness "
                   f"{result['best_fitness']:.4f} -> {escape(result['best'])}")

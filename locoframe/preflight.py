@@ -1,7 +1,8 @@
 """Checks before anything is simulated: everything a command will use, loaded and checked.
 
-The command line validates its options with the command's own model (:mod:`locoframe.cli`)
-and then calls :func:`check_command` before it starts an engine: the backend and its settings,
+The command line validates its options with the command's own model
+(:mod:`locoframe.commands`) and then calls the command's ``check`` (:func:`check_options` and
+the checks of this module it needs) before it starts an engine: the backend and its settings,
 the robot (spec and URDF), the gait, the controller with its parameters (reset once, which
 reads a CPG network file), the indicators, the limits that involve several options and the
 output folder. A problem is one :class:`~locoframe.errors.ConfigError` naming the file (the
@@ -43,11 +44,12 @@ CONTROLLER_OPTIONS = ("form", "network", "feedback_gains", "integrator")
 T = TypeVar("T")
 
 
-def check_command(command: str, cfg: Any) -> None:
-    """Load and check what ``command`` will use (``cfg``: its validated options, with
-    ``file_of(key)``); raises :class:`ConfigError` at the first problem."""
-    if command == "plugins":
-        return
+def check_options(cfg: Any, checks: Callable[[Registry, Robot, float], None] | None = None
+                  ) -> None:
+    """Load and check what a command will use (``cfg``: its validated options, with
+    ``file_of(key)``): the engine and its settings, ``backends``, ``video``, the robot and
+    its ``gaits``, then the command's own ``checks(registry, robot, timestep)``, then ``out``;
+    raises :class:`ConfigError` at the first problem."""
     reg = get_registry()
     dt = 0.001
     if hasattr(cfg, "backend_settings"):
@@ -58,43 +60,55 @@ def check_command(command: str, cfg: Any) -> None:
         _backends(reg, cfg)
     if getattr(cfg, "video", None) is not None:  # walk, render
         _video_file(cfg)
-    if getattr(cfg, "robot_command", None) == "check":  # the robot, not yet its engines
-        _named(cfg, "target", lambda: load_robot(reg.robot_path(cfg.target)))
-    if not hasattr(cfg, "robot"):  # robot init: its own loading
-        if getattr(cfg, "out", None) is not None:
-            _out_folder(cfg)
-        return
-    robot = _named(cfg, "robot", lambda: load_robot(reg.robot_path(cfg.robot)))
-    for key in ("gaits", "initial_gaits"):  # transfer, search: gait names or .toml paths
-        for name in getattr(cfg, key, None) or []:
-            _named(cfg, key, lambda n=name: resolve_gait(robot, n))
-    if command in ("walk", "stability", "compare", "cpg-plot"):
-        gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
-        if command == "cpg-plot":
-            params = {k: getattr(cfg, k) for k in ("form", "integrator")
-                      if getattr(cfg, k) is not None}
-            ctrl = _controller(reg, cfg, "cpg", params, robot, gait, dt)
-            _kick(cfg, ctrl)
-        else:
-            ctrl = _controller(reg, cfg, cfg.controller, None, robot, gait, dt)
-        for name in getattr(cfg, "indicators", None) or []:
-            _named(cfg, "indicators", lambda n=name: reg.get("indicators", n))
-        if command == "walk" and cfg.out is not None and cfg.sample_after >= cfg.duration:
-            raise ConfigError(
-                f"{cfg.sample_after!r} s is not before the end of the walk ({cfg.duration!r} s, "
-                "duration): nothing would be sampled; allowed: 0 <= sample_after < duration",
-                file=cfg.file_of("sample_after"), field="sample_after")
-        if command == "walk":
-            _pushes_start(cfg)
-        if command == "stability":
-            from locoframe.experiments.stability import sweep_forces
-
-            _run_length(cfg, gait)
-            _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
-    if command == "search":
-        _search_task(cfg, robot)
+    if hasattr(cfg, "robot"):
+        robot = _named(cfg, "robot", lambda: load_robot(reg.robot_path(cfg.robot)))
+        for key in ("gaits", "initial_gaits"):  # transfer, search: gait names or .toml paths
+            for name in getattr(cfg, key, None) or []:
+                _named(cfg, key, lambda n=name: resolve_gait(robot, n))
+        if checks is not None:
+            checks(reg, robot, dt)
     if getattr(cfg, "out", None) is not None:
         _out_folder(cfg)
+
+
+def check_target(cfg: Any) -> None:
+    """``robot check TARGET``: the robot loads (not yet on its engines)."""
+    reg = get_registry()
+    _named(cfg, "target", lambda: load_robot(reg.robot_path(cfg.target)))
+
+
+def check_controlled(cfg: Any, reg: Registry, robot: Robot, dt: float) -> SineGait:
+    """The gait, the controller with its parameters and the indicators of ``cfg``; the gait."""
+    gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
+    _controller(reg, cfg, cfg.controller, None, robot, gait, dt)
+    for name in getattr(cfg, "indicators", None) or []:
+        _named(cfg, "indicators", lambda n=name: reg.get("indicators", n))
+    return gait
+
+
+def check_cpg_plot(cfg: Any, reg: Registry, robot: Robot, dt: float) -> None:
+    """``cpg-plot``: the gait, the CPG with ``--form`` and ``--integrator``, the kick."""
+    gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
+    params = {k: getattr(cfg, k) for k in ("form", "integrator") if getattr(cfg, k) is not None}
+    _kick(cfg, _controller(reg, cfg, "cpg", params, robot, gait, dt))
+
+
+def check_walk(cfg: Any) -> None:
+    """``walk``: something is sampled with ``--out``; a push can start within the walk."""
+    if cfg.out is not None and cfg.sample_after >= cfg.duration:
+        raise ConfigError(
+            f"{cfg.sample_after!r} s is not before the end of the walk ({cfg.duration!r} s, "
+            "duration): nothing would be sampled; allowed: 0 <= sample_after < duration",
+            file=cfg.file_of("sample_after"), field="sample_after")
+    _pushes_start(cfg)
+
+
+def check_sweep(cfg: Any, gait: SineGait) -> None:
+    """``stability``: the run length fits and the force levels are valid for the robot."""
+    from locoframe.experiments.stability import sweep_forces
+
+    _run_length(cfg, gait)
+    _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
 
 
 def _pushes_start(cfg: Any) -> None:
@@ -111,7 +125,7 @@ def _pushes_start(cfg: Any) -> None:
             "with --push", file=cfg.file_of("push"), field="push")
 
 
-def _search_task(cfg: Any, robot: Any) -> None:
+def check_search_task(cfg: Any, robot: Any) -> None:
     """``--task startup`` needs a gait and the robot's start-up postures; ``--gait`` is its.
     A gait search needs the robot's fixed gait values and bounds."""
     if cfg.task != "startup":

@@ -65,7 +65,7 @@ from locoframe.plugin_guard import describe as _why
 from locoframe.plugin_guard import run_plugin_code
 
 KINDS = ("backends", "controllers", "indicators", "perturbations", "robots", "optimizers",
-         "executors")
+         "executors", "commands")
 
 #: Backends locoframe knows by name, and how to install each.
 BACKEND_PACKAGES = {
@@ -83,6 +83,7 @@ BASES = {
     "indicators": "locoframe.indicator:Indicator",
     "perturbations": "locoframe.perturbation:Perturbation",
     "executors": "locoframe.execution.executors:Executor",
+    "commands": "locoframe.commands.base:Command",
 }
 
 #: Plugin name of locoframe's own hooks (:mod:`locoframe.builtins`): it wins a taken name.

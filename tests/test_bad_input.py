@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from locoframe import cli
+from locoframe.commands.stability import parse_forces
 from locoframe.registry import get_registry
 
 HOAP2 = Path(get_registry().robot_path("hoap2")).parent
@@ -448,36 +449,13 @@ def test_good_input_gets_through(argv, assets, tmp_path, capsys, no_simulation) 
     assert no_simulation == [argv[0]]
 
 
-def test_each_command_model_takes_exactly_its_options() -> None:
-    """Every option of a subcommand is a key of its model (else it could not be passed), and
-    every model key but the engine's tables is an option (else the model allows unused keys)."""
-    def dests(parser: argparse.ArgumentParser) -> set[str]:  # nested subcommands: the union
-        out = set()
-        for a in parser._actions:
-            if isinstance(a, argparse._SubParsersAction):
-                out |= {a.dest}.union(*(dests(p) for p in a.choices.values()))
-            elif a.dest not in ("help", "config"):
-                out.add(a.dest)
-        return out
-
-    parser = cli._parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    assert set(sub.choices) == set(cli.COMMAND_CONFIGS)
-    for command, p in sub.choices.items():
-        options = dests(p)
-        keys = {f.alias or n for n, f in cli.COMMAND_CONFIGS[command].model_fields.items()}
-        assert options <= keys, (command, options - keys)
-        assert keys - options <= {"backend_settings", "controller_params"}, (command,
-                                                                           keys - options)
-
-
 @pytest.mark.parametrize(("text", "levels"), [
     ("0", [0.0]), ("0,0.5,1", [0.0, 0.5, 1.0]), (" 1 , 2 ", [1.0, 2.0]), ("1,1", [1.0, 1.0]),
     ("nan", [pytest.approx(float("nan"), nan_ok=True)]),
 ])
 def test_parse_forces(text, levels) -> None:
     """Text to numbers only: finite, >= 0 and distinct are the model's (tested above)."""
-    assert cli.parse_forces(text) == levels
+    assert parse_forces(text) == levels
 
 
 @pytest.mark.parametrize(("text", "needle"), [
@@ -486,7 +464,7 @@ def test_parse_forces(text, levels) -> None:
 ])
 def test_parse_forces_rejects(text, needle) -> None:
     with pytest.raises(argparse.ArgumentTypeError) as info:
-        cli.parse_forces(text)
+        parse_forces(text)
     assert needle in str(info.value)
 
 

@@ -15,8 +15,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from locoframe.cli import main, parse_forces
+from locoframe.cli import main
 from locoframe.cli import run as cli_run
+from locoframe.commands.stability import parse_forces
 from locoframe.errors import ConfigError
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry

@@ -299,13 +299,14 @@ def print_gait(result: dict[str, Any]) -> None:
     print(f"{result['wall_time_s']:.0f} s")
 
 
-def gait_command(cfg: Any, target: str, command: str) -> tuple[dict[str, Any], int]:
-    """``robot gait`` (or ``robot init --gait``) from the command's options: the result and
-    the exit status (1 when no candidate walks)."""
+def gait_command(cfg: Any, target: str, command: str, *, own: bool = True
+                 ) -> tuple[dict[str, Any], int]:
+    """``robot gait`` (or ``robot init --gait``, ``own=False``: its ``--out`` and ``--name``
+    are the package's) from the command's options: the result and the exit status (1 when no
+    candidate walks)."""
     given = {"particles": cfg.particles, "iterations": cfg.iterations,
              "horizon_s": cfg.duration, "top": cfg.top}
     budget = Budget(**{k: v for k, v in given.items() if v is not None})
-    own = cfg.robot_command == "gait"  # init's --out and --name are the package's
     result = robot_gait(target, backend=cfg.backend, budget=budget, frequency=cfg.frequency,
                         seed=cfg.seed, workers=cfg.workers, out=cfg.out if own else None,
                         name=cfg.name if own else None, force=cfg.force, command=command,

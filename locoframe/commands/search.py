@@ -1,0 +1,85 @@
+"""``locoframe search``: evolve a sine gait (or the CPG's start-up) with an optimiser."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import Field
+
+from locoframe.commands.base import Command, Invocation
+from locoframe.commands.options import CommandConfig, EngineOptions, ExecutorOptions, SeedOption
+from locoframe.preflight import MAX_RUN_S
+
+
+class SearchConfig(ExecutorOptions, SeedOption, EngineOptions, CommandConfig):
+    """``search``."""
+
+    out: str = Field(description="folder for evaluations, state, best.toml")
+    frequency: float = Field(1.0, gt=0, le=5, description="gait frequency, Hz")
+    task: Literal["gait", "startup"] = Field(
+        "gait", description="gait (the sine gait) or startup (the CPG's start from six "
+        "postures for --gait, thesis §4.4.2)")
+    gait: str | None = Field(None, description="--task startup: gait name or .toml path "
+                                               "(default: the robot's)")
+    particles: int = Field(40, ge=2, description="swarm size")
+    iterations: int = Field(100, ge=1, description="PSO iterations")
+    duration: float = Field(10.0, gt=0, le=MAX_RUN_S, description="evaluation horizon, s")
+    backends: list[str] | None = Field(
+        None, description="score every candidate on these engines; fitness = the minimum")
+    optimizer: str = Field("pso", description="pso (the thesis') or cma (CMA-ES)")
+    initial_gaits: list[str] | None = Field(
+        None, description="gait names or .toml paths that seed the first particles")
+
+
+def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
+    """Search vectors of the ``--initial-gaits`` (the robot's gait names or .toml paths)."""
+    if not cfg.initial_gaits:
+        return None
+    from locoframe.registry import get_registry
+    from locoframe.robot import load_robot
+    from locoframe.session import resolve_gait
+
+    robot = load_robot(get_registry().robot_path(cfg.robot))
+    return [resolve_gait(robot, g)[1].to_vector() for g in cfg.initial_gaits]
+
+
+class Search(Command):
+    """The search in ``--out`` (resumes); the best fitness and gait."""
+
+    name = "search"
+    help = "evolve a sine gait with the thesis' PSO (resumes in --out)"
+    Config = SearchConfig
+
+    def check(self, cfg: Any) -> None:
+        from locoframe.preflight import check_options, check_search_task
+
+        check_options(cfg, lambda reg, robot, dt: check_search_task(cfg, robot))
+
+    def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
+        from locoframe.experiments.gait_search import run_search
+
+        pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
+                         frequency=cfg.frequency, particles=cfg.particles,
+                         iterations=cfg.iterations, horizon_s=cfg.duration,
+                         seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
+                         address=cfg.address, backends=cfg.backends,
+                         initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
+                         settings=cfg.backend_settings, quiet=cfg.json_output,
+                         task=cfg.task, gait=cfg.gait, provenance=how.provenance())
+        best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
+        result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
+                  "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}
+        if cfg.task == "startup":  # each posture before (the network's own) and after
+            from locoframe.experiments.startup import write_startup_report
+
+            result["postures"] = write_startup_report(Path(cfg.out), pso.g_best.tolist())
+        return result
+
+    def show(self, cfg: Any, result: dict[str, Any]) -> None:
+        from locoframe.output import print_startup, print_table
+
+        if "postures" in result:
+            print_startup(result)
+        else:
+            print_table(self.name, result)
