@@ -17,9 +17,9 @@ import types
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, create_model
 from pydantic.fields import FieldInfo
 
 from locoframe.config import load_toml, validate
@@ -27,14 +27,18 @@ from locoframe.errors import ConfigError
 from locoframe.preflight import CONTROLLER_OPTIONS, MAX_RUN_S
 from locoframe.render.config import VideoSize
 
+if TYPE_CHECKING:
+    from locoframe.render.video import RenderOptions
+
 
 @dataclass(frozen=True)
 class Cli:
     """How a field appears on the command line, where its type does not say it all.
 
     ``parse``: text to value (an :class:`argparse.ArgumentTypeError` is the one-line error);
-    ``positional``: an argument without ``--``; ``file_only``: a table of ``--config`` files,
-    not an option; ``repeat``: the option may be given several times (a list);
+    ``positional``: an argument without ``--``; ``file_only``: a key of ``--config`` files
+    only, not an option (a table such as ``backend_settings``; :func:`in_files_only`);
+    ``repeat``: the option may be given several times (a list);
     ``default_text``: the default as shown in the help; ``metavar``: argparse's.
     """
 
@@ -144,6 +148,20 @@ class VideoOptions(BaseModel):
     renderer: Literal["tiny", "mujoco"] = Field(
         "tiny", description="tiny (PyBullet's TinyRenderer, no GPU) or mujoco (MuJoCo's own "
         "renderer, needs EGL)")
+
+    def render_options(self) -> RenderOptions:
+        """The video's :class:`~locoframe.render.video.RenderOptions`."""
+        from locoframe.render.video import RenderOptions
+
+        return RenderOptions(width=self.video_size[0], height=self.video_size[1],
+                             renderer=self.renderer)
+
+
+def in_files_only(model: type[BaseModel]) -> type[BaseModel]:
+    """A mixin with the fields of ``model``, each a ``--config`` key only (no option)."""
+    fields: dict[str, Any] = {name: (Annotated[info.annotation, Cli(file_only=True)], info)
+                              for name, info in model.model_fields.items()}
+    return create_model(f"{model.__name__}InFiles", **fields)
 
 
 def cli_of(info: FieldInfo) -> Cli:

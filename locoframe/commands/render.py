@@ -29,7 +29,6 @@ class Render(Command):
     Config = RenderConfig
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
-        from locoframe.render.config import render_options
         from locoframe.render.runs import render_runs
 
-        return render_runs(cfg.runs, Path(cfg.video), options=render_options(cfg))
+        return render_runs(cfg.runs, Path(cfg.video), options=cfg.render_options())

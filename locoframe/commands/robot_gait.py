@@ -11,10 +11,11 @@ from locoframe.commands.options import ROBOT_HELP, Cli, CommandConfig, SeedOptio
 from locoframe.preflight import MAX_RUN_S
 
 
-class RobotGaitConfig(WorkersOption, SeedOption, CommandConfig):
-    """``robot gait``: the budget options left out take :class:`Budget`'s defaults."""
+class GaitBudget(WorkersOption, SeedOption):
+    """The engine and budget of a gait search (``robot gait``; ``robot init --gait`` reads
+    them from its ``--config`` file): those left out take
+    :class:`~locoframe.experiments.robot_gait.Budget`'s defaults."""
 
-    target: Annotated[str, Cli(positional=True)] = Field(description=ROBOT_HELP)
     backend: str = Field("mujoco", description="physics engine")
     frequency: float | None = Field(None, gt=0, le=5, description="Hz (default: the HOAP-2's "
                                     "0.75 Hz at equal Froude number)")
@@ -24,6 +25,12 @@ class RobotGaitConfig(WorkersOption, SeedOption, CommandConfig):
                                                     "(default 10)")
     duration: float | None = Field(None, gt=0, le=MAX_RUN_S, description="search and pick "
                                    "horizon, s (default 20)")
+
+
+class RobotGaitConfig(GaitBudget, CommandConfig):
+    """``robot gait``."""
+
+    target: Annotated[str, Cli(positional=True)] = Field(description=ROBOT_HELP)
     out: str | None = Field(None, description="keep the search in this folder (resumes; "
                                               "default: a temporary one)")
     name: str | None = Field(None, description="the gait's name (default "

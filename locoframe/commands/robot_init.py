@@ -8,11 +8,12 @@ from typing import Annotated, Any
 from pydantic import Field
 
 from locoframe.commands.base import Command, Invocation
-from locoframe.commands.options import Cli, CommandConfig
+from locoframe.commands.options import Cli, CommandConfig, in_files_only
+from locoframe.commands.robot_gait import GaitBudget, RobotGaitConfig
 
 
-class RobotInitConfig(CommandConfig):
-    """``robot init``."""
+class RobotInitConfig(in_files_only(GaitBudget), CommandConfig):  # type: ignore[misc]
+    """``robot init``; ``--gait`` takes its engine and budget from the ``--config`` file."""
 
     model: Annotated[str, Cli(positional=True)] = Field(
         description="the robot's URDF or MJCF file")
@@ -59,10 +60,10 @@ class RobotInit(Command):
             _print_init(result)
         if not cfg.gait:
             return result
-        from locoframe.commands.robot_gait import RobotGaitConfig
         from locoframe.experiments.robot_gait import gait_command
 
-        budget = RobotGaitConfig.model_validate({"target": result["spec"],
+        given = {k: getattr(cfg, k) for k in GaitBudget.model_fields}
+        budget = RobotGaitConfig.model_validate({**given, "target": result["spec"],
                                                  "json": cfg.json_output, "force": cfg.force})
         found, _ = gait_command(budget, result["spec"], how.command_line(), own=False)
         return result | {"gait": found}

@@ -64,8 +64,6 @@ class Walk(Command):
         check_options(cfg, checks)
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
-        from locoframe.render.config import render_options
-
         if cfg.side_by_side:
             from locoframe.render.runs import walk_side_by_side
 
@@ -74,7 +72,7 @@ class Walk(Command):
                 duration_s=cfg.duration, seed=cfg.seed, video=cfg.video, out=cfg.out,
                 controller_params=cfg.controller_parameters(),
                 settings={cfg.backend: cfg.backend_settings}, perturbations=_pushes(cfg),
-                fps=cfg.fps, options=render_options(cfg))
+                fps=cfg.fps, options=cfg.render_options())
         from locoframe.experiments.walk import walk
         from locoframe.session import Session
 
@@ -86,7 +84,7 @@ class Walk(Command):
                 out=Path(cfg.out) if cfg.out else None, indicators=cfg.indicators,
                 sample_after_s=cfg.sample_after, max_cycles=cfg.max_cycles,
                 perturbations=_pushes(cfg), video=Path(cfg.video) if cfg.video else None,
-                fps=cfg.fps, video_options=render_options(cfg))
+                fps=cfg.fps, video_options=cfg.render_options())
         finally:
             session.close()
 

@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, BeforeValidator
 
-from locoframe.render.video import DEFAULT_SIZE, VIDEO_SUFFIXES, RenderOptions
+from locoframe.render.video import VIDEO_SUFFIXES
 
 
 def _video_file(value: str) -> str:
@@ -42,10 +42,3 @@ def _even_size(value: tuple[int, int]) -> tuple[int, int]:
 VideoFile = Annotated[str, AfterValidator(_video_file)]
 #: A pane size in pixels, ``WIDTHxHEIGHT``.
 VideoSize = Annotated[tuple[int, int], BeforeValidator(_size_text), AfterValidator(_even_size)]
-
-
-def render_options(cfg: Any) -> RenderOptions:
-    """The :class:`RenderOptions` of a command's validated options (``video_size``)."""
-    width, height = getattr(cfg, "video_size", None) or DEFAULT_SIZE
-    return RenderOptions(width=width, height=height,
-                         renderer=getattr(cfg, "renderer", None) or "tiny")
