@@ -23,6 +23,7 @@ from locoframe.commands.base import Command, Invocation
 from locoframe.commands.options import CommandConfig, add_options, options, read_config
 from locoframe.errors import ConfigError, LocoframeError, LocoframeWarning
 from locoframe.json_safe import json_safe
+from locoframe.plugin_guard import describe, run_plugin_code
 from locoframe.quiet import flush_c_stdio
 
 #: The commands of ``locoframe --help``, grouped (a plugin's command joins its ``group``).
@@ -54,6 +55,8 @@ def commands() -> dict[str, type[Command]]:
 def _parser(registered: dict[str, type[Command]] | None = None) -> argparse.ArgumentParser:
     """The parser of every command in ``registered`` (default: :func:`commands`)."""
     registered = commands() if registered is None else registered
+    made = {name: _options_of(name, cls) for name, cls in registered.items()}
+    registered = {name: cls for name, cls in registered.items() if made[name] is not None}
     p = _Parser(prog="locoframe", usage="locoframe [-h] COMMAND ...",
                 description="Biped locomotion experiments (the thesis' sine and CPG gaits, "
                 "stability under pushes) on MuJoCo, PyBullet and DART.",
@@ -71,12 +74,30 @@ def _parser(registered: dict[str, type[Command]] | None = None) -> argparse.Argu
                 parent = sub.add_parser(head, help=PARENT_HELP.get(head, ", ".join(words)))
                 nested[head] = parent.add_subparsers(dest=f"{head}_command", required=True)
             where = nested[head]
-        cmd = where.add_parser(leaf or name, help=cls.help)
-        cmd.add_argument("--config", help="TOML file with the same keys as the options")
-        add_options(cmd, cls.Config)
+        cmd = where.add_parser(leaf or name, help=cls.help, parents=[made[name]])
         cmd.set_defaults(command_class=cls)
     p.epilog = _command_groups(sub, registered)
     return p
+
+
+def _options_of(name: str, cls: type[Command]) -> argparse.ArgumentParser | None:
+    """The options of command ``name``, or ``None`` (with a warning) when its ``Config``
+    cannot make them: a broken plugin's command is left out, the others keep working."""
+    opts = argparse.ArgumentParser(add_help=False)
+    opts.add_argument("--config", help="TOML file with the same keys as the options")
+
+    def build() -> None:
+        if not (isinstance(cls.Config, type) and issubclass(cls.Config, CommandConfig)):
+            raise TypeError(f"its Config is {cls.Config!r}, not a CommandConfig subclass")
+        add_options(opts, cls.Config)
+
+    _, exc = run_plugin_code(build)
+    if exc is not None:
+        warnings.warn(f"command {name!r} ({cls.__module__}.{cls.__qualname__}) is left out: "
+                      f"its options cannot be made: {describe(exc)}", LocoframeWarning,
+                      stacklevel=2)
+        return None
+    return opts
 
 
 def _command_groups(sub: argparse._SubParsersAction, registered: dict[str, type[Command]]

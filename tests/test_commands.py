@@ -164,3 +164,29 @@ def test_builtin_commands_are_registered_like_plugins() -> None:
             "report", "pick", "render", "cpg-plot", "robot init", "robot check",
             "robot gait"} <= names
     assert get_registry().get("commands", "walk").Config.model_fields["duration"].default == 20
+
+
+class Broken(Command):
+    """A plugin's command whose options cannot be made."""
+
+    name = "broken"
+    help = "cannot be parsed"
+    Config = dict  # type: ignore[assignment]
+
+
+class BrokenPlugin:
+    @hookimpl
+    def locoframe_register_commands(self) -> list[type]:
+        return [Broken]
+
+
+def test_a_command_whose_options_cannot_be_made_is_left_out(with_hello, capfd) -> None:
+    """One warning line names it; every other command still works."""
+    with_hello.register(BrokenPlugin(), name="broken_plugin", distribution="locoframe-broken")
+    status, out, err = _main(["hello", "--json"], capfd)
+    assert status == 0 and json.loads(out)["greetings"] == ["hello world"]
+    assert err.splitlines() == [f"locoframe: warning: command 'broken' ({__name__}.Broken) is "
+                                "left out: its options cannot be made: TypeError: its Config "
+                                "is <class 'dict'>, not a CommandConfig subclass"]
+    status, _, err = _main(["broken"], capfd)
+    assert status == 2 and "invalid choice: 'broken'" in err

@@ -2,7 +2,7 @@
 
 A command is a class with a ``name`` (``"walk"``; two words for a sub-command:
 ``"robot init"``), a one-line ``help``, its ``group`` in ``locoframe --help``, its options as a
-config model (``Config``, :mod:`locoframe.commands.options`) and three steps the command line
+config model (``Config``, :mod:`locoframe.commands.options`) and four steps the command line
 (:mod:`locoframe.cli`) calls in order: :meth:`Command.check` before anything is simulated,
 :meth:`Command.run` for the result (the ``--json`` object), :meth:`Command.show` for the
 human-readable text, and :meth:`Command.exit_status`. docs/architecture.md, "a command".
