@@ -64,12 +64,12 @@ def _parser(registered: dict[str, type[Command]] | None = None) -> argparse.Argu
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", prog="locoframe",
                            help=argparse.SUPPRESS)
     nested: dict[str, Any] = {}
-    for name, cls in sorted(registered.items()):
+    for name, cls in registered.items():
         head, _, leaf = name.partition(" ")
         where = sub
         if leaf:
             if head not in nested:
-                words = [n.partition(" ")[2] for n in sorted(registered)
+                words = [n.partition(" ")[2] for n in registered
                          if n.startswith(head + " ")]
                 parent = sub.add_parser(head, help=PARENT_HELP.get(head, ", ".join(words)))
                 nested[head] = parent.add_subparsers(dest=f"{head}_command", required=True)
@@ -106,7 +106,7 @@ def _command_groups(sub: argparse._SubParsersAction, registered: dict[str, type[
     helps = {a.dest: a.help for a in sub._choices_actions}
     groups = {group: list(names) for group, names in COMMAND_GROUPS.items()}
     listed = {n for names in groups.values() for n in names}
-    for name, cls in sorted(registered.items()):
+    for name, cls in registered.items():
         head = name.partition(" ")[0]
         if head not in listed:
             groups.setdefault(cls.group, []).append(head)
