@@ -488,12 +488,13 @@ def test_asset_root_must_be_a_folder(tmp_path, capsys) -> None:
 
 
 def test_joints_whose_names_give_one_key_keep_a_role_each(tmp_path) -> None:
-    """``arm-1``, ``arm_1`` and ``Arm 1`` all sanitise to ``arm_1``: three roles, not one."""
+    """``arm-1``, ``arm_1`` and ``Arm 1`` all sanitise to ``arm_1``: three roles, not one
+    (arms heavy enough that robot init keeps their joints, docs/robots.md §2)."""
     from locoframe.robot_init import draft
 
     path = _model(tmp_path)
     arms = "".join(
-        f'<link name="arm{k}"><inertial><mass value="0.01"/><inertia ixx="1e-6" iyy="1e-6" '
+        f'<link name="arm{k}"><inertial><mass value="0.2"/><inertia ixx="1e-6" iyy="1e-6" '
         f'izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link><joint name="{name}" '
         f'type="revolute"><parent link="torso"/><child link="arm{k}"/><axis xyz="0 1 0"/>'
         '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
