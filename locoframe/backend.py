@@ -25,9 +25,12 @@ from typing import Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from locoframe.errors import ConfigError
 from locoframe.robot import Robot
+from locoframe.world import GRAVITY, World
 
-GRAVITY = 9.81  # m/s^2, magnitude; the gravity vector is (0, 0, -GRAVITY)
+__all__ = ["GRAVITY", "Backend", "BackendSettings", "Bodies", "Contacts", "ExternalForces",
+           "Snapshot", "World"]
 
 
 @dataclass(frozen=True)
@@ -92,6 +95,8 @@ class Snapshot:
     external: ExternalForces
     link_pos: np.ndarray | None = None  # (n, 3) link frame origins (URDF frames)
     link_rot: np.ndarray | None = None  # (n, 3, 3) link frame orientations, world axes
+    #: (3,) gravity, m/s^2, where it is not (0, 0, -GRAVITY) (an incline: docs/physics.md §5)
+    gravity: np.ndarray | None = None
 
 
 #: Physics step bounds, s. Below 1 µs even a one-second run is a million steps; above 20 ms
@@ -111,7 +116,8 @@ class BackendSettings(BaseModel):
 
 
 class Backend(ABC):
-    """One physics engine, holding one robot on flat ground (z = 0).
+    """One physics engine, holding one robot on the ground of a :class:`~locoframe.world.World`
+    (flat at z = 0 by default; ``load(robot, world)``).
 
     Per-step methods are plain method calls; ``snapshot`` is the expensive full read.
     """
@@ -119,6 +125,9 @@ class Backend(ABC):
     name: ClassVar[str]
     distribution: ClassVar[str]
     Settings: ClassVar[type[BackendSettings]] = BackendSettings
+    #: What of the world ``set_world`` can change once loaded (:mod:`locoframe.world`'s
+    #: ``GRAVITY_CHANGE``, ``FRICTION_CHANGE``, ``BOXES_CHANGE``); declared by each engine.
+    world_changes: ClassVar[frozenset[str]] = frozenset()
 
     def __init__(self, settings: BackendSettings | dict[str, Any] | None = None):
         if isinstance(settings, BackendSettings):
@@ -126,6 +135,34 @@ class Backend(ABC):
         else:
             self.settings = self.Settings.model_validate(settings or {})
         self.robot: Robot | None = None
+        #: the ground being simulated, and the one it was loaded with (each run starts from it)
+        self.world = self.base_world = World()
+
+    @property
+    def gravity(self) -> np.ndarray:
+        """Gravity (3,), m/s^2, in the ground frame."""
+        return self.world.gravity_vector()
+
+    def set_world(self, world: World) -> None:
+        """Build ``world`` in place of the present one, from the next step on; nothing happens
+        if it is the same world. Gravity and friction may change during a run; other boxes
+        rebuild the engine's world, so ``reset`` must come before the next step (perturbations
+        change them before the robot is placed). A change the engine did not declare in
+        ``world_changes`` is refused."""
+        if world == self.world:
+            return
+        missing = world.changes(self.world) - self.world_changes
+        if missing:
+            raise ConfigError(f"{self.name}: cannot change the world's "
+                              f"{', '.join(sorted(missing))} once loaded; it can change: "
+                              f"{', '.join(sorted(self.world_changes)) or 'nothing'}",
+                              field="world")
+        self._engine_world(world)
+        self.world = world
+
+    def _engine_world(self, world: World) -> None:
+        """Make the engine's ground ``world`` (the plugin's part of ``set_world``)."""
+        raise NotImplementedError(f"{self.name}: no world changes")
 
     @property
     def dt(self) -> float:
@@ -138,8 +175,9 @@ class Backend(ABC):
         """Version string of the physics engine."""
 
     @abstractmethod
-    def load(self, robot: Robot) -> None:
-        """Load ``robot`` with a floating base above a ground plane."""
+    def load(self, robot: Robot, world: World | None = None) -> None:
+        """Load ``robot`` with a floating base above the ground of ``world`` (default: flat
+        ground at z = 0, ``World()``)."""
 
     @abstractmethod
     def reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:

@@ -308,7 +308,8 @@ class BackendCore(Backend):
                           ang_vel=pre.ang_vel, inertia=pre.inertia,
                           lin_acc=(lin1 - pre.lin_vel) / dt, ang_acc=(ang1 - pre.ang_vel) / dt),
             contacts=self.contacts(), external=self._applied,
-            link_pos=pre.link_pos, link_rot=pre.link_rot)
+            link_pos=pre.link_pos, link_rot=pre.link_rot,
+            gravity=None if self.world.flat else self.world.gravity_vector())
         self._cache = snap
         return snap
 

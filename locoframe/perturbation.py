@@ -1,4 +1,5 @@
-"""The Perturbation interface: something that changes the world or acts on the robot each step."""
+"""The Perturbation interface: something that changes the world, what the controller reads, or
+acts on the robot each step."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pydantic import BaseModel, ConfigDict
 
 from locoframe.backend import Backend
 from locoframe.robot import Robot
+from locoframe.world import World
 
 
 class PerturbationParams(BaseModel):
@@ -19,16 +21,36 @@ class PerturbationParams(BaseModel):
 
 
 class Perturbation(ABC):
-    """``reset`` once per run (may change the world), ``apply`` before every step, ``log`` after."""
+    """Per run: ``world`` (the ground, before the robot is placed), ``reset`` (after it has
+    settled), ``sensors`` (what the controller will read); ``apply`` before every step;
+    ``log`` after. The level a sweep varies is the Params field named by ``level``, in the
+    unit ``unit``."""
 
     name: ClassVar[str]
     Params: ClassVar[type[PerturbationParams]] = PerturbationParams
+    #: the Params field ``locoframe stability --perturbation NAME --levels`` sweeps, and its unit
+    level: ClassVar[str | None] = None
+    unit: ClassVar[str] = ""
+    #: other names a stored sweep may use for it
+    aliases: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, params: PerturbationParams | dict[str, Any] | None = None):
         if isinstance(params, PerturbationParams):
             self.params = params
         else:
             self.params = self.Params.model_validate(params or {})
+
+    def world(self, world: World, rng: np.random.Generator, robot: Robot) -> World:
+        """The ground for this run, given the one before (the backend's base world, or what
+        the perturbations before this one made of it); called before the robot is placed,
+        with the stream ``reset`` gets afterwards. Default: unchanged."""
+        return world
+
+    def sensors(self, sensors: Any) -> Any:
+        """What the controller reads (``q``, ``qd``, ``foot_loads``, ``imu`` methods, as
+        :class:`locoframe.sensors.RobotSensors`): ``sensors`` or a wrapper of it, after
+        ``reset``. Default: unchanged."""
+        return sensors
 
     @abstractmethod
     def reset(self, rng: np.random.Generator, backend: Backend, robot: Robot) -> None:

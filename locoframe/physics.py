@@ -1,6 +1,9 @@
 """Whole-body quantities from a snapshot: CoM, CoP, ZMP, CMP, FRI; identities of docs/physics.md §2.
 
-All on flat ground z = 0, world frame. ``g`` is the magnitude of gravity. Equations:
+All on the floor plane z = 0 of the ground frame (:mod:`locoframe.world`). ``g`` is gravity:
+(0, 0, −g) on flat ground, any vector with g_z < 0 on an incline (the snapshot's ``gravity``;
+docs/physics.md §5), where every point below lies in the floor's contact plane and the
+formulas hold with the vector g in place of −g ẑ. Equations:
 
 * CoP from contacts (5.2, contact-wrench form valid for contact points off z = 0):
   p_x = −M_Oy / F_z, p_y = M_Ox / F_z with M_O = Σ q_j × f_j (h = 0).
@@ -21,6 +24,11 @@ from locoframe.backend import GRAVITY, Snapshot
 from locoframe.rotations import cross
 
 Z = np.array([0.0, 0.0, 1.0])
+
+
+def gravity_of(snap: Snapshot) -> np.ndarray:
+    """Gravity (3,) of the snapshot's world."""
+    return -GRAVITY * Z if snap.gravity is None else snap.gravity
 
 
 def com(snap: Snapshot) -> np.ndarray:
@@ -70,10 +78,11 @@ def cop_points(snap: Snapshot) -> np.ndarray:
 def dynamic_wrench(snap: Snapshot, *, with_push: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """The ground wrench the dynamics require: force (3,) and moment about the origin (3,).
 
-    F = Σ m_i (a_i + g ẑ) − F_e;  M_O = L̇_O + Σ r_i × m_i g ẑ − Σ (r_e × F_e).
+    F = Σ m_i (a_i − g) − F_e;  M_O = L̇_O − Σ r_i × m_i g − Σ (r_e × F_e)  (g = −g ẑ flat).
     """
     b = snap.bodies
-    ma = b.mass[:, None] * (b.lin_acc + GRAVITY * Z)
+    up = GRAVITY * Z if snap.gravity is None else -snap.gravity
+    ma = b.mass[:, None] * (b.lin_acc + up)
     force = ma.sum(0)
     moment = cross(b.com, ma).sum(0) + body_hdot(snap).sum(0)
     if with_push and len(snap.external.body):
@@ -106,8 +115,20 @@ def cmp_from_moment(snap: Snapshot) -> np.ndarray:
     return np.array([p[0] + tau[1] / f[2], p[1] - tau[0] / f[2]])
 
 
+def ground_com(snap: Snapshot) -> np.ndarray:
+    """Ground CoM (2,): G projected along gravity onto the floor plane (eq. 5.1); G_xy on flat
+    ground."""
+    g = com(snap)
+    if snap.gravity is None:
+        return g[:2]
+    v = snap.gravity
+    return g[:2] - v[:2] / v[2] * g[2]
+
+
 def fri(snap: Snapshot, foot: int) -> np.ndarray:
     """FRI (2,) with body ``foot`` the stance foot (docs/physics.md eq. 5.4, with push terms)."""
+    if snap.gravity is not None:
+        return _fri_inclined(snap, foot)
     b = snap.bodies
     others = np.arange(len(b.mass)) != foot
     m, r, a = b.mass[others], b.com[others], b.lin_acc[others]
@@ -125,6 +146,25 @@ def fri(snap: Snapshot, foot: int) -> np.ndarray:
     return np.array([nx, ny]) / den
 
 
+def _fri_inclined(snap: Snapshot, foot: int) -> np.ndarray:
+    """FRI on an incline: the ZMP of the dynamic wrench with the stance foot at rest (its
+    acceleration and Ḣ dropped), gravity the snapshot's vector; equal to :func:`fri` for
+    g = (0, 0, −g) (tests/test_world.py)."""
+    b = snap.bodies
+    acc = b.lin_acc.copy()
+    acc[foot] = 0.0
+    ma = b.mass[:, None] * (acc - snap.gravity)
+    hd = body_hdot(snap)
+    hd[foot] = 0.0
+    force = ma.sum(0)
+    moment = cross(b.com, ma).sum(0) + hd.sum(0)
+    e = snap.external
+    if len(e.body):
+        force = force - e.force.sum(0)
+        moment = moment - cross(e.point, e.force).sum(0)
+    return np.array([-moment[1], moment[0]]) / force[2]
+
+
 @dataclass(frozen=True)
 class Residuals:
     """Identity residuals of one snapshot."""
@@ -132,14 +172,14 @@ class Residuals:
     force_balance: float  # |F_contacts − F_dynamics| / (M g)
     cop_zmp: float  # |CoP − ZMP(dyn, with push)| m
     cop_zmp_no_push: float  # |CoP − ZMP(dyn, push ignored)| m
-    cop_gcom: float  # |CoP − G_xy| m
+    cop_gcom: float  # |CoP − ground CoM| m (G projected along gravity)
     cmp_identity: float  # |CMP(5.5) − CMP(I5)| m
     normal_load: float  # F_z / (M g)
 
 
 def residuals(snap: Snapshot) -> Residuals:
     """The identities I1, I2, I4, I5 of docs/physics.md §2 evaluated on one snapshot."""
-    weight = snap.bodies.mass.sum() * GRAVITY
+    weight = snap.bodies.mass.sum() * float(np.linalg.norm(gravity_of(snap)))
     f_dyn, _ = dynamic_wrench(snap)
     f = grf(snap)
     p = cop(snap)
@@ -147,7 +187,7 @@ def residuals(snap: Snapshot) -> Residuals:
         force_balance=float(np.linalg.norm(f - f_dyn) / weight),
         cop_zmp=float(np.linalg.norm(p - zmp(snap))),
         cop_zmp_no_push=float(np.linalg.norm(p - zmp(snap, with_push=False))),
-        cop_gcom=float(np.linalg.norm(p - com(snap)[:2])),
+        cop_gcom=float(np.linalg.norm(p - ground_com(snap))),
         cmp_identity=float(np.linalg.norm(cmp_point(snap) - cmp_from_moment(snap))),
-        normal_load=float(f[2] / weight),
+        normal_load=float(f[2] / weight),  # cos θ on an incline of θ
     )

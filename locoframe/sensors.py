@@ -98,5 +98,6 @@ class RobotSensors:
             acc = (lin - self._last_imu[1]) / (t - self._last_imu[0])
         self._last_imu = (t, lin)
         rot = quat_to_matrix(quat)
-        return {"orientation": quat, "gyro": rot.T @ ang,
-                "accel": rot.T @ (acc + np.array([0.0, 0.0, GRAVITY]))}
+        world = self.backend.world
+        up = np.array([0.0, 0.0, GRAVITY]) if world.flat else -world.gravity_vector()
+        return {"orientation": quat, "gyro": rot.T @ ang, "accel": rot.T @ (acc + up)}

@@ -116,6 +116,10 @@ def start_episode(backend: Backend, robot: Robot, controller: Controller, *, see
     a failed result if the engine diverged while settling, else None."""
     rng = np.random.default_rng(seed)
     ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
+    world = backend.base_world
+    for p, r in zip(perturbations, pert_rngs, strict=True):
+        world = p.world(world, r, robot)
+    backend.set_world(world)  # nothing to do for the base world
     try:
         place_standing(backend, robot)
         settle(backend, robot.standing_joints, settle_s)
@@ -191,7 +195,10 @@ class _StepLoop:
                  perturbations: Sequence[Perturbation], observers: Sequence[Observer]):
         self.backend, self.controller = backend, controller
         self.perturbations, self.observers = list(perturbations), list(observers)
-        self.obs = Observation(RobotSensors(backend, robot))
+        sensors = RobotSensors(backend, robot)
+        for p in perturbations:
+            sensors = p.sensors(sensors)
+        self.obs = Observation(sensors)
         self.dt = backend.dt
         self.targets = TargetFilter(robot, self.dt, backend.joint_state()[0])
         self.fallen = FallCheck(robot)

@@ -53,6 +53,8 @@ class TorsoAcceleration(Indicator):
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
         """(3,); standing still it reads (0, 0, +g) in an upright torso."""
         i = _torso(snap, robot)
+        if snap.gravity is not None:  # an incline (docs/physics.md §5)
+            return snap.link_rot[i].T @ (snap.bodies.lin_acc[i] - snap.gravity)
         return snap.link_rot[i].T @ (snap.bodies.lin_acc[i] + np.array([0.0, 0.0, GRAVITY]))
 
 

@@ -13,7 +13,7 @@ from locoframe.analysis.load_sensors import sensor_loads
 from locoframe.backend import Snapshot
 from locoframe.indicator import Indicator
 from locoframe.indicators.memo import memo
-from locoframe.physics import cmp_point, com, cop, fri, zmp
+from locoframe.physics import cmp_point, com, cop, fri, ground_com, zmp
 from locoframe.robot import Robot
 
 #: A contact carries load when its normal force exceeds this fraction of the weight
@@ -34,14 +34,16 @@ class CoM(Indicator):
 
 
 class GroundCoM(Indicator):
-    """Ground projection of the CoM (eq. 5.1)."""
+    """Ground projection of the CoM (eq. 5.1): along gravity onto the floor plane."""
 
     name = "gcom"
     components = ("x", "y")
     position = True
 
     def measure(self, snap: Snapshot, robot: Robot, controller_state: dict[str, Any]):
-        """G_xy (2,)."""
+        """G_xy (2,) on flat ground; G − (G_z / g_z) g on an incline."""
+        if snap.gravity is not None:
+            return ground_com(snap)
         return memo(snap, "com", lambda: com(snap))[:2]
 
 

@@ -36,6 +36,7 @@ from locoframe.errors import ModelLoadError
 from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
 from locoframe.servo import servo_torque
+from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_pybullet.bodies import read_bodies, write_forces
 from locoframe_pybullet.contacts import decode_contacts, has_force
 from locoframe_pybullet.engine import p
@@ -49,7 +50,7 @@ from locoframe_pybullet.quaternions import (
     _xyzw,
 )
 from locoframe_pybullet.settings import PybulletSettings
-from locoframe_pybullet.world import build_world, link_name
+from locoframe_pybullet.world import build_world, link_name, set_gravity, set_ground_friction
 
 __all__ = ["PybulletBackend", "PybulletSettings"]
 
@@ -62,6 +63,8 @@ class PybulletBackend(BackendCore):
     model_formats = ("urdf", "mjcf")  # MJCF as locoframe's URDF of it (locoframe.model)
     Settings = PybulletSettings
     settings: PybulletSettings
+    #: gravity and friction change at once; boxes rebuild the world
+    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
 
     @classmethod
     def engine_version(cls) -> str:
@@ -77,9 +80,10 @@ class PybulletBackend(BackendCore):
         self._velocity_cap = cap if cap >= MAX_ROOT_SPEED else None
 
     # -- loading -------------------------------------------------------------------------
-    def load(self, robot: Robot) -> None:
+    def load(self, robot: Robot, world: World | None = None) -> None:
         """Connect (DIRECT), build the world and index the robot's links and joints."""
         self.robot = robot
+        self.base_world = self.world = world or World()
         if self._client is None:
             with quiet_stdout():
                 self._client = p.connect(p.DIRECT)
@@ -94,8 +98,20 @@ class PybulletBackend(BackendCore):
 
     def _build(self) -> None:
         """An empty world with the ground and the robot, every setting applied (also on reset)."""
-        self._ground, self._rid = build_world(self._client, self.settings, self.robot)
+        self._ground, self._rid = build_world(self._client, self.settings, self.robot,
+                                              self.world)
         self._fresh = True  # built, not stepped yet
+
+    def _engine_world(self, world: World) -> None:
+        """Gravity and friction at once; other boxes: the world rebuilt (then ``reset``
+        before stepping, as after ``load``)."""
+        if world.boxes != self.world.boxes:
+            self.world = world
+            with quiet_stdout():
+                self._build()
+            return
+        set_gravity(self._client, world)
+        set_ground_friction(self._client, self._ground, self.settings, world)
 
     def _link_name(self, link: int) -> str:
         return link_name(self._client, self._rid, link)
@@ -354,7 +370,7 @@ class PybulletBackend(BackendCore):
                   p.getBaseVelocity(rid, physicsClientId=c))
         qd1 = np.array([s[1] for s in p.getJointStates(rid, movable, physicsClientId=c)])
         dt = snap.dt
-        g = np.array([0.0, 0.0, -GRAVITY])
+        g = np.array([0.0, 0.0, -GRAVITY]) if self.world.flat else self.world.gravity_vector()
         q0, qd0 = snap.q[dof_roles], snap.qd[dof_roles]
         base_u = np.r_[rot.T @ w0, rot.T @ v0]
         base_a = np.r_[rot.T @ (w1 - w0) / dt, rot.T @ (v1 - v0) / dt + g - rot.T @ g]

@@ -27,6 +27,7 @@ from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import quat_to_matrix
 from locoframe.servo import servo_torque
+from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_dart.contact_constraint import _CONTACT
 from locoframe_dart.contacts import decode_contacts
 from locoframe_dart.engine import dartpy
@@ -38,6 +39,8 @@ from locoframe_dart.world import (
     configure_skeleton,
     make_ground,
     make_world,
+    robot_friction,
+    world_gravity,
 )
 
 __all__ = ["DEFAULT_LINK_MASS", "GROUND_SIZE", "DartBackend", "DartSettings"]
@@ -55,6 +58,9 @@ class DartBackend(BackendCore):
     model_formats = ("urdf", "mjcf")  # MJCF as locoframe's URDF of it (locoframe.model)
     Settings = DartSettings
     settings: DartSettings
+    #: every change rebuilds the templates each reset clones; gravity and friction also act
+    #: at once
+    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
 
     @classmethod
     def engine_version(cls) -> str:
@@ -62,9 +68,10 @@ class DartBackend(BackendCore):
         return str(dartpy.__version__)
 
     # -- loading -------------------------------------------------------------------------
-    def load(self, robot: Robot) -> None:
+    def load(self, robot: Robot, world: World | None = None) -> None:
         """Parse the URDF once (free root joint) and build the world around a copy of it."""
         self.robot = robot
+        self.base_world = self.world = world or World()
         loader = dartpy.utils.DartLoader()
         opts = loader.getOptions()
         opts.mDefaultRootJointType = dartpy.utils.DartLoaderRootJointType.FLOATING
@@ -86,9 +93,9 @@ class DartBackend(BackendCore):
         if root.getName() != robot.urdf.root or skel.getRootJoint().getType() != "FreeJoint":
             raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "
                                  f"{skel.getRootJoint().getType()}, want {robot.urdf.root!r} free")
-        configure_skeleton(skel, self.settings)
+        configure_skeleton(skel, self.settings, robot_friction(self.settings, self.world))
         self._template = skel
-        self._ground_template = make_ground(self.settings)
+        self._ground_template = make_ground(self.settings, self.world)
         self._aux = skel.clone()  # kinematics at other instants; never simulated
         self._names = tuple(bn.getName() for bn in skel.getBodyNodes())
         self._dofs = np.array([skel.getJoint(j).getIndexInSkeleton(0)
@@ -106,12 +113,12 @@ class DartBackend(BackendCore):
         s = self.settings
         self._contact_params = (s.contact_erp, s.contact_cfm, s.contact_error_allowance)
         _CONTACT.apply(self._contact_params)
-        world = make_world(s)
+        world = make_world(s, self.world)
         skel = self._template.clone()
         ground = self._ground_template.clone()
         world.addSkeleton(skel)
         world.addSkeleton(ground)
-        self.world = world
+        self.dart_world = world
         self.skel = skel
         self._bodies = list(skel.getBodyNodes())
         # Contacts name their shapes; dartpy hands back the same Python object for a shape
@@ -119,8 +126,26 @@ class DartBackend(BackendCore):
         self._shapes = [sn.getShape() for bn in self._bodies for sn in bn.getShapeNodes()]
         self._shape_body = {id(sn.getShape()): i for i, bn in enumerate(self._bodies)
                             for sn in bn.getShapeNodes()}
-        self._ground_shape = ground.getBodyNode(0).getShapeNode(0).getShape()
-        self._ground_shape_id = id(self._ground_shape)
+        self._ground_skel = ground
+        self._ground_shapes = [sn.getShape() for sn in ground.getBodyNode(0).getShapeNodes()]
+        self._ground_ids = frozenset(id(g) for g in self._ground_shapes)
+
+    def _engine_world(self, world: World) -> None:
+        """The templates rebuilt with ``world`` (every reset clones them); with the same boxes,
+        gravity and friction also in the running world, at once."""
+        same_boxes = world.boxes == self.world.boxes
+        self.world = world
+        friction = robot_friction(self.settings, world)
+        configure_skeleton(self._template, self.settings, friction)
+        self._ground_template = make_ground(self.settings, world)
+        if same_boxes and getattr(self, "skel", None) is not None:
+            self.dart_world.setGravity(world_gravity(world))
+            configure_skeleton(self.skel, self.settings, friction)
+            new = self._ground_template.getBodyNode(0).getShapeNodes()
+            for live, sn in zip(self._ground_skel.getBodyNode(0).getShapeNodes(), new,
+                                strict=True):
+                live.getDynamicsAspect().setFrictionCoeff(
+                    sn.getDynamicsAspect().getFrictionCoeff())
 
     # -- engine primitives ---------------------------------------------------------------
     def _engine_reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
@@ -155,7 +180,7 @@ class DartBackend(BackendCore):
         self.skel.setForces(self._forces)
         if _CONTACT.active != self._contact_params:  # another backend in this process
             _CONTACT.apply(self._contact_params)
-        self.world.step()
+        self.dart_world.step()
         self._q_pre, self._tau = q, tau
         self._q = self.skel.getPositions()
         self._v = self.skel.getVelocities()
@@ -230,13 +255,13 @@ class DartBackend(BackendCore):
     def foot_contacts(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Contacts on ``bodies``: body (k,), position (k, 3), normal force (k,) N, reading
         only the point and force · normal of those bodies' contacts (the signs cancel)."""
-        wanted, ground, shape_body = set(bodies), self._ground_shape_id, self._shape_body
+        wanted, ground, shape_body = set(bodies), self._ground_ids, self._shape_body
         owner, pos, fn = [], [], []
-        for c in self.world.getLastCollisionResult().getContacts():
+        for c in self.dart_world.getLastCollisionResult().getContacts():
             s1 = id(c.collisionObject1.getShape())
             s2 = id(c.collisionObject2.getShape())
-            b = shape_body.get(s1, -1) if s2 == ground else (
-                shape_body.get(s2, -1) if s1 == ground else -1)
+            b = shape_body.get(s1, -1) if s2 in ground else (
+                shape_body.get(s2, -1) if s1 in ground else -1)
             if b in wanted:
                 owner.append(b)
                 pos.append(c.point)
@@ -272,8 +297,8 @@ class DartBackend(BackendCore):
 
     def contacts(self) -> Contacts:
         """Robot–ground contacts of the step just taken, forces on the robot (world frame)."""
-        return decode_contacts(self.world.getLastCollisionResult(), self._shape_body,
-                               self._ground_shape_id)
+        return decode_contacts(self.dart_world.getLastCollisionResult(), self._shape_body,
+                               self._ground_ids)
 
     def describe(self) -> dict:
         """Engine, version, settings, and the servo and limit implementation."""
@@ -293,7 +318,7 @@ class DartBackend(BackendCore):
 
     def close(self) -> None:
         """Drop the world (DART frees it with the last reference)."""
-        self.world = None
+        self.dart_world = None
         self.skel = None
         self._bodies = []
 

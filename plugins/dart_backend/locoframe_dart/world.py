@@ -9,6 +9,7 @@ import numpy as np
 from locoframe.backend import GRAVITY
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
+from locoframe.world import World
 from locoframe_dart.engine import dartpy
 from locoframe_dart.rotations import _isometry
 from locoframe_dart.settings import DartSettings
@@ -52,9 +53,25 @@ def choose_detector(settings: DartSettings, robot: Robot) -> str:
     return settings.collision_detector
 
 
-def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings) -> None:
-    """Joints: position limits only, no damping, spring, friction; contact coefficients."""
+def robot_friction(settings: DartSettings, world: World) -> float:
+    """The robot shapes' friction coefficient: DART takes the smaller of the two shapes'
+    coefficients at a contact, so where the world sets a larger floor or box μ than the
+    settings' ``friction``, the robot gets that μ (each ground shape then rules its contacts)."""
+    own = [m for m in (world.friction, *(b.friction for b in world.boxes)) if m is not None]
+    return max([settings.friction, *own])
+
+
+def world_gravity(world: World) -> np.ndarray:
+    """The world's gravity vector."""
+    return np.array([0.0, 0.0, -GRAVITY]) if world.flat else world.gravity_vector()
+
+
+def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings,
+                       friction: float | None = None) -> None:
+    """Joints: position limits only, no damping, spring, friction; contact coefficients
+    (``friction``: the shapes' μ, default the settings')."""
     s = settings
+    mu = s.friction if friction is None else friction
     inf = math.inf
     for joint in skel.getJoints():
         n = joint.getNumDofs()
@@ -73,7 +90,7 @@ def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings) -
     for bn in skel.getBodyNodes():
         for sn in bn.getShapeNodes():
             if sn.hasDynamicsAspect():
-                sn.getDynamicsAspect().setFrictionCoeff(s.friction)
+                sn.getDynamicsAspect().setFrictionCoeff(mu)
                 sn.getDynamicsAspect().setRestitutionCoeff(s.restitution)
     if s.self_collision:
         skel.enableSelfCollisionCheck()
@@ -82,9 +99,12 @@ def configure_skeleton(skel: dartpy.dynamics.Skeleton, settings: DartSettings) -
         skel.disableSelfCollisionCheck()
 
 
-def make_ground(settings: DartSettings) -> dartpy.dynamics.Skeleton:
-    """A static skeleton: one box welded to the world, top face at z = 0."""
-    s = settings
+def make_ground(settings: DartSettings, world: World | None = None
+                ) -> dartpy.dynamics.Skeleton:
+    """A static skeleton: one box welded to the world, top face at z = 0 (or a plane), and the
+    world's boxes as more shapes of the same body (so contacts with them are ground contacts).
+    """
+    s, world = settings, world or World()
     ground = dartpy.dynamics.Skeleton(_GROUND_NAME)
     joint, body = ground.createWeldJointAndBodyNodePair()
     body.setName(_GROUND_NAME)
@@ -94,21 +114,36 @@ def make_ground(settings: DartSettings) -> dartpy.dynamics.Skeleton:
         geometry = dartpy.dynamics.BoxShape(np.array(GROUND_SIZE))
     else:
         geometry = dartpy.dynamics.PlaneShape(np.array([0.0, 0.0, 1.0]), 0.0)
-    shape = body.createShapeNode(geometry, _GROUND_NAME)
-    shape.createVisualAspect()
-    shape.createCollisionAspect()
-    dyn = shape.createDynamicsAspect()
-    dyn.setFrictionCoeff(s.friction)
-    dyn.setRestitutionCoeff(s.restitution)
+    floor_mu = s.friction if world.friction is None else world.friction
+    _ground_shape(body, geometry, _GROUND_NAME, floor_mu, s.restitution)
+    below = -GROUND_SIZE[2] / 2 if s.ground_shape == "box" else 0.0  # the body's origin, z
+    for i, box in enumerate(world.boxes):
+        sn = _ground_shape(body, dartpy.dynamics.BoxShape(np.array(box.size, dtype=float)),
+                           f"{_GROUND_NAME}_box{i}",
+                           floor_mu if box.friction is None else box.friction, s.restitution)
+        sn.setRelativeTranslation(np.array(box.center) - np.array([0.0, 0.0, below]))
     ground.setMobile(False)
     return ground
 
 
-def make_world(settings: DartSettings) -> dartpy.simulation.World:
-    """An empty world: gravity, time step, collision detector, deactivation and LCP solvers."""
+def _ground_shape(body: dartpy.dynamics.BodyNode, geometry: dartpy.dynamics.Shape, name: str,
+                  friction: float, restitution: float) -> dartpy.dynamics.ShapeNode:
+    """A colliding shape of the ground body."""
+    shape = body.createShapeNode(geometry, name)
+    shape.createVisualAspect()
+    shape.createCollisionAspect()
+    dyn = shape.createDynamicsAspect()
+    dyn.setFrictionCoeff(friction)
+    dyn.setRestitutionCoeff(restitution)
+    return shape
+
+
+def make_world(settings: DartSettings, ground: World | None = None) -> dartpy.simulation.World:
+    """An empty world: gravity (``ground``'s), time step, collision detector, deactivation and
+    LCP solvers."""
     s = settings
     world = dartpy.simulation.World()
-    world.setGravity(np.array([0.0, 0.0, -GRAVITY]))
+    world.setGravity(world_gravity(ground or World()))
     world.setTimeStep(s.timestep)
     world.setCollisionDetector(_DETECTORS[s.collision_detector])
     detector = world.getCollisionDetector()

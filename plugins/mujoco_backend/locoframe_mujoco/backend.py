@@ -1,4 +1,5 @@
-"""MuJoCo backend: the robot's URDF through MjSpec, a free joint on the root link, a floor plane.
+"""MuJoCo backend: the robot's URDF through MjSpec, a free joint on the root link, a floor plane
+(and the world's static boxes: geoms of the world body; docs/physics.md §5).
 
 Servos are MuJoCo position actuators (gain kp, bias -kp q - kv qd, force range ±tau_max), which
 with the Euler integrator and no joint damping is exactly the servo law
@@ -25,6 +26,7 @@ from locoframe.backend_core import MAX_TARGET, BackendCore, PreStep, rotation_in
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import cross
+from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_mujoco.contacts import ContactReader
 
 _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -89,6 +91,8 @@ class MujocoBackend(BackendCore):
     model_formats = ("urdf", "mjcf")
     Settings = MujocoSettings
     settings: MujocoSettings
+    #: gravity and friction change in the compiled model; boxes recompile it
+    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
 
     @classmethod
     def engine_version(cls) -> str:
@@ -96,13 +100,20 @@ class MujocoBackend(BackendCore):
         return mujoco.__version__
 
     # -- loading -------------------------------------------------------------------------
-    def load(self, robot: Robot) -> None:
+    def load(self, robot: Robot, world: World | None = None) -> None:
+        """:meth:`_compile` ``robot`` on ``world`` (default: flat ground), the runs' base world."""
+        self.base_world = world or World()
+        self._compile(robot, self.base_world)
+
+    def _compile(self, robot: Robot, world: World) -> None:
         """Compile the robot's model (its engine URDF, or its MJCF) with a free joint, a floor
         and one actuator per role. Only collision geometry collides (visual geoms, which MuJoCo
         gives contype = conaffinity = 0, are left alone); the model's own actuators, keyframes,
         contact pairs and world geoms (an MJCF's floor) are removed, and joint damping,
-        friction loss, armature and springs are zeroed, as on the other engines."""
+        friction loss, armature and springs are zeroed, as on the other engines. ``world``'s
+        boxes are box geoms of the world body beside the floor."""
         self.robot = robot
+        self.world = world
         s = self.settings
         path = robot.engine_model_path
         try:
@@ -135,13 +146,17 @@ class MujocoBackend(BackendCore):
         spec.option.solver = _SOLVERS[s.solver]
         spec.option.iterations = s.iterations
         spec.option.tolerance = s.tolerance
-        spec.option.gravity = [0.0, 0.0, -GRAVITY]
+        spec.option.gravity = [0.0, 0.0, -GRAVITY] if world.flat else list(world.gravity)
         colliding = [g for g in spec.geoms if g.contype or g.conaffinity]
         for geom in colliding:
             geom.contype, geom.conaffinity = (1, 1) if s.self_collision else (0, 1)
         colliding.append(spec.worldbody.add_geom(
             type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], name="floor", contype=1,
             conaffinity=1))
+        for i, box in enumerate(world.boxes):
+            colliding.append(spec.worldbody.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_BOX, size=[e / 2 for e in box.size],
+                pos=list(box.center), name=f"box{i}", contype=1, conaffinity=1))
         for geom in colliding:
             geom.solref = [s.solref_timeconst, s.solref_dampratio]
             geom.solimp = list(s.solimp)
@@ -160,6 +175,29 @@ class MujocoBackend(BackendCore):
         self.data = mujoco.MjData(self.model)
         self._aux = mujoco.MjData(self.model)  # kinematics of other instants, leaves data intact
         self._index()
+        self._ground_friction(world)
+
+    def _ground_friction(self, world: World) -> None:
+        """The floor's and boxes' sliding friction where the world sets it: those geoms get
+        priority 1, so that MuJoCo's contact takes their coefficient instead of the larger of
+        the pair's (MuJoCo's rule for equal priorities)."""
+        m = self.model
+        ground = np.flatnonzero(m.geom_bodyid == 0)
+        own = [world.friction, *(b.friction for b in world.boxes)]
+        default = self.settings.friction
+        for g, mu in zip(ground, own, strict=True):
+            base = world.friction if mu is None else mu
+            m.geom_friction[g, 0] = default if base is None else base
+            m.geom_priority[g] = 0 if base is None else 1
+
+    def _engine_world(self, world: World) -> None:
+        """Gravity and friction in the compiled model; other boxes: compiled afresh (then
+        ``reset`` before stepping, as after ``load``)."""
+        if world.boxes != self.world.boxes:
+            self._compile(self._robot(), world)
+            return
+        self.model.opt.gravity[:] = [0.0, 0.0, -GRAVITY] if world.flat else world.gravity
+        self._ground_friction(world)
 
     def _index(self) -> None:
         m, d = self.model, self.data

@@ -1,4 +1,6 @@
-"""Decoding MuJoCo's contacts with the floor into locoframe's terms (docs/engines.md §2).
+"""Decoding MuJoCo's contacts with the ground into locoframe's terms (docs/engines.md §2).
+
+The ground is every geom of the world body: the floor and the world's boxes (docs/physics.md §5).
 
 Forces are those on the robot, world frame. The pyramidal cone is decoded vectorised
 (mju_decodePyramid): normal = Σ edge forces, tangential_j = μ_j (f_2j − f_2j+1); other cones
@@ -16,7 +18,8 @@ from locoframe.sensor_kernels import foot_loads
 
 
 class ContactReader:
-    """The floor contacts of one model/data pair (body indices exclude MuJoCo's world body)."""
+    """The ground contacts of one model/data pair (body indices exclude MuJoCo's world body).
+    ``floor``: the floor geom's id."""
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, floor: int):
         self.model, self.data, self.floor = model, data, floor
@@ -31,14 +34,15 @@ class ContactReader:
 
     def all(self) -> Contacts:
         """Every robot–floor contact: body, position, normal (into the robot), force."""
-        d, floor = self.data, self.floor
+        d = self.data
         n = d.ncon
         if n == 0:
             return Contacts.empty()
         con = d.contact
         geom = con.geom[:n]
         adr = con.efc_address[:n]
-        keep = (adr >= 0) & ((geom[:, 0] == floor) | (geom[:, 1] == floor))
+        gb = self._geom_body
+        keep = (adr >= 0) & ((gb[geom[:, 0]] < 0) | (gb[geom[:, 1]] < 0))
         if not keep.any():
             return Contacts.empty()
         idx = np.flatnonzero(keep)
@@ -46,7 +50,7 @@ class ContactReader:
         frame = con.frame[idx].reshape(-1, 3, 3)
         force = np.einsum("kji,kj->ki", frame, local)  # frame.T @ f: force on geom2
         normal = frame[:, 0].copy()
-        robot_is_1 = geom[idx, 1] == floor  # flip to the force on the robot
+        robot_is_1 = gb[geom[idx, 1]] < 0  # the ground is geom 2: flip to the force on the robot
         force[robot_is_1] *= -1.0
         normal[robot_is_1] *= -1.0
         robot_geom = np.where(robot_is_1, geom[idx, 0], geom[idx, 1])
@@ -59,7 +63,7 @@ class ContactReader:
         if n == 0:
             return frozenset()
         con = d.contact
-        return frozenset(_touching(n, con.geom, con.efc_address, self.floor,
+        return frozenset(_touching(n, con.geom, con.efc_address,
                                    self._geom_body).tolist())
 
     def on(self, bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -80,14 +84,15 @@ class ContactReader:
             if len(self._fn) < n:  # room for every contact
                 self._owner = np.empty(n, np.int64)
                 self._pos, self._fn = np.empty((n, 3)), np.empty(n)
-            k = _select(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force, self.floor,
+            k = _select(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force,
                         mask, self._geom_body, self._owner, self._pos, self._fn)
             if k >= 0:  # else a contact with dim != 3
                 return self._owner[:k].copy(), self._pos[:k].copy(), self._fn[:k].copy()
         geom, adr = con.geom[:n], con.efc_address[:n]
         g1, g2 = geom[:, 0], geom[:, 1]
-        other = np.where(g1 == self.floor, g2, g1)  # the robot's geom if the floor is one
-        keep = mask[other] & (adr >= 0) & ((g1 == self.floor) | (g2 == self.floor))
+        gb = self._geom_body
+        other = np.where(gb[g1] < 0, g2, g1)  # the robot's geom if the ground is one
+        keep = mask[other] & (adr >= 0) & ((gb[g1] < 0) | (gb[g2] < 0))
         idx = np.flatnonzero(keep)
         fn = self._local_forces(idx, adr[idx], con.dim[idx], con.friction[idx])[:, 0]
         return self._geom_body[other[idx]], con.pos[idx], fn
@@ -109,7 +114,7 @@ class ContactReader:
             return True
         con, mask = d.contact, self._mask(feet)  # sets _mask_ids
         return _sensor_loads(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force,
-                             self.floor, mask, self._geom_body, self._mask_ids, xpos, xmat,
+                             mask, self._geom_body, self._mask_ids, xpos, xmat,
                              sensors, tol, out)
 
     def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
@@ -136,25 +141,26 @@ class ContactReader:
 
 
 @numba.njit(cache=True, nogil=True)
-def _touching(n: int, geom: np.ndarray, adr: np.ndarray, floor: int, geom_body: np.ndarray
+def _touching(n: int, geom: np.ndarray, adr: np.ndarray, geom_body: np.ndarray
               ) -> np.ndarray:  # pragma: no cover - compiled
     """The bodies (with repeats) of the robot geoms in the first ``n`` contacts that are
-    active (``efc_address >= 0``) and touch the floor geom."""
+    active (``efc_address >= 0``) and touch a ground geom."""
     out = np.empty(n, np.int64)
     k = 0
     for i in range(n):
         g1, g2 = geom[i, 0], geom[i, 1]
-        if adr[i] >= 0 and (g1 == floor) != (g2 == floor):
-            out[k] = geom_body[g2 if g1 == floor else g1]
+        f1, f2 = geom_body[g1] < 0, geom_body[g2] < 0  # a ground geom (the world body's)
+        if adr[i] >= 0 and f1 != f2:
+            out[k] = geom_body[g2 if f1 else g1]
             k += 1
     return out[:k]
 
 
 @numba.njit(cache=True, nogil=True)
 def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
-            efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray,
+            efc_force: np.ndarray, mask: np.ndarray, geom_body: np.ndarray,
             owner: np.ndarray, pos: np.ndarray, fn: np.ndarray) -> int:  # pragma: no cover
-    """The active floor contacts of geoms in ``mask`` written into the first k rows of
+    """The active ground contacts of geoms in ``mask`` written into the first k rows of
     ``owner`` (body), ``pos`` and ``fn`` (normal force: the pyramidal cone's four edge forces
     summed); returns k, or -1 at a contact with ``dim != 3`` (the caller then decodes with
     ``mj_contactForce``). Writing into the caller's buffers keeps the call cheap: no arrays
@@ -162,7 +168,8 @@ def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np
     k = 0
     for i in range(n):
         g1, g2 = geom[i, 0], geom[i, 1]
-        g = g2 if g1 == floor else g1 if g2 == floor else -1
+        f1, f2 = geom_body[g1] < 0, geom_body[g2] < 0  # a ground geom (the world body's)
+        g = g2 if f1 and not f2 else g1 if f2 and not f1 else -1
         if g >= 0 and adr[i] >= 0 and mask[g]:
             if dim[i] != 3:
                 return -1
@@ -176,13 +183,13 @@ def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np
 
 @numba.njit(cache=True, nogil=True)
 def _sensor_loads(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
-                  efc_force: np.ndarray, floor: int, mask: np.ndarray, geom_body: np.ndarray,
+                  efc_force: np.ndarray, mask: np.ndarray, geom_body: np.ndarray,
                   feet: np.ndarray, xpos: np.ndarray, xmat: np.ndarray, sensors: np.ndarray,
                   tol: float, out: np.ndarray) -> bool:  # pragma: no cover - compiled
     """:func:`_select` then the load-sensor kernel on the feet's link frames (see
     ``ContactReader.sensor_loads``); False at a contact with ``dim != 3``."""
     owner, pos, fn = np.empty(n, np.int64), np.empty((n, 3)), np.empty(n)
-    k = _select(n, geom, adr, dim, cpos, efc_force, floor, mask, geom_body, owner, pos, fn)
+    k = _select(n, geom, adr, dim, cpos, efc_force, mask, geom_body, owner, pos, fn)
     if k < 0:
         return False
     origin, rot = np.empty((2, 3)), np.empty((2, 3, 3))
