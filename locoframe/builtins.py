@@ -43,10 +43,16 @@ def locoframe_register_indicators() -> list[type]:
 
 @hookimpl
 def locoframe_register_perturbations() -> list[type]:
-    """Random torso pushes (thesis §5.3)."""
+    """Random torso pushes (thesis §5.3), inclines, slippery floors, obstacles, sensor noise
+    and delay (docs/perturbations.md)."""
+    from locoframe.perturbations.friction import Friction
     from locoframe.perturbations.push import ConstantPush, RandomPush
+    from locoframe.perturbations.sensor_delay import SensorDelay
+    from locoframe.perturbations.sensor_noise import SensorNoise
+    from locoframe.perturbations.slope import Slope
+    from locoframe.perturbations.terrain import Terrain
 
-    return [RandomPush, ConstantPush]
+    return [RandomPush, ConstantPush, Slope, Friction, Terrain, SensorNoise, SensorDelay]
 
 
 @hookimpl

@@ -420,6 +420,10 @@ class Registry:
         known = self._names(kind, name)
         if name in known:
             return known[name]
+        if kind == "perturbations":  # a perturbation's other names (stored sweeps use them)
+            for cls in known.values():
+                if cls is not None and name in cls.aliases:
+                    return cls
         self._raise_broken(self._kind(kind).broken, kind, name)
         if kind == "backends" and name in BACKEND_PACKAGES:
             whole = [b for b in self._plugin_broken if b.name == name]

@@ -223,6 +223,10 @@ class WalkEnv(gym.Env):
         rng = np.random.default_rng(episode_seed)
         ctrl_rng, *pert_rngs = rng.spawn(1 + len(self.perturbations))
         self.diverged: str | None = None
+        world = b.base_world
+        for p, g in zip(self.perturbations, pert_rngs, strict=True):
+            world = p.world(world, g, r)
+        b.set_world(world)  # the ground perturbations make (docs/physics.md §5)
         try:
             place_standing(b, r)
             hold(b, r.standing_joints, self.settle_s)
@@ -237,7 +241,10 @@ class WalkEnv(gym.Env):
         self._start = self._start.copy()
         heading = yaw(quat0)
         self._cos, self._sin = math.cos(heading), math.sin(heading)
-        self._obs = Observation(RobotSensors(b, r))  # the controller's view
+        sensors = RobotSensors(b, r)
+        for p in self.perturbations:
+            sensors = p.sensors(sensors)
+        self._obs = Observation(sensors)  # the controller's view (perturbed sensors)
         self._sensors = RobotSensors(b, r)  # the policy's view (its own IMU differencing)
         self._targets = TargetFilter(r, self.dt, q_start)
         self._buf = np.empty(len(r.roles))

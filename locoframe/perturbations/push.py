@@ -36,9 +36,12 @@ class PushParams(PerturbationParams):
 
 
 class RandomPush(Perturbation):
-    """Pushes at the torso COM."""
+    """Pushes at the torso COM; level: the push magnitude, N."""
 
     name = "push"
+    aliases = ("random-push",)
+    level = "force_n"
+    unit = "N"
     Params = PushParams
     params: PushParams
 

@@ -9,7 +9,9 @@
 
 Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
 ``push_impulse``, ``servo_law``, ``link_pose``, ``contact_bodies``, ``I3_identity``,
-``I3_still_foot`` and the identity checks' names (``CHECK_NAMES``).
+``I3_still_foot``, the identity checks' names (``CHECK_NAMES``) and the world checks'
+(``incline_sticks``, ``incline_slides``, ``incline_static``:
+:mod:`locoframe.testing.conformance_world`).
 
 Every check uses the shared tolerances (``locoframe.experiments.check.TOLERANCES`` and the
 constants below); an expected failure is reported as XFAIL with its reason, and is strict: if the
@@ -39,6 +41,7 @@ from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.rotations import quat_to_matrix
 from locoframe.session import load_backend, resolve_gait
+from locoframe.testing.conformance_world import WorldConformance
 from locoframe.urdf import UrdfModel
 
 MASS_RTOL = 1e-9  # per-body masses equal the URDF's
@@ -287,7 +290,7 @@ def _max_into(acc: list[float], dpos: np.ndarray, drot: np.ndarray) -> None:
     acc[1] = max(acc[1], float(np.abs(drot).max()))
 
 
-class BackendConformance:
+class BackendConformance(WorldConformance):
     """Subclass with ``backend_name`` (and ``expected_failures``) to run the suite."""
 
     backend_name: ClassVar[str]
