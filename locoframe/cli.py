@@ -125,7 +125,12 @@ class StabilityConfig(_ControlledConfig):
     """``stability``."""
 
     out: str
-    forces: ForceLevels
+    forces: ForceLevels | None = Field(None, description="push levels, N (= --perturbation "
+                                       "push --levels)")
+    levels: ForceLevels | None = Field(None, description="levels of --perturbation")
+    perturbation: str = Field("push", description="the perturbation swept")
+    set: list[str] = Field(default_factory=list, description="NAME.FIELD=VALUE: a "
+                           "perturbation held fixed (NAME.level=X) or a field of one")
     force_unit: Literal["newton", "weight"] = Field(
         "newton", description="forces in newtons, or as fractions of the robot's weight M g")
     runs: int = Field(10, ge=1, le=100_000, description="run ids number runs below 100 000")
@@ -346,9 +351,18 @@ def _parser() -> argparse.ArgumentParser:
     stab = sub.add_parser("stability", parents=[sim],
                           help="pushed walks per force level: success levels and spread")
     stab.add_argument("--out", required=True, help="folder for runs, samples, spread, success")
-    stab.add_argument("--forces", type=parse_forces, required=True,
+    stab.add_argument("--forces", type=parse_forces,
                       help="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, "
                            "stop included (0:5:0.1, the thesis' grid)")
+    stab.add_argument("--perturbation",
+                      help="the perturbation swept (default push): push, slope, friction, "
+                           "terrain, sensor-noise, sensor-delay (locoframe plugins)")
+    stab.add_argument("--levels", type=parse_forces,
+                      help="its levels, in its unit: a list and/or start:stop:step ranges "
+                           "(a negative step counts down: 1.0:0.2:-0.2)")
+    stab.add_argument("--set", action="append",
+                      help="NAME.level=X holds perturbation NAME at level X during the sweep "
+                           "(NAME.FIELD=X sets one of its fields); repeatable")
     stab.add_argument("--force-unit", choices=("newton", "weight"),
                       help="newton (default) or weight: --forces as fractions of the robot's "
                            "weight M g (0:0.1:0.02)")
@@ -579,13 +593,13 @@ def _force_range(item: str, text: str) -> list[float]:
         raise bad("not numbers") from None
     if not all(x.is_finite() for x in (start, stop, step)):
         raise bad("start, stop and step must be finite")
-    if start < 0:
-        raise bad("force levels must be >= 0 N")
-    if step <= 0:
-        raise bad("the step must be > 0")
-    if stop < start:
-        raise bad("stop is below start: no levels")
-    count = int((stop - start) // step) + 1
+    if start < 0 or stop < 0:
+        raise bad("levels must be >= 0")
+    if step == 0:
+        raise bad("the step must not be 0")
+    if (stop - start) * step < 0:
+        raise bad("stop is on the other side of start from the step: no levels")
+    count = int((stop - start) / step // 1) + 1
     if count > MAX_FORCE_LEVELS:
         raise bad(f"{count} levels; at most {MAX_FORCE_LEVELS}")
     return [float(start + i * step) for i in range(count)]
@@ -760,10 +774,19 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         if not cfg.json_output:
             print_summary("stability-grid", result)
     elif args.command == "stability":
+        from locoframe.experiments.perturbation_sweep import parse_set
         from locoframe.experiments.stability import run_stability
 
+        if (cfg.forces is None) == (cfg.levels is None):
+            raise ConfigError("give the levels once: --forces (push, N) or --perturbation "
+                              "NAME --levels", field="levels")
+        if cfg.forces is not None and cfg.perturbation != "push":
+            raise ConfigError(f"--forces are push levels; for {cfg.perturbation!r} give "
+                              "--levels", field="forces")
         result = run_stability(
-            Path(cfg.out), forces=cfg.forces or [], runs=cfg.runs, backend=cfg.backend,
+            Path(cfg.out), forces=cfg.forces or cfg.levels or [], runs=cfg.runs,
+            backend=cfg.backend, perturbation=cfg.perturbation,
+            perturbation_params=parse_set(cfg.set),
             robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
             controller_params=_controller_params(cfg), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,

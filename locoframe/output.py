@@ -8,6 +8,8 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from locoframe.perturbation import level_label
+
 console = Console(width=None if Console().is_terminal else 120)
 
 
@@ -151,7 +153,8 @@ def _print_stability(result: dict[str, Any]) -> None:
         console.print(f"WARNING: {escape(result['warning'])}")
     weight = result.get("force_unit") == "weight"
     t = Table(title=f"stability: {result['runs']} runs in {escape(result['out'])}")
-    for col in ("force (× M g)", "force (N)")[0 if weight else 1:]:
+    label = level_label(result)
+    for col in ("force (× M g)", label)[0 if weight else 1:]:
         t.add_column(col)
     for col in ("runs", "failed", "steps walked", "95 %", "no fall", "95 %"):
         t.add_column(col)
@@ -165,11 +168,11 @@ def _print_stability(result: dict[str, Any]) -> None:
     detail = result.get("success_levels_detail")
     if detail and result.get("failed", 0) < result["runs"]:  # all failed: no levels (notes)
         below = f"<{min(result['forces']):g}"  # None: not reached even at the smallest force
-        t = Table(title="success levels (steps walked; Table 5.1): largest force, N")
+        t = Table(title=f"success levels (steps walked; Table 5.1): largest {label}")
         t.add_column("level")
         for d in detail:
             t.add_column(f"{d['level']:g}")
-        t.add_row("force", *[below if d["force_n"] is None else
+        t.add_row(label.split(" (")[0], *[below if d["force_n"] is None else
                              ("≥" if d["censored"] else "") + f"{d['force_n']:g}"
                              for d in detail])
         t.add_row("95 %", *["–".join(below if v is None else f"{v:g}" for v in d["force_ci"])

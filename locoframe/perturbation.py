@@ -63,3 +63,10 @@ class Perturbation(ABC):
     def log(self) -> list[dict[str, Any]]:
         """What it did (times, forces), JSON-serialisable."""
         return []
+
+
+def level_label(summary: dict[str, Any]) -> str:
+    """The level axis of a sweep's summary, for tables and plots: ``force (N)`` for pushes,
+    else ``NAME (UNIT)``."""
+    name = summary.get("perturbation", "push")
+    return "force (N)" if name == "push" else f"{name} ({summary.get('level_unit', '')})"

@@ -87,10 +87,16 @@ def check_command(command: str, cfg: Any) -> None:
         if command == "walk":
             _pushes_start(cfg)
         if command == "stability":
+            from locoframe.experiments.perturbation_sweep import parse_set, sweep_spec
             from locoframe.experiments.stability import sweep_forces
 
             _run_length(cfg, gait)
-            _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
+            if getattr(cfg, "forces", None) is not None:
+                _named(cfg, "forces",
+                       lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
+            levels = getattr(cfg, "levels", None) or getattr(cfg, "forces", None) or [0.0]
+            _named(cfg, "perturbation", lambda: sweep_spec(
+                getattr(cfg, "perturbation", "push"), levels, parse_set(getattr(cfg, "set", []))))
     if command == "search":
         _search_task(cfg, robot)
     if getattr(cfg, "out", None) is not None:

@@ -44,6 +44,7 @@ from locoframe.execution.files import (
 )
 from locoframe.execution.schemas import Manifest
 from locoframe.experiments.records import GainGrid, SweepSummary
+from locoframe.perturbation import level_label
 
 #: Rows of the indicator ranking shown (all are in summary.json and indicator_quality.csv).
 RANKING_ROWS = 25
@@ -154,7 +155,8 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
               "fraction of runs without a fall, 95 % Wilson interval. Failed runs (engine "
               "diverged) are counted apart.")
     weight = summary.get("force_unit") == "weight"
-    succ.table([*(["force (× M g)"] if weight else []), "force (N)", "runs", "failed", "falls",
+    label = level_label(summary)
+    succ.table([*(["force (× M g)"] if weight else []), label, "runs", "failed", "falls",
                 "steps", "steps 95 %", "no fall", "no fall 95 %"],
                [[*([_fmt(r["force_fraction"])] if weight else []), _fmt(r["force_n"]),
                  r["runs"], r["failed"], r.get("falls"), _fmt(r["steps_fraction"]),
@@ -181,7 +183,7 @@ def _sweep_sections(summary: dict[str, Any], manifest: dict[str, Any],
     def interval(d: dict[str, Any]) -> str:
         return "[" + ", ".join(below if v is None else _fmt(v) for v in d["force_ci"]) + "]"
 
-    lev.table(["level", "steps: force (N)", "95 %", "anywhere", "no fall: force (N)", "95 %"],
+    lev.table(["level", f"steps: {label}", "95 %", "anywhere", f"no fall: {label}", "95 %"],
               [[_fmt(a["level"]), force(a), interval(a), _fmt(a["last_at_or_above"]),
                 force(b), interval(b)] for a, b in both])
 
@@ -299,7 +301,7 @@ def _success_plot(summary: dict[str, Any]) -> Any:
         ax.fill_between(f, lo, hi, color=color, alpha=0.2, lw=0)
     for level in (0.99, 0.95, 0.9, 0.8, 0.5, 0.25):
         ax.axhline(level, color="0.8", lw=0.6, zorder=0)
-    ax.set_xlabel("push force (N)")
+    ax.set_xlabel(level_label(summary))
     ax.set_ylabel("success")
     ax.set_ylim(-0.02, 1.05)
     ax.legend(fontsize=8, loc="lower left")

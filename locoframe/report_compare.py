@@ -29,6 +29,7 @@ import numpy as np
 from locoframe.errors import ConfigError
 from locoframe.execution.files import StoreWriteError, refuse_links, write_atomic
 from locoframe.experiments.records import SweepSummary
+from locoframe.perturbation import level_label
 from locoframe.report import _fmt, _html, _markdown, _read_json, _Section
 
 TOP = 10
@@ -193,7 +194,7 @@ def _curves(sweeps: list[dict[str, Any]]) -> Any:
             ax.plot(f, y, "o-", ms=2.5, color=f"C{i}", label=s["label"])
             ax.fill_between(f, lo, hi, color=f"C{i}", alpha=0.15, lw=0)
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel("push force (N)")
+        ax.set_xlabel(level_label(sweeps[0]))
         ax.set_ylim(-0.02, 1.05)
     axes[0].set_ylabel("success")
     axes[0].legend(fontsize=7, loc="lower left")

@@ -54,11 +54,11 @@ from locoframe.execution import (
 from locoframe.execution.files import write_atomic, write_table
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
+from locoframe.experiments.perturbation_sweep import level_unit, run_perturbations, sweep_spec
 from locoframe.experiments.records import StabilityRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.experiments.walk import walk_summary
 from locoframe.json_safe import json_safe
-from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
 from locoframe.robot import load_robot
@@ -76,24 +76,22 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
     seed = run_seed(spec["seed"], k, r)
 
-    def observed() -> tuple[PoincareSampler, RandomPush, list[Any]]:
+    def observed() -> tuple[PoincareSampler, list[Any], list[Any]]:
         sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
                                   start_s=spec["start_s"], max_cycles=spec["cycles"])
         extra = [PoseRecorder(robot, backend)] if spec.get("record_poses") else []
-        return (sampler, RandomPush({"force_n": force, "start_s": spec["start_s"],
-                                     "direction": spec.get("push_direction", "horizontal")}),
-                extra)
+        return sampler, run_perturbations(spec, force), extra
 
     # open loop on MuJoCo: the rollout between the samples (bit-identical to the step loop,
     # tested); anything else, or a run it cannot take, through the step loop afresh
-    sampler, push, extra = observed()
+    sampler, perts, extra = observed()
     res = None if job.get("step_loop") else run_open_loop(
-        backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed, perturbations=[push],
+        backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed, perturbations=perts,
         observers=[sampler, *extra])
     if res is None:
-        sampler, push, extra = observed()
+        sampler, perts, extra = observed()
         res = run_episode(backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed,
-                          perturbations=[push], observers=[sampler, *extra])
+                          perturbations=perts, observers=[sampler, *extra])
     if extra and job.get("poses_to"):  # beside the run's record (docs/stability.md §1)
         extra[0].recording(fall_time_s=res.fall_time_s if res.fell else None,
                            meta={"gait": gait_name, "force_n": force, "seed": seed}
@@ -103,7 +101,7 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     samples.insert(1, "force_n", force)
     failed = bool(summary.get("failed", False))
     end = summary["sim_time_s"]
-    pushes = [e for e in push.log() if e["t_s"] < end]
+    pushes = [e for p in perts for e in p.log() if e["t_s"] < end]
     record = {"force_index": k, "force_n": force, "run": r, "seed": seed,
               **{key: summary[key] for key in ("fell", "fall_time_s", "forward_m",
                                                 "lateral_m", "sim_time_s")},
@@ -162,8 +160,15 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   "processes", address: str | None = None, progress: bool = False,
                   push_direction: str = "horizontal", report: bool = False,
                   record_poses: bool = False, force_unit: str = "newton",
+                  perturbation: str = "push",
+                  perturbation_params: dict[str, dict[str, Any]] | None = None,
                   provenance: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
+
+    ``perturbation``: the registered perturbation swept, ``forces`` its levels (in its unit;
+    push: N); ``perturbation_params``: name -> fields, the swept one's other fields and the
+    perturbations held fixed at a level (``--set``;
+    :mod:`locoframe.experiments.perturbation_sweep`).
 
     ``force_unit``: ``"newton"`` (default) or ``"weight"``: ``forces`` are fractions of the
     robot's weight M g, pushed as that many newtons (:func:`sweep_forces`).
@@ -181,7 +186,11 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     spec = {"backend": backend, "robot": robot, "controller": controller, "gait": gait,
             "controller_params": controller_params or {}, "settings": settings or {},
             "indicators": indicators, "start_s": start_s, "cycles": cycles, "seed": seed,
-            **sweep_forces(forces, force_unit, robot), "runs": runs}
+            **sweep_forces(forces, force_unit, robot), "runs": runs,
+            **sweep_spec(perturbation, forces, perturbation_params or {})}
+    if "perturbation" in spec and force_unit != "newton":
+        raise ConfigError(f"--force-unit {force_unit} is for push sweeps; the levels of "
+                          f"{perturbation!r} are in its own unit", field="force_unit")
     if push_direction not in ("horizontal", "perpendicular"):
         raise ConfigError(f"push direction {push_direction!r}; allowed: horizontal, "
                           "perpendicular", field="push_direction")
@@ -334,6 +343,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
                      "success_levels use the first dip below each level (docs/stability.md §2)")
     manifest = store.manifest()
     unit = _force_unit(spec)
+    swept, level_of = level_unit(spec)
     rows = [{"force_n": r["force_n"], **_fraction(unit, k), "runs": r["runs"],
              "failed": r["failed"],
              "falls": r["falls"], "late_falls": r["late_falls"],
@@ -348,6 +358,10 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
         "robot": spec["robot"], "gait": gait_name, "gait_frequency_hz": frequency,
         "controller": spec["controller"], "controller_params": spec["controller_params"],
         "push_direction": spec.get("push_direction", "horizontal"),
+        # the swept perturbation and its level's unit; "forces" and the "force_n" columns
+        # hold its levels (docs/stability.md §5)
+        "perturbation": swept, "level_unit": level_of,
+        "levels": forces, "fixed_perturbations": spec.get("fixed", {}),
         "runs_per_level": spec["runs"], "cycles": cycles, "steps_per_run": 2 * cycles,
         "start_s": spec["start_s"], "seed": spec["seed"], "confidence": confidence,
         "forces": forces, **{k: v for k, v in unit.items() if k != "fractions"},
