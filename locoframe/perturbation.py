@@ -33,6 +33,9 @@ class Perturbation(ABC):
     unit: ClassVar[str] = ""
     #: other names a stored sweep may use for it
     aliases: ClassVar[tuple[str, ...]] = ()
+    #: -1 where a lower level is the harsher one (friction μ): success levels then read the
+    #: grid from high to low levels
+    harsher: ClassVar[int] = 1
 
     def __init__(self, params: PerturbationParams | dict[str, Any] | None = None):
         if isinstance(params, PerturbationParams):

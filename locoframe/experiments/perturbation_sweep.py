@@ -119,3 +119,24 @@ def level_unit(spec: dict[str, Any]) -> tuple[str, str]:
     """The swept perturbation's name and its level's unit."""
     cls = perturbation_class(spec.get("perturbation", PUSH))
     return cls.name, cls.unit
+
+
+def harsher(spec: dict[str, Any]) -> int:
+    """+1 where a higher level of the swept perturbation is harsher, −1 where a lower one is."""
+    return perturbation_class(spec.get("perturbation", PUSH)).harsher
+
+
+def success_levels_along(levels: list[float], sign: int, *curves: Any) -> list[dict[str, Any]]:
+    """:func:`~locoframe.analysis.success.success_levels` read in the direction of harshness
+    (``sign`` −1: from the highest level down), levels reported as given."""
+    from locoframe.analysis.success import success_levels
+
+    out = success_levels([sign * x for x in levels], *curves)
+    if sign == 1:
+        return out
+
+    def flip(v: float | None) -> float | None:
+        return None if v is None else -v
+
+    return [{**d, "force_n": flip(d["force_n"]), "force_ci": [flip(v) for v in d["force_ci"]],
+             "last_at_or_above": flip(d["last_at_or_above"])} for d in out]

@@ -38,7 +38,7 @@ import pandas as pd
 
 from locoframe.analysis.indicator_quality import indicator_quality, spread_table
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.analysis.success import level_key, steps_walked, success_levels, success_table
+from locoframe.analysis.success import level_key, steps_walked, success_table
 from locoframe.backend import GRAVITY
 from locoframe.errors import ConfigError, LocoframeWarning
 from locoframe.execution import (
@@ -54,7 +54,13 @@ from locoframe.execution import (
 from locoframe.execution.files import write_atomic, write_table
 from locoframe.experiments.episode import run_episode
 from locoframe.experiments.open_loop import run_open_loop
-from locoframe.experiments.perturbation_sweep import level_unit, run_perturbations, sweep_spec
+from locoframe.experiments.perturbation_sweep import (
+    harsher,
+    level_unit,
+    run_perturbations,
+    success_levels_along,
+    sweep_spec,
+)
 from locoframe.experiments.records import StabilityRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.experiments.walk import walk_summary
@@ -307,10 +313,11 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
                             seed=spec["seed"])
     success["success"] = success["no_fall"]  # a second name, for that column's readers
     write_table(out / "success.csv", success)
-    levels = success_levels(forces, success["steps_fraction"], success["steps_fraction_lo"],
-                            success["steps_fraction_hi"])
-    levels_no_fall = success_levels(forces, success["no_fall"], success["no_fall_lo"],
-                                    success["no_fall_hi"])
+    sign = harsher(spec)
+    levels = success_levels_along(forces, sign, success["steps_fraction"],
+                                  success["steps_fraction_lo"], success["steps_fraction_hi"])
+    levels_no_fall = success_levels_along(forces, sign, success["no_fall"],
+                                          success["no_fall_lo"], success["no_fall_hi"])
     frames = [store.samples(r["run_id"]) for r in records if r.get("has_samples")]
     frames = [f for f in frames if f is not None and len(f)]
     quality = pd.DataFrame()
@@ -338,7 +345,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
     elif failed_total:
         notes.append(f"{failed_total} run(s) failed (engine diverged or the job raised); see "
                      "their records in runs/ and the 'failed' column of success.csv")
-    if _rises(success["steps_fraction"].to_numpy(dtype=float)):
+    harsh_order = sorted(range(len(forces)), key=lambda k: sign * forces[k])
+    if _rises(success["steps_fraction"].to_numpy(dtype=float)[harsh_order]):
         notes.append("the steps measure rises with force somewhere on the grid (not monotone); "
                      "success_levels use the first dip below each level (docs/stability.md §2)")
     manifest = store.manifest()

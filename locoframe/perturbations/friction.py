@@ -29,6 +29,7 @@ class Friction(Perturbation):
     name = "friction"
     level = "mu"
     unit = "mu"
+    harsher = -1  # the lower μ, the harder to walk
     Params = FrictionParams
     params: FrictionParams
 
