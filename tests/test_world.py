@@ -57,7 +57,7 @@ def mujoco_session():
 def _walk_snapshots(session: Session, n: int = 400) -> list:
     """Snapshots of a short sine walk (real engine, flat ground)."""
     b, robot = session.backend, session.robot
-    name, gait = resolve_gait(robot, None)
+    _, gait = resolve_gait(robot, None)
     ctrl = make_controller("sine", robot, gait, {})
     place_standing(b, robot)
     hold(b, robot.standing_joints, 0.3)
@@ -122,7 +122,7 @@ def test_a_perturbed_world_is_undone_for_the_next_run(engine) -> None:
     from locoframe.perturbations.terrain import Terrain
 
     with Session(engine, "hoap2") as s:
-        name, gait = resolve_gait(s.robot, None)
+        _, gait = resolve_gait(s.robot, None)
 
         def walk(perts):
             ctrl = make_controller("sine", s.robot, gait, {})
