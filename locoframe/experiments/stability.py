@@ -358,7 +358,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
              "steps_fraction": r["steps_fraction"],
              "steps_fraction_ci": [r["steps_fraction_lo"], r["steps_fraction_hi"]],
              "no_fall": r["no_fall"], "no_fall_ci": [r["no_fall_lo"], r["no_fall_hi"]],
-             "success": r["no_fall"]} for k, r in enumerate(success.to_dict(orient="records"))]
+             "success": r["no_fall"], "forward_m_mean": _mean_forward(records, r["force_n"])}
+            for k, r in enumerate(success.to_dict(orient="records"))]
     summary = {
         "out": str(out), "backend": spec["backend"],
         "engine_version": (manifest.get("engine") or {}).get("engine_version"),
@@ -387,6 +388,13 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
     summary = json_safe(summary)
     write_atomic(out / "summary.json", json.dumps(summary, indent=2))
     return summary
+
+
+def _mean_forward(records: list[dict[str, Any]], level: float) -> float | None:
+    """Mean forward distance (m) of the valid runs at ``level`` (to a fall or the end)."""
+    d = [r["forward_m"] for r in records if r["force_n"] == level and not r.get("failed")
+         and r.get("forward_m") is not None]
+    return sum(d) / len(d) if d else None
 
 
 def _force_unit(spec: dict[str, Any]) -> dict[str, Any]:
