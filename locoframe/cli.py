@@ -594,11 +594,13 @@ def _force_range(item: str, text: str) -> list[float]:
     if not all(x.is_finite() for x in (start, stop, step)):
         raise bad("start, stop and step must be finite")
     if start < 0 or stop < 0:
-        raise bad("levels must be >= 0")
+        raise bad("force levels must be >= 0 N")
     if step == 0:
-        raise bad("the step must not be 0")
-    if (stop - start) * step < 0:
-        raise bad("stop is on the other side of start from the step: no levels")
+        raise bad("the step must be > 0 (or < 0 to count down)")
+    if step > 0 and stop < start:
+        raise bad("stop is below start: no levels")
+    if step < 0 and stop > start:
+        raise bad("stop is above start with a negative step: no levels")
     count = int((stop - start) / step // 1) + 1
     if count > MAX_FORCE_LEVELS:
         raise bad(f"{count} levels; at most {MAX_FORCE_LEVELS}")
