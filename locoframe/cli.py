@@ -759,6 +759,9 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
     elif args.command == "stability" and cfg.feedback_grid is not None:
         from locoframe.experiments.gain_grid import run_gain_grid
 
+        if cfg.forces is None:
+            raise ConfigError("--feedback-grid sweeps push forces: give --forces",
+                              field="forces")
         if cfg.record_poses:
             raise ConfigError("--record-poses records the runs of one sweep, not of a "
                               "--feedback-grid", field="record_poses")

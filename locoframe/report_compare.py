@@ -34,7 +34,10 @@ from locoframe.report import _fmt, _html, _markdown, _read_json, _Section
 
 TOP = 10
 #: settings that must agree for the sweeps to be one experiment on several engines/gaits
-SAME = ("robot", "forces", "runs_per_level", "cycles", "start_s", "push_direction", "seed")
+SAME = ("robot", "forces", "runs_per_level", "cycles", "start_s", "push_direction", "seed",
+        "perturbation", "fixed_perturbations")
+#: what a summary without the key means (written before the key existed: a push sweep)
+_ABSENT = {"perturbation": "push", "fixed_perturbations": {}}
 
 
 def load_sweeps(dirs: list[Path]) -> list[dict[str, Any]]:
@@ -58,7 +61,7 @@ def load_sweeps(dirs: list[Path]) -> list[dict[str, Any]]:
 
 def compare(sweeps: list[dict[str, Any]], top: int = TOP) -> dict[str, Any]:
     """The side-by-side tables as data (``comparison.json``)."""
-    differ = [k for k in SAME if len({json.dumps(s.get(k)) for s in sweeps}) > 1]
+    differ = [k for k in SAME if len({json.dumps(s.get(k, _ABSENT.get(k))) for s in sweeps}) > 1]
     levels = list(sweeps[0].get("success_levels", {}))
     tables = {}
     for measure, key in (("steps", "success_levels_detail"),
@@ -128,8 +131,9 @@ def _force(d: dict[str, Any] | None, smallest: float) -> str:
 
 def _sections(sweeps: list[dict[str, Any]], data: dict[str, Any]) -> list[_Section]:
     labels = [s["label"] for s in sweeps]
+    level = level_label(sweeps[0])
     cfg = _Section("Sweeps")
-    cfg.table(["sweep", "engine", "gait", "controller", "runs / failed", "forces, N",
+    cfg.table(["sweep", "engine", "gait", "controller", "runs / failed", f"levels: {level}",
                "push", "folder"],
               [[s["label"], f"{s['backend']} {s.get('engine_version') or ''}",
                 f"{s['gait']} ({_fmt(s.get('gait_frequency_hz'))} Hz)",
@@ -144,7 +148,8 @@ def _sections(sweeps: list[dict[str, Any]], data: dict[str, Any]) -> list[_Secti
     for measure, title in (("steps", "mean fraction of the steps walked (the thesis' measure)"),
                            ("no_fall", "fraction of runs without a fall")):
         sec = _Section(f"Success levels, {title} (Table 5.1)")
-        sec.text("Force (N) up to which the measure stays at or above the level, with the 95 % "
+        sec.text(f"{level[0].upper()}{level[1:]} up to which the measure stays at or above "
+                 "the level, with the 95 % "
                  "interval from the same rule on the interval bounds; ≥: never below the level "
                  "on the grid (docs/stability.md §2).")
         sec.table(["level", *labels],
