@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from locoframe.experiments.episode import place_standing
 from locoframe.perturbations.terrain import Terrain
 from locoframe.session import Session
 from locoframe.world import Box, World
@@ -42,6 +43,9 @@ def test_the_robot_stands_on_a_box(engine) -> None:
             b.step()
         z = b.base_pose()[0][2]
         contacts = b.contacts()
+        place_standing(b, robot)  # placed on the box's top
+        placed = b.base_pose()[0][2]
         b.set_world(World())
     assert z == pytest.approx(z0 + h, abs=2e-3)
     assert len(contacts.body) and np.allclose(contacts.position[:, 2], h, atol=2e-3)
+    assert placed == pytest.approx(z0 + h, abs=1e-12)

@@ -71,8 +71,11 @@ class EpisodeResult:
 
 
 def place_standing(backend: Backend, robot: Robot) -> None:
-    """Reset to the standing posture with the lowest sole point on the ground."""
-    base = np.array([0.0, 0.0, robot.standing_base_height()])
+    """Reset to the standing posture with the lowest sole point on the ground: the floor, or
+    the top of a box of the world under the root (docs/physics.md §5)."""
+    top = backend.world.ground_height(0.0, 0.0)
+    base = np.array([0.0, 0.0, robot.standing_base_height() + top if top else
+                     robot.standing_base_height()])
     backend.reset(robot.standing_joints, base, IDENTITY_QUAT)
 
 
