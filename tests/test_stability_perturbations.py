@@ -73,7 +73,7 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path) -> None:
 
 
 def test_descending_levels_and_friction_success_levels(tmp_path) -> None:
-    from locoframe.cli import parse_forces
+    from locoframe.commands.stability import parse_forces
 
     assert parse_forces("1.0:0.2:-0.2") == [1.0, 0.8, 0.6, 0.4, 0.2]
     from locoframe.experiments.perturbation_sweep import success_levels_along
