@@ -98,13 +98,13 @@ class StabilityConfig(ExecutorOptions, ControlledOptions, CommandConfig):
     """``stability``."""
 
     out: str = Field(description="folder for runs, samples, spread, success")
-    forces: ForceLevels | None = Field(
+    forces: Annotated[ForceLevels | None, Cli(parse=parse_forces)] = Field(
         None, description="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, "
         "stop included (0:5:0.1, the thesis' grid); the same as --perturbation push --levels")
     perturbation: str = Field(
         "push", description="the perturbation swept: push, slope, friction, terrain, "
         "sensor-noise, sensor-delay (locoframe plugins; docs/perturbations.md)")
-    levels: ForceLevels | None = Field(
+    levels: Annotated[ForceLevels | None, Cli(parse=parse_forces)] = Field(
         None, description="its levels, in its unit: a list and/or start:stop:step ranges (a "
         "negative step counts down: 1.0:0.2:-0.2)")
     set: Annotated[list[str], Cli(repeat=True, metavar="NAME.FIELD=VALUE")] = Field(
