@@ -22,7 +22,7 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 GRAVITY = 9.81  # m/s^2, magnitude; on flat ground the gravity vector is (0, 0, -GRAVITY)
 
@@ -41,10 +41,11 @@ class Box(BaseModel):
     size: tuple[float, float, float] = Field(description="edge lengths along x, y, z, m")
     friction: float | None = Field(None, ge=0, description="Coulomb μ; None: the floor's")
 
-    def model_post_init(self, _: object) -> None:
-        """Every edge positive."""
+    @model_validator(mode="after")
+    def _edges_positive(self) -> Box:
         if min(self.size) <= 0:
             raise ValueError(f"box size {self.size}: every edge must be > 0 m")
+        return self
 
 
 class World(BaseModel):
@@ -58,11 +59,12 @@ class World(BaseModel):
         None, ge=0, description="floor Coulomb μ; None: the engine's contact setting")
     boxes: tuple[Box, ...] = Field((), description="static obstacles on the floor")
 
-    def model_post_init(self, _: object) -> None:
-        """Gravity must press the robot onto the floor (g_z < 0)."""
+    @model_validator(mode="after")
+    def _gravity_into_the_floor(self) -> World:
         if not self.gravity[2] < 0:
             raise ValueError(f"gravity {self.gravity}: its z component must be < 0 (into "
                              "the floor)")
+        return self
 
     @property
     def flat(self) -> bool:
