@@ -158,7 +158,7 @@ def test_dart_collides_mesh_feet_with_fcl(tmp_path, case) -> None:
     if expected in ("fcl", "dart"):
         backend.load(robot)
         assert backend.describe()["settings"]["collision_detector"] == expected
-        assert backend.world.getCollisionDetector().getType() == expected
+        assert backend.dart_world.getCollisionDetector().getType() == expected
         return
     with pytest.raises(ModelLoadError, match=expected):
         backend.load(robot)
