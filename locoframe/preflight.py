@@ -104,11 +104,24 @@ def check_walk(cfg: Any) -> None:
 
 
 def check_sweep(cfg: Any, gait: SineGait) -> None:
-    """``stability``: the run length fits and the force levels are valid for the robot."""
+    """``stability``: the run length fits, the levels are given once (``--forces``, or
+    ``--perturbation NAME --levels``) and are valid for the robot and the perturbation, and
+    ``--set`` names perturbations and fields that exist with valid values."""
+    from locoframe.experiments.perturbation_sweep import parse_set, sweep_spec
     from locoframe.experiments.stability import sweep_forces
 
     _run_length(cfg, gait)
-    _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
+    if (cfg.forces is None) == (cfg.levels is None):
+        raise ConfigError("give the levels once: --forces (push, N) or --perturbation NAME "
+                          "--levels", field="levels")
+    if cfg.forces is not None and cfg.perturbation != "push":
+        raise ConfigError(f"--forces are push levels; for {cfg.perturbation!r} give --levels",
+                          field="forces")
+    if cfg.forces is not None:
+        _named(cfg, "forces", lambda: sweep_forces(cfg.forces, cfg.force_unit, cfg.robot))
+    levels = cfg.forces if cfg.forces is not None else cfg.levels
+    _named(cfg, "perturbation",
+           lambda: sweep_spec(cfg.perturbation, levels, parse_set(cfg.set)))
 
 
 def _pushes_start(cfg: Any) -> None:
