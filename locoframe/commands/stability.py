@@ -1,5 +1,7 @@
 """``locoframe stability``: pushed walks per force level; success levels and spread (thesis
-§5.3); with ``--feedback-grid`` one sweep per pair of load-feedback gains (§5.5)."""
+§5.3); with ``--perturbation NAME --levels SPEC`` the same per level of any perturbation, others
+held fixed with ``--set`` (docs/stability.md §5); with ``--feedback-grid`` one sweep per pair of
+load-feedback gains (§5.5)."""
 
 from __future__ import annotations
 
@@ -42,9 +44,9 @@ def _force_item(item: str, text: str) -> list[float]:
 
 
 def _force_range(item: str, text: str) -> list[float]:
-    """``start:stop:step``: start, start + step, ... while <= stop, stop included when the
-    steps reach it. Decimal arithmetic, so 0:5:0.1 is the 51 levels 0, 0.1, ..., 5 exactly as
-    written (0.3, not 0.30000000000000004)."""
+    """``start:stop:step``: start, start + step, ... while <= stop (>= stop for a negative
+    step), stop included when the steps reach it. Decimal arithmetic, so 0:5:0.1 is the 51
+    levels 0, 0.1, ..., 5 exactly as written (0.3, not 0.30000000000000004)."""
     def bad(why: str) -> argparse.ArgumentTypeError:
         return argparse.ArgumentTypeError(f"{item!r} in {text!r}: {why}; expected "
                                           "start:stop:step in N, e.g. 0:5:0.1")
@@ -58,13 +60,15 @@ def _force_range(item: str, text: str) -> list[float]:
         raise bad("not numbers") from None
     if not all(x.is_finite() for x in (start, stop, step)):
         raise bad("start, stop and step must be finite")
-    if start < 0:
+    if start < 0 or stop < 0:
         raise bad("force levels must be >= 0 N")
-    if step <= 0:
-        raise bad("the step must be > 0")
-    if stop < start:
+    if step == 0:
+        raise bad("the step must be > 0 (or < 0 to count down)")
+    if step > 0 and stop < start:
         raise bad("stop is below start: no levels")
-    count = int((stop - start) // step) + 1
+    if step < 0 and stop > start:
+        raise bad("stop is above start with a negative step: no levels")
+    count = int((stop - start) / step // 1) + 1
     if count > MAX_FORCE_LEVELS:
         raise bad(f"{count} levels; at most {MAX_FORCE_LEVELS}")
     return [float(start + i * step) for i in range(count)]
@@ -94,9 +98,18 @@ class StabilityConfig(ExecutorOptions, ControlledOptions, CommandConfig):
     """``stability``."""
 
     out: str = Field(description="folder for runs, samples, spread, success")
-    forces: ForceLevels = Field(
-        description="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, stop "
-        "included (0:5:0.1, the thesis' grid)")
+    forces: Annotated[ForceLevels | None, Cli(parse=parse_forces)] = Field(
+        None, description="force levels, N: a list 0,0.5,1 and/or start:stop:step ranges, "
+        "stop included (0:5:0.1, the thesis' grid); the same as --perturbation push --levels")
+    perturbation: str = Field(
+        "push", description="the perturbation swept: push, slope, friction, terrain, "
+        "sensor-noise, sensor-delay (locoframe plugins; docs/perturbations.md)")
+    levels: Annotated[ForceLevels | None, Cli(parse=parse_forces)] = Field(
+        None, description="its levels, in its unit: a list and/or start:stop:step ranges (a "
+        "negative step counts down: 1.0:0.2:-0.2)")
+    set: Annotated[list[str], Cli(repeat=True, metavar="NAME.FIELD=VALUE")] = Field(
+        default_factory=list, description="NAME.level=X holds perturbation NAME at level X "
+        "in every run (NAME.FIELD=X sets one of its fields); repeatable")
     force_unit: Literal["newton", "weight"] = Field(
         "newton", description="newton or weight: --forces as fractions of the robot's weight "
         "M g (0:0.1:0.02)")
@@ -130,7 +143,8 @@ class Stability(Command):
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
         common = dict(
-            forces=cfg.forces, runs=cfg.runs, backend=cfg.backend, robot=cfg.robot,
+            forces=cfg.forces if cfg.forces is not None else cfg.levels, runs=cfg.runs,
+            backend=cfg.backend, robot=cfg.robot,
             controller=cfg.controller, gait=cfg.gait,
             controller_params=cfg.controller_parameters(), settings=cfg.backend_settings,
             indicators=cfg.indicators, start_s=cfg.sample_after, cycles=cfg.cycles,
@@ -140,15 +154,20 @@ class Stability(Command):
         if cfg.feedback_grid is not None:
             from locoframe.experiments.gain_grid import run_gain_grid
 
+            if cfg.forces is None:
+                raise ConfigError("--feedback-grid sweeps push forces: give --forces",
+                                  field="forces")
             if cfg.record_poses:
                 raise ConfigError("--record-poses records the runs of one sweep, not of a "
                                   "--feedback-grid", field="record_poses")
             return run_gain_grid(Path(cfg.out), gains_l=cfg.feedback_grid[0],
                                  gains_f=cfg.feedback_grid[1], **common)
+        from locoframe.experiments.perturbation_sweep import parse_set
         from locoframe.experiments.stability import run_stability
 
         return run_stability(Path(cfg.out), report=True, record_poses=cfg.record_poses,
-                             **common)
+                             perturbation=cfg.perturbation,
+                             perturbation_params=parse_set(cfg.set), **common)
 
     def show(self, cfg: Any, result: dict[str, Any]) -> None:
         from locoframe.output import print_grid, print_stability

@@ -71,8 +71,11 @@ class EpisodeResult:
 
 
 def place_standing(backend: Backend, robot: Robot) -> None:
-    """Reset to the standing posture with the lowest sole point on the ground."""
-    base = np.array([0.0, 0.0, robot.standing_base_height()])
+    """Reset to the standing posture with the lowest sole point on the ground: the floor, or
+    the top of a box of the world under the root (docs/physics.md §5)."""
+    top = backend.world.ground_height(0.0, 0.0)
+    base = np.array([0.0, 0.0, robot.standing_base_height() + top if top else
+                     robot.standing_base_height()])
     backend.reset(robot.standing_joints, base, IDENTITY_QUAT)
 
 
@@ -116,6 +119,10 @@ def start_episode(backend: Backend, robot: Robot, controller: Controller, *, see
     a failed result if the engine diverged while settling, else None."""
     rng = np.random.default_rng(seed)
     ctrl_rng, *pert_rngs = rng.spawn(1 + len(perturbations))
+    world = backend.base_world
+    for p, r in zip(perturbations, pert_rngs, strict=True):
+        world = p.world(world, r, robot)
+    backend.set_world(world)  # nothing to do for the base world
     try:
         place_standing(backend, robot)
         settle(backend, robot.standing_joints, settle_s)
@@ -191,7 +198,10 @@ class _StepLoop:
                  perturbations: Sequence[Perturbation], observers: Sequence[Observer]):
         self.backend, self.controller = backend, controller
         self.perturbations, self.observers = list(perturbations), list(observers)
-        self.obs = Observation(RobotSensors(backend, robot))
+        sensors = RobotSensors(backend, robot)
+        for p in perturbations:
+            sensors = p.sensors(sensors)
+        self.obs = Observation(sensors)
         self.dt = backend.dt
         self.targets = TargetFilter(robot, self.dt, backend.joint_state()[0])
         self.fallen = FallCheck(robot)
