@@ -16,7 +16,10 @@ class SearchConfig(ExecutorOptions, SeedOption, EngineOptions, CommandConfig):
     """``search``."""
 
     out: str = Field(description="folder for evaluations, state, best.toml")
-    frequency: float = Field(1.0, gt=0, le=5, description="gait frequency, Hz")
+    frequency: float | None = Field(
+        None, gt=0, le=5, description="gait frequency, Hz (default: the HOAP-2's 1.0 Hz at the "
+        "robot's leg length l, equal Froude number: 1.0 Hz * sqrt(0.2405 m / l), rounded to "
+        "0.01 Hz; HOAP-2 1.0 Hz)")
     task: Literal["gait", "startup"] = Field(
         "gait", description="gait (the sine gait) or startup (the CPG's start from six "
         "postures for --gait, thesis §4.4.2)")
