@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -108,6 +108,8 @@ class BackendSettings(BaseModel):
 
     timestep: float = Field(0.001, ge=TIMESTEP_RANGE[0], le=TIMESTEP_RANGE[1],
                             description="physics step, s")
+    servo: Literal["pd", "velocity-limited"] | None = Field(
+        None, description="servo model (locoframe.servo); default: the robot spec's servo")
 
 
 class Backend(ABC):

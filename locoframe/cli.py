@@ -160,9 +160,15 @@ class SearchConfig(_EngineConfig):
         "gait", description="the sine gait, or the CPG start-up for --gait (thesis §4.4.2)")
     gait: str | None = Field(None, description="--task startup: the gait the CPG encodes")
     frequency: float = Field(1.0, gt=0, le=5, description="Hz")
-    particles: int = Field(40, ge=2)
-    iterations: int = Field(100, ge=1)
-    duration: float = Field(10.0, gt=0, le=MAX_RUN_S, description="evaluation horizon, s")
+    protocol: Literal["thesis"] | None = Field(
+        None, description="a preset: thesis = §2.3 as written (gait_search.THESIS_PROTOCOL); "
+        "--particles, --iterations, --duration given as well replace its values")
+    servo: Literal["pd", "velocity-limited"] | None = Field(
+        None, description="servo model of the evaluations (default: the robot's)")
+    particles: int | None = Field(None, ge=2, description="default 40 (thesis preset 100)")
+    iterations: int | None = Field(None, ge=1, description="default 100 (thesis preset 400)")
+    duration: float | None = Field(None, gt=0, le=MAX_RUN_S,
+                                   description="evaluation horizon, s (default 10, thesis 60)")
     seed: int = Field(0, ge=0)
     workers: int | None = Field(None, ge=1)
     executor: str = Field("processes", description="serial, processes or ray")
@@ -342,6 +348,9 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--optimizer", help="pso (the thesis', default) or cma (CMA-ES)")
     search.add_argument("--initial-gaits", type=_names,
                         help="gait names or .toml paths that seed the first particles")
+    search.add_argument("--protocol", help="thesis: §2.3 as written (Table 2.1 bounds, 100 "
+                        "particles x 400 iterations, 60 s, distance fitness, literal PSO)")
+    search.add_argument("--servo", help="pd or velocity-limited (default: the robot's)")
     _executor_options(search)
     stab = sub.add_parser("stability", parents=[sim],
                           help="pushed walks per force level: success levels and spread")
@@ -721,16 +730,17 @@ def _run(args: argparse.Namespace, cfg: CommandConfig, json_out: TextIO | None) 
         if not cfg.json_output:
             print_summary(args.command, result)
     elif args.command == "search":
-        from locoframe.experiments.gait_search import run_search
+        from locoframe.experiments.gait_search import run_search, search_preset
 
         pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
-                         frequency=cfg.frequency, particles=cfg.particles,
-                         iterations=cfg.iterations, horizon_s=cfg.duration or 10.0,
-                         seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
-                         address=cfg.address, backends=cfg.backends,
+                         frequency=cfg.frequency, seed=cfg.seed, workers=cfg.workers,
+                         executor=cfg.executor, address=cfg.address, backends=cfg.backends,
                          initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
                          settings=cfg.backend_settings, quiet=cfg.json_output,
-                         task=cfg.task, gait=cfg.gait, provenance=_invocation(args, cfg))
+                         task=cfg.task, gait=cfg.gait, provenance=_invocation(args, cfg),
+                         servo=cfg.servo,
+                         **search_preset(cfg.protocol, particles=cfg.particles,
+                                         iterations=cfg.iterations, horizon_s=cfg.duration))
         best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}

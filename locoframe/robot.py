@@ -107,6 +107,12 @@ class RobotFile(_Strict):
     startup_postures: dict[str, dict[str, float]] = Field(
         default_factory=dict, description="name -> role -> angle added to the standing "
         "posture, rad: the postures of the start-up search (thesis §4.4.2)")
+    servo: Literal["pd", "velocity-limited"] = Field(
+        "pd", description="servo model (docs/servo_and_gaits.md §11): pd, the compliant "
+        "clip(kp (q* - q) - kd qd, ±tau_max); velocity-limited, the Webots position-controlled "
+        "motor: velocity clip(servo_gain (q* - q), ±velocity_limit) within ±torque_limit")
+    servo_gain: float = Field(10.0, gt=0, description="velocity-limited servo: the position "
+                              "error's gain P, 1/s (Webots' default controlPID P)")
 
     @model_validator(mode="after")
     def _feet_sides(self) -> RobotFile:

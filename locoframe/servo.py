@@ -1,6 +1,15 @@
-"""The servo law shared by every backend, and the target filter in front of it.
+"""The servo laws shared by every backend, and the target filter in front of it.
 
-tau = clip(kp (q* - q) - kd qd, ±tau_max), evaluated at the state at the start of the step.
+Two servo models (``servo`` in a robot spec, or the backend setting of the same name;
+docs/servo_and_gaits.md §11):
+
+- ``pd``: tau = clip(kp (q* - q) - kd qd, ±tau_max), evaluated at the state at the start of
+  the step (:func:`servo_torque`);
+- ``velocity-limited``: the Webots position-controlled motor. The velocity command
+  v* = clip(P (q* - q), ±v_max) (:func:`velocity_command`, q at the step's start) is reached by
+  the engine's implicit velocity motor within ±tau_max: after the step either q̇ = v* or the
+  torque is at ±tau_max, with the sign of v* - q̇ (:func:`velocity_servo_holds`).
+
 Targets are clipped to the joint limits and rate-limited to the servo's velocity limit first.
 """
 
@@ -21,6 +30,32 @@ def servo_torque(q_target: np.ndarray, q: np.ndarray, qd: np.ndarray, kp: np.nda
     ``np.minimum(np.maximum(...))`` is ``np.clip`` without its Python wrapper (same values).
     """
     return np.minimum(np.maximum(kp * (q_target - q) - kd * qd, -tau_max), tau_max)
+
+
+SERVO_MODELS = ("pd", "velocity-limited")
+
+
+def servo_model(robot: Robot, chosen: str | None = None) -> str:
+    """The servo model a backend applies: ``chosen`` (its ``servo`` setting) or the spec's."""
+    return chosen or robot.spec.servo
+
+
+def velocity_command(q_target: np.ndarray, q: np.ndarray, gain: float,
+                     v_max: np.ndarray) -> np.ndarray:
+    """Velocity commands (n,) of the velocity-limited servo: clip(P (q* - q), ±v_max)."""
+    return np.minimum(np.maximum(gain * (q_target - q), -v_max), v_max)
+
+
+def velocity_servo_holds(v_cmd: np.ndarray, qd_after: np.ndarray, tau: np.ndarray,
+                         tau_max: np.ndarray, v_atol: float, tau_atol: float) -> np.ndarray:
+    """Per joint (n,) bool: the velocity-limited law held over a step. Either the velocity
+    command was reached (|q̇ - v*| <= v_atol) and the torque within its limit, or the torque
+    is at its limit (within tau_atol) pushing toward the command."""
+    reached = np.abs(qd_after - v_cmd) <= v_atol
+    within = np.abs(tau) <= tau_max + tau_atol
+    at_limit = (np.abs(np.abs(tau) - tau_max) <= tau_atol) & (
+        np.sign(tau) == np.sign(v_cmd - qd_after))
+    return within & (reached | at_limit)
 
 
 class TargetFilter:

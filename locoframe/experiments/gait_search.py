@@ -12,6 +12,11 @@ arrives; the swarm state goes to ``state.json`` after each iteration and the bes
 Several searches can share one executor (:func:`run_searches`).
 
     locoframe search --out results/search-1hz --frequency 1.0
+
+``--protocol thesis`` (:data:`THESIS_PROTOCOL`) is the thesis' protocol as written (§2.3): Table
+2.1's bounds, 100 particles × 400 iterations, a 60 s horizon, fitness the Euclidean distance
+from the start at the end or at the fall, the PSO of eq. 2.1 without velocity clamp or seeding
+(docs/servo_and_gaits.md §12).
 """
 
 from __future__ import annotations
@@ -48,6 +53,29 @@ from locoframe.session import Session
 from locoframe.toml_text import toml_pair
 
 
+#: The thesis' protocol (§2.3), each entry written to the search's config.json.
+THESIS_PROTOCOL: dict[str, Any] = {
+    "amplitude_scale": 1.0, "particles": 100, "iterations": 400, "horizon_s": 60.0,
+    "fitness": "distance", "seeded_fraction": 0.0,
+    "pso": {"inertia0": 1.2, "inertia_decay": 0.998, "c1": 2.0, "c2": 2.0,
+            "wall_damping": 0.6, "v_max_fraction": None}}
+#: Fitness names: ``weighted`` = max(forward, 0) × fraction survived (the default);
+#: ``distance`` = the Euclidean distance from the start at the end or at the fall (thesis).
+FITNESSES = ("weighted", "distance")
+
+
+def search_preset(protocol: str | None, **given: Any) -> dict[str, Any]:
+    """:class:`SearchRun` keywords of a preset (None: the defaults), with the ``given``
+    (particles, iterations, horizon_s) that are not None over it."""
+    if protocol is None:
+        base: dict[str, Any] = {"particles": 40, "iterations": 100, "horizon_s": 10.0}
+    elif protocol == "thesis":
+        base = {**THESIS_PROTOCOL, "protocol": "thesis"}
+    else:
+        raise ConfigError(f"search protocol {protocol!r}; allowed: thesis", field="protocol")
+    return {**base, **{k: v for k, v in given.items() if v is not None}}
+
+
 def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]] | None = None
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lower, upper (d,) and periodic flags (d,) of the search vector (``SEARCH_KEYS``):
@@ -71,7 +99,8 @@ def evaluate(session: Session, job: Any) -> dict[str, Any]:
         from locoframe.experiments.startup import evaluate_startup
 
         return evaluate_startup(session, job)
-    x, frequency, horizon, seed = job
+    x, frequency, horizon, seed, *rest = job
+    fitness_name = rest[0] if rest else "weighted"
     backend, robot = session.backend, session.robot
     gait = SineGait.from_vector(x, frequency_hz=frequency, **robot_gait_defaults(robot))
     controller = SineController({"gait": gait})
@@ -80,7 +109,10 @@ def evaluate(session: Session, job: Any) -> dict[str, Any]:
                          chunk_s=0.5)
     survived = res.sim_time_s / horizon
     failed = res.diverged is not None
-    fitness = 0.0 if failed else max(res.forward_m, 0.0) * survived
+    if fitness_name == "distance":  # thesis §2.3: distance from the start, end or fall
+        fitness = 0.0 if failed else float(np.hypot(res.forward_m, res.lateral_m))
+    else:
+        fitness = 0.0 if failed else max(res.forward_m, 0.0) * survived
     return {"x": list(x), "fitness": fitness, "forward_m": res.forward_m,
             "lateral_m": res.lateral_m, "fell": res.fell, "sim_time_s": res.sim_time_s,
             "failed": failed, **({"error": res.diverged} if failed else {})}
@@ -108,14 +140,24 @@ class SearchRun:
                  horizon_s: float = 10.0, seed: int = 0, amplitude_scale: float = 0.5,
                  settings: dict[str, Any] | None = None, backends: list[str] | None = None,
                  initial: list[list[float]] | None = None, optimizer: str = "pso",
-                 task: str = "gait", gait: str | None = None):
+                 task: str = "gait", gait: str | None = None, servo: str | None = None,
+                 fitness: str = "weighted", seeded_fraction: float = 1 / 3,
+                 pso: dict[str, Any] | None = None, protocol: str | None = None):
         """``backends``: score each candidate on several engines, fitness = the minimum over
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
         ``initial``: start vectors for the first particles (e.g. known gaits).
         ``optimizer``: a registered optimiser (``pso``, the thesis', or ``cma``).
         ``task``: ``gait`` (the sine gait at ``frequency``) or ``startup`` (the CPG start-up
         parameters for ``gait``, :mod:`locoframe.experiments.startup`; the frequency is the
-        gait's; the network's own start-up is the first particle)."""
+        gait's; the network's own start-up is the first particle).
+        ``servo``: the servo model of every evaluation (the backend setting ``servo``; default
+        the robot's). ``fitness``: one of :data:`FITNESSES`. ``seeded_fraction``: the share of
+        the swarm started with small amplitudes. ``pso``: :class:`PSOSettings` fields for the
+        ``pso`` optimiser. ``protocol``: the preset's name, recorded (``thesis``)."""
+        if fitness not in FITNESSES:
+            raise ConfigError(f"fitness {fitness!r}; allowed: {', '.join(FITNESSES)}",
+                              field="fitness")
+        self.fitness = fitness
         self.out, self.iterations = Path(out), iterations
         self.frequency, self.horizon_s, self.seed = frequency, horizon_s, seed
         self.task, self.gait = task, gait
@@ -142,18 +184,28 @@ class SearchRun:
         elif task == "gait":
             require_sine_roles(model)  # before anything runs: a clear error, not fitness 0
             lo, hi, periodic = search_bounds(amplitude_scale, self._gait_defaults["bounds"])
-            start = seeded_particles(rng, particles // 3, lo, hi)
+            seeded = particles // 3 if seeded_fraction == 1 / 3 else round(
+                particles * seeded_fraction)
+            start = seeded_particles(rng, seeded, lo, hi)
             keys = SEARCH_KEYS
         else:
             raise ConfigError(f"search task {task!r}; allowed: gait, startup", field="task")
         if initial:
             start = np.vstack([np.clip(np.array(initial, float), lo, hi), start])[:particles]
-        self.pso = get_registry().get("optimizers", optimizer).create(
-            lo, hi, rng, population=particles, periodic=periodic, initial=start)
+        if pso is not None and optimizer == "pso":
+            from locoframe.optimize.pso import PSO, PSOSettings
+
+            self.pso = PSO(lo, hi, rng, settings=PSOSettings(particles=particles, **pso),
+                           periodic=periodic, initial=start if len(start) else None)
+        else:
+            self.pso = get_registry().get("optimizers", optimizer).create(
+                lo, hi, rng, population=particles, periodic=periodic, initial=start)
         self.backends = list(backends) if backends else [backend]
         multi = backends is not None
-        self.workers = {b: WorkerSpec(b, robot, (settings or {}).get(b, {}) if multi
-                                      else settings or {}) for b in self.backends}
+        servo_setting = {"servo": servo} if servo else {}
+        self.workers = {b: WorkerSpec(b, robot, {**((settings or {}).get(b, {}) if multi
+                                                    else settings or {}), **servo_setting})
+                        for b in self.backends}
         config = {"backend": backend, "robot": robot, "frequency_hz": frequency,
                   "particles": particles, "horizon_s": horizon_s, "seed": seed,
                   "amplitude_scale": amplitude_scale, "settings": settings or {},
@@ -163,6 +215,13 @@ class SearchRun:
                   **({"bounds": {k: list(v) for k, v in self._gait_defaults["bounds"].items()}}
                      if task == "gait" and self._gait_defaults["bounds"] != BOUNDS else {}),
                   **({"optimizer": optimizer} if optimizer != "pso" else {}),
+                  **({"protocol": protocol} if protocol else {}),
+                  **({"servo": servo} if servo else {}),
+                  **({"fitness_rule": "euclidean distance from the start at the end or at "
+                      "the fall"} if fitness == "distance" else {}),
+                  **({"seeded_fraction": seeded_fraction} if seeded_fraction != 1 / 3
+                     else {}),
+                  **({"pso": pso} if pso is not None else {}),
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}
         self._suffix = multi
@@ -228,6 +287,8 @@ class SearchRun:
         if self.task == "startup":
             return {"task": "startup", "x": x, "gait": self.gait, "horizon_s": self.horizon_s,
                     "seed": self.seed}
+        if self.fitness != "weighted":
+            return (x, self.frequency, self.horizon_s, self.seed, self.fitness)
         return (x, self.frequency, self.horizon_s, self.seed)
 
     def accept(self, rid: str, result: Any) -> None:

@@ -1,8 +1,10 @@
 """MuJoCo backend: the robot's URDF through MjSpec, a free joint on the root link, a floor plane.
 
-Servos are MuJoCo position actuators (gain kp, bias -kp q - kv qd, force range ±tau_max), which
-with the Euler integrator and no joint damping is exactly the servo law
+Servos (locoframe.servo). ``pd``: MuJoCo position actuators (gain kp, bias -kp q - kv qd, force
+range ±tau_max), which with the Euler integrator and no joint damping is exactly the servo law
 tau = clip(kp (q* - q) - kd qd, ±tau_max) evaluated at the start of the step.
+``velocity-limited``: stiff velocity actuators with the implicitfast integrator and an active
+set for the torque limit (:mod:`locoframe_mujoco.velocity_servo`).
 
 Timing: after ``mj_step`` only qpos/qvel are post-step; positions, velocities, contacts and
 actuator forces in ``data`` describe the start of the step. The pre-step record is therefore
@@ -21,11 +23,13 @@ import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
 from locoframe.backend import GRAVITY, BackendSettings, Contacts
-from locoframe.backend_core import MAX_TARGET, BackendCore, PreStep, rotation_inertia
+from locoframe.backend_core import MAX_TARGET, MAX_TARGET2, BackendCore, PreStep, rotation_inertia
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import cross
+from locoframe.servo import servo_model
 from locoframe_mujoco.contacts import ContactReader
+from locoframe_mujoco.velocity_servo import VelocityServo
 
 _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
                 "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -59,6 +63,9 @@ class MujocoSettings(BackendSettings):
     iterations: int = Field(100, gt=0)
     tolerance: float = Field(1e-8, gt=0)
     self_collision: bool = Field(False, description="robot links collide with each other")
+    velocity_servo_kv: float = Field(
+        30.0, gt=0, description="velocity-limited servo: the velocity actuators' gain, "
+        "N·m·s/rad (implicit; leaves a q̇ error of at most tau_max / kv)")
 
     @field_validator("friction")
     @classmethod
@@ -129,8 +136,10 @@ class MujocoBackend(BackendCore):
                 body.mass = inertial.mass
                 body.ipos = [0.0, 0.0, 0.0]
                 body.inertia = np.diag(inertial.inertia).tolist()
+        self._servo = servo_model(robot, s.servo)
+        velocity = self._servo == "velocity-limited"
         spec.option.timestep = s.timestep
-        spec.option.integrator = _INTEGRATORS[s.integrator]
+        spec.option.integrator = _INTEGRATORS["implicitfast" if velocity else s.integrator]
         spec.option.cone = _CONES[s.cone]
         spec.option.solver = _SOLVERS[s.solver]
         spec.option.iterations = s.iterations
@@ -152,6 +161,9 @@ class MujocoBackend(BackendCore):
             act.set_to_position(kp=float(robot.kp[i]), kv=float(robot.kd[i]))
             act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.forcerange = [-float(robot.torque_limit[i]), float(robot.torque_limit[i])]
+            if velocity:
+                VelocityServo.configure(act, s.velocity_servo_kv)
+                spec.joint(joint).actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         try:
             self.model = spec.compile()
@@ -170,6 +182,11 @@ class MujocoBackend(BackendCore):
         self._root_of = m.body_rootid[1:]
         self._mass = m.body_mass[1:].copy()
         self._contacts = ContactReader(m, d, self._floor)
+        self._q_target = np.zeros(len(self.robot.joint_names))  # velocity-limited: q*
+        self._velocity = VelocityServo(
+            m, d, self._qadr, self._dadr, self.settings.velocity_servo_kv,
+            self.robot.spec.servo_gain, self.robot.velocity_limit, self.robot.torque_limit
+        ) if self._servo == "velocity-limited" else None
         self._xfrc_dirty = False
         self._forced = True  # until a reset: whether anything pushed (rollout_memo)
         # views held once: attribute reads on MjData cost more than the arithmetic
@@ -187,17 +204,27 @@ class MujocoBackend(BackendCore):
         d.qpos[0:3] = base_pos
         d.qpos[3:7] = base_quat
         d.qpos[self._qadr] = q
-        d.ctrl[:] = q
+        d.ctrl[:] = 0.0 if self._servo == "velocity-limited" else q
+        self._q_target = np.array(q, dtype=float)
         mujoco.mj_forward(m, d)
         self._xfrc_dirty = False
         self._forced = False  # no force since the reset (rollout_memo)
 
     def set_targets(self, q_target: np.ndarray) -> None:
-        """Servo targets (nj,), joint convention (the native position actuators' ctrl)."""
-        self._ctrl[:] = q_target
+        """Servo targets (nj,), joint convention (pd: the native position actuators' ctrl)."""
+        if self._servo == "velocity-limited":
+            self._q_target[:] = q_target
+        else:
+            self._ctrl[:] = q_target
 
     def _engine_step(self) -> None:
-        mujoco.mj_step(self.model, self.data)
+        if self._velocity is not None:  # v* from the state at the step's start
+            target = self._q_target
+            if not target.dot(target) < MAX_TARGET2:
+                raise self._bad_targets(target)
+            self._velocity.step(target)
+        else:
+            mujoco.mj_step(self.model, self.data)
         if self._xfrc_dirty:
             self.data.xfrc_applied[:] = 0.0
             self._xfrc_dirty = False
@@ -266,6 +293,8 @@ class MujocoBackend(BackendCore):
         return self._body_velocities(self._kinematics_at(d.qpos, d.qvel))
 
     def _read_torques(self) -> np.ndarray:
+        if self._velocity is not None:
+            return self._velocity.tau.copy()
         return self.data.actuator_force.copy()
 
     def _read_masses(self) -> np.ndarray:
@@ -348,13 +377,19 @@ class MujocoBackend(BackendCore):
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
         out = super().describe()
-        out["servo"] = "native position actuators (identical to the explicit law with Euler)"
+        out["servo"] = (
+            "velocity-limited: native velocity actuators, control clip(P (q* - q), ±v_max), "
+            f"kv = {self.settings.velocity_servo_kv:g}, integrator implicitfast"
+            if self._servo == "velocity-limited" else
+            "pd: native position actuators (identical to the explicit law with Euler)")
         return out
 
     def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray,
                           contacts_after: np.ndarray | None = None) -> tuple | None:
         """``n`` steps in ``mujoco.rollout``, bit-identical to the step loop (see
         :mod:`locoframe_mujoco.rollout`); None if this MuJoCo has no ``rollout.Rollout``."""
+        if self._velocity is not None:  # its control follows the state: the loop
+            return None
         try:
             from mujoco import rollout
         except ImportError:
@@ -380,4 +415,6 @@ class MujocoBackend(BackendCore):
         start (``mj_step`` leaves it in ``data``), after MuJoCo's own force clamping; not
         ``actuator_force``, which is the same law in actuator space."""
         dofs = [self.model.joint(j).dofadr[0] for j in self._robot().joint_names]
+        if self._velocity is not None:  # the force the implicit step integrated
+            return self._velocity.tau.copy()
         return self.data.qfrc_actuator[dofs].copy()
