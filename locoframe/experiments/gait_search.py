@@ -52,7 +52,6 @@ from locoframe.registry import get_registry
 from locoframe.session import Session
 from locoframe.toml_text import toml_pair
 
-
 #: The thesis' protocol (§2.3), each entry written to the search's config.json.
 THESIS_PROTOCOL: dict[str, Any] = {
     "amplitude_scale": 1.0, "particles": 100, "iterations": 400, "horizon_s": 60.0,

@@ -8,7 +8,8 @@
         expected_failures = {"I2_sway": "measured 3.1 mm: contact set flickers between steps"}
 
 Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
-``push_impulse``, ``servo_law``, ``link_pose``, ``contact_bodies``, ``I3_identity``,
+``push_impulse``, ``servo_law``, ``velocity_servo`` (locoframe.testing.servo_conformance),
+``link_pose``, ``contact_bodies``, ``I3_identity``,
 ``I3_still_foot`` and the identity checks' names (``CHECK_NAMES``).
 
 Every check uses the shared tolerances (``locoframe.experiments.check.TOLERANCES`` and the
@@ -39,6 +40,7 @@ from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.rotations import quat_to_matrix
 from locoframe.session import load_backend, resolve_gait
+from locoframe.testing.servo_conformance import VelocityServoChecks
 from locoframe.urdf import UrdfModel
 
 MASS_RTOL = 1e-9  # per-body masses equal the URDF's
@@ -86,6 +88,11 @@ def make_backend(name: str, robot: Robot) -> Backend:
     """A loaded backend from the registry (entry point included), at the robot's own engine
     settings, as every experiment runs it (:func:`locoframe.session.load_backend`)."""
     return load_backend(name, robot)
+
+
+def make_backend_with(name: str, robot: Robot, settings: dict) -> Backend:
+    """:func:`make_backend` with ``settings`` over the robot's own (e.g. the servo model)."""
+    return load_backend(name, robot, settings)
 
 
 def hoap2() -> Robot:
@@ -287,7 +294,7 @@ def _max_into(acc: list[float], dpos: np.ndarray, drot: np.ndarray) -> None:
     acc[1] = max(acc[1], float(np.abs(drot).max()))
 
 
-class BackendConformance:
+class BackendConformance(VelocityServoChecks):
     """Subclass with ``backend_name`` (and ``expected_failures``) to run the suite."""
 
     backend_name: ClassVar[str]

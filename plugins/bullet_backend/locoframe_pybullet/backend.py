@@ -4,8 +4,11 @@ Loading follows the engine notes: ``URDF_USE_INERTIA_FROM_FILE``, the default ve
 disabled, the default link damping removed, self-collision off. PyBullet's base pose and velocity
 refer to the base's COM (inertial) frame; this backend converts them to the root link frame.
 
-Servos: the law tau = clip(kp (q* - q) - kd qd, ±tau_max) is evaluated here from the joint state
-at the start of each step and applied as ``TORQUE_CONTROL`` torques for that one step.
+Servos (locoframe.servo). ``pd``: the law tau = clip(kp (q* - q) - kd qd, ±tau_max) is evaluated
+here from the joint state at the start of each step and applied as ``TORQUE_CONTROL`` torques
+for that one step. ``velocity-limited``: the velocity command clip(P (q* - q), ±v_max) of the
+step's start goes to Bullet's own ``VELOCITY_CONTROL`` motors with force ±tau_max: a velocity
+constraint in Bullet's solver, reached within the torque limit, which is this law.
 
 Timing: after ``stepSimulation`` PyBullet reports the post-step positions and velocities, while
 its contact points (positions, forces) are those of the step just taken, computed at the start
@@ -35,7 +38,7 @@ from locoframe.backend_core import (
 from locoframe.errors import ModelLoadError
 from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
-from locoframe.servo import servo_torque
+from locoframe.servo import servo_model, servo_torque, velocity_command
 from locoframe_pybullet.bodies import read_bodies, write_forces
 from locoframe_pybullet.contacts import decode_contacts, has_force
 from locoframe_pybullet.engine import p
@@ -128,6 +131,8 @@ class PybulletBackend(BackendCore):
         x, y, z, w = self._base_orn
         self._base_orn_inv = (-x, -y, -z, w)
         self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
+        self._servo = servo_model(robot, self.settings.servo)
+        self._forces_max = robot.torque_limit.tolist()
 
     # -- engine primitives ---------------------------------------------------------------
     def _engine_reset(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> None:
@@ -162,11 +167,27 @@ class PybulletBackend(BackendCore):
         if not target.dot(target) < MAX_TARGET2:
             raise self._bad_targets(target)
         q, qd = self._joint_state()
-        tau = servo_torque(self._target, q, qd, self._kp, self._kd, self._tau_max)
-        p.setJointMotorControlArray(rid, self._jidx, p.TORQUE_CONTROL, forces=tau.tolist(),
-                                    physicsClientId=c)
+        if self._servo == "velocity-limited":
+            v_cmd = velocity_command(target, q, self.robot.spec.servo_gain,
+                                     self.robot.velocity_limit)
+            p.setJointMotorControlArray(rid, self._jidx, p.VELOCITY_CONTROL,
+                                        targetVelocities=v_cmd.tolist(),
+                                        forces=self._forces_max, physicsClientId=c)
+            tau = None  # the motors' torques, read after the step
+        else:
+            tau = servo_torque(self._target, q, qd, self._kp, self._kd, self._tau_max)
+            p.setJointMotorControlArray(rid, self._jidx, p.TORQUE_CONTROL,
+                                        forces=tau.tolist(), physicsClientId=c)
         raw = self._base_raw()
         p.stepSimulation(physicsClientId=c)
+        if tau is None:
+            states = p.getJointStates(rid, self._jidx, physicsClientId=c)
+            tau = np.array([st[3] for st in states])
+            self._js = (np.array([st[0] for st in states]), np.array([st[1] for st in states]))
+            self._last = (q, qd, tau, raw)
+            self._fresh = False
+            self._raw = None
+            return
         self._last = (q, qd, tau, raw)
         self._fresh = False
         self._js = None
@@ -300,7 +321,11 @@ class PybulletBackend(BackendCore):
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
         out = super().describe()
-        out["servo"] = "explicit law applied as TORQUE_CONTROL torques (start-of-step state)"
+        out["servo"] = (
+            "velocity-limited: Bullet's VELOCITY_CONTROL motors, target clip(P (q* - q), "
+            "±v_max) of the step's start, force ±tau_max"
+            if self._servo == "velocity-limited" else
+            "pd: explicit law applied as TORQUE_CONTROL torques (start-of-step state)")
         out["mode"] = "DIRECT"
         return out
 

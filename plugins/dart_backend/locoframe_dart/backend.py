@@ -26,7 +26,7 @@ from locoframe.backend_core import MAX_TARGET2, BackendCore, PreStep
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import quat_to_matrix
-from locoframe.servo import servo_torque
+from locoframe.servo import servo_model, servo_torque, velocity_command
 from locoframe_dart.contact_constraint import _CONTACT
 from locoframe_dart.contacts import decode_contacts
 from locoframe_dart.engine import dartpy
@@ -87,6 +87,13 @@ class DartBackend(BackendCore):
             raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "
                                  f"{skel.getRootJoint().getType()}, want {robot.urdf.root!r} free")
         configure_skeleton(skel, self.settings)
+        self._servo = servo_model(robot, self.settings.servo)
+        if self._servo == "velocity-limited":  # DART's servo motors: velocity constraints
+            for name, tau_max in zip(robot.joint_names, robot.torque_limit, strict=True):
+                joint = skel.getJoint(name)
+                joint.setActuatorType(dartpy.dynamics.ActuatorType.SERVO)
+                joint.setForceLowerLimit(0, -float(tau_max))
+                joint.setForceUpperLimit(0, float(tau_max))
         self._template = skel
         self._ground_template = make_ground(self.settings)
         self._aux = skel.clone()  # kinematics at other instants; never simulated
@@ -149,16 +156,31 @@ class DartBackend(BackendCore):
         if not target.dot(target) < MAX_TARGET2:
             raise self._bad_targets(target)
         q, v = self._q, self._v
-        tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self._kp, self._kd,
-                           self._tau_max)
-        self._forces[self._dofs] = tau
-        self.skel.setForces(self._forces)
+        if self._servo == "velocity-limited":
+            self._forces[self._dofs] = velocity_command(
+                target, q[self._dofs], self._robot().spec.servo_gain,
+                self._robot().velocity_limit)
+            self.skel.setCommands(self._forces)
+            tau = None
+        else:
+            tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self._kp,
+                               self._kd, self._tau_max)
+            self._forces[self._dofs] = tau
+            self.skel.setForces(self._forces)
         if _CONTACT.active != self._contact_params:  # another backend in this process
             _CONTACT.apply(self._contact_params)
         self.world.step()
+        if tau is None:  # the servo motors' impulses over the step
+            tau = self._servo_torques()
         self._q_pre, self._tau = q, tau
         self._q = self.skel.getPositions()
         self._v = self.skel.getVelocities()
+
+    def _servo_torques(self) -> np.ndarray:
+        """The servo motors' torques of the step just taken: their constraint impulses / dt."""
+        names = self._robot().joint_names
+        return np.array([self.skel.getJoint(n).getConstraintImpulse(0) for n in names]
+                        ) / self.dt
 
     def _engine_health(self) -> tuple[np.ndarray, float]:
         return self._v, self._q[5]
@@ -278,7 +300,11 @@ class DartBackend(BackendCore):
     def describe(self) -> dict:
         """Engine, version, settings, and the servo and limit implementation."""
         out = super().describe()
-        out["servo"] = "explicit law applied as joint forces (FORCE actuators)"
+        out["servo"] = (
+            "velocity-limited: DART's SERVO actuators (velocity constraints), command "
+            "clip(P (q* - q), ±v_max) of the step's start, force limits ±tau_max"
+            if self._servo == "velocity-limited" else
+            "pd: explicit law applied as joint forces (FORCE actuators)")
         out["joint_limits"] = "position limits enforced; velocity limits, damping, springs off"
         out["ground"] = (f"box {list(GROUND_SIZE)} m, top face z = 0"
                          if self.settings.ground_shape == "box" else "plane z = 0")

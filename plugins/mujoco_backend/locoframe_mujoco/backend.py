@@ -374,6 +374,12 @@ class MujocoBackend(BackendCore):
 
         return MujocoScene(copy.deepcopy(self.model), self._qadr, colours, body)
 
+    @property
+    def velocity_servo_kv(self) -> float:
+        """The velocity-limited servo's gain kv, N m s/rad (its motor is a stiff implicit
+        damper, not a constraint: tau = kv (v* - q̇) at the step's end)."""
+        return self.settings.velocity_servo_kv
+
     def describe(self) -> dict:
         """Engine, version, settings, and the servo implementation."""
         out = super().describe()
