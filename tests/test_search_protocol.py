@@ -68,3 +68,20 @@ def test_servo_option_reaches_the_backend(tmp_path) -> None:
         results[servo] = evaluate(session, (x, 0.75, 1.0, 0, "distance"))
     # the same candidate walks differently under the two laws
     assert results["pd"]["forward_m"] != results["velocity-limited"]["forward_m"]
+
+
+def test_pick_rewalks_with_the_searchs_servo(tmp_path) -> None:
+    """pick's re-walk at the search's own horizon and seed reproduces the search's walk
+    (forward distance bit for bit) only under the same servo model."""
+    from locoframe.experiments.gait_pick import pick_gait
+    from locoframe.experiments.gait_search import run_search
+
+    out = tmp_path / "vl"
+    run_search(out, particles=2, iterations=1, horizon_s=1.0, workers=1, quiet=True,
+               servo="velocity-limited", fitness="distance", amplitude_scale=1.0)
+    res = pick_gait(out, duration_s=1.0, top=2, executor="serial")
+    runs = {(r["iteration"], r["particle"]): r for r in
+            (json.loads(p.read_text()) for p in (out / "runs").glob("*.json"))}
+    for c in res["candidates"]:
+        walked = runs[(c["iteration"], c["particle"])]
+        assert c["recheck"]["mujoco"]["forward_m"] == walked["forward_m"]

@@ -100,7 +100,9 @@ def pick_gait(search: Path, *, duration_s: float = 60.0, top: int = 10, seed: in
     engines = config.get("backends") or [config["backend"]]
     settings = config.get("settings") or {}
     multi = "backends" in config
-    jobs = [(WorkerSpec(e, config["robot"], settings.get(e, {}) if multi else settings),
+    servo = {"servo": config["servo"]} if config.get("servo") else {}  # the search's model
+    jobs = [(WorkerSpec(e, config["robot"], {**(settings.get(e, {}) if multi else settings),
+                                             **servo}),
              {"x": c["x"], "frequency": config["frequency_hz"], "duration_s": duration_s,
               "seed": seed}) for c in cands for e in engines]
     ex = make_executor(executor, workers, None)
@@ -151,10 +153,12 @@ def _provenance(search: Path, config: dict[str, Any], manifest: dict[str, Any],
         f"{config['particles']} particles, {config['iterations']} iterations, "
         f"{config['horizon_s']:g} s horizon, seed {config['seed']}, amplitude scale "
         f"{config['amplitude_scale']:g}",
-        f"engines: {versions}; settings {config.get('settings') or 'default'}",
+        f"engines: {versions}; settings {config.get('settings') or 'default'}; servo "
+        f"{config.get('servo', 'the robot spec')}; protocol {config.get('protocol', 'default')}",
         f"locoframe {manifest.get('locoframe_version', '?')}",
         f"candidate: iteration {win['iteration']}, particle {win['particle']}, fitness "
-        f"{win['fitness']:.4f} (forward distance x fraction of the horizon survived)",
+        f"{win['fitness']:.4f} ("
+        f"{config.get('fitness_rule', 'forward distance x fraction of the horizon survived')})",
         f"re-checked: {duration_s:g} s, seed {seed}, no fall: {walks} forward",
         f"command: {command}",
     ]

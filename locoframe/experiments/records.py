@@ -8,7 +8,7 @@ newer files carry more or fewer); the ones named here are the ones read.
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 from pydantic import Field, ValidationInfo, model_validator
 
@@ -101,6 +101,9 @@ class SearchConfigFile(Stored):
     settings: dict[str, Any] = Field(default_factory=dict)
     backends: list[str] | None = None
     gait: str | None = None
+    servo: Literal["pd", "velocity-limited"] | None = None
+    protocol: str | None = None
+    fitness_rule: str | None = None
 
 
 class _SuccessRow(Stored):
