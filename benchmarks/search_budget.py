@@ -15,7 +15,8 @@ from pathlib import Path
 
 
 def budget(folder: Path, dt: float = 0.001) -> dict:
-    """Evaluations, simulated seconds and steps, falls before 2 s, best fitness."""
+    """Evaluations, simulated seconds and steps of the walks (each walk's 0.5 s settle before
+    it not counted), falls before 2 s, best fitness."""
     runs = [json.loads(p.read_text()) for p in sorted((folder / "runs").glob("*.json"))]
     res = [r.get("result", r) for r in runs]
     sim = [r.get("sim_time_s") or 0.0 for r in res]

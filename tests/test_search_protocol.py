@@ -31,7 +31,7 @@ def test_thesis_preset_is_section_2_3() -> None:
     assert kw["pso"] == {"inertia0": 1.2, "inertia_decay": 0.998, "c1": 2.0, "c2": 2.0,
                          "wall_damping": 0.6, "v_max_fraction": None}
     # Table 2.1 in degrees: hip roll 20, hip pitch 60, knee 60, ankle pitch 30 (scale 1)
-    lo, hi, _ = search_bounds(kw["amplitude_scale"])
+    _, hi, _ = search_bounds(kw["amplitude_scale"])
     np.testing.assert_allclose(np.degrees(hi[[0, 1, 3, 6]]), [20, 60, 60, 30])
     assert search_preset("thesis", particles=8, horizon_s=None)["particles"] == 8
 
