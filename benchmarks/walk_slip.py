@@ -7,7 +7,8 @@ for 10 s on the sine controller. Per stance (a foot carrying more than 80 % of t
 single support, at least 0.1 s, from 2 s on): the horizontal distance its link origin moved
 while it carried the load (the slip), and the step length (the forward distance between
 successive stance foot positions). Over the loaded samples: the ratio |tangential| / normal
-of the foot's total contact force, its median and 99th percentile (the friction the walk uses; μ = 1 is set).
+of the foot's total contact force, its median and 99th percentile (the friction the walk
+uses; μ = 1 is set).
 One JSON line per engine.
 """
 
