@@ -1,0 +1,62 @@
+"""Speed against amplitude: the shipped gaits with their sagittal amplitudes scaled
+(docs/servo_and_gaits.md §15).
+
+    python benchmarks/amplitude_probe.py [--gaits mujoco-1.0hz] [--scales 1,1.5,2,3]
+        [--duration 20] [--backend mujoco]
+
+Each gait's hip-pitch, knee and ankle-pitch amplitudes times each scale (clipped to Table 2.1),
+walked for ``--duration`` s with each servo model: forward distance, speed and fall time. One
+JSON line per walk.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from locoframe.controllers.sine import SineController
+from locoframe.controllers.sine_gait import BOUNDS
+from locoframe.experiments.open_loop import run_unobserved
+from locoframe.registry import get_registry
+from locoframe.robot import load_robot
+from locoframe.session import load_backend, resolve_gait
+
+JOINTS = ("hip_pitch", "knee", "ankle_pitch")
+
+
+def scaled(gait, scale: float):
+    """The gait with its sagittal amplitudes times ``scale``, within Table 2.1."""
+    update = {}
+    for j in JOINTS:
+        s = getattr(gait, j)
+        top = BOUNDS[f"{j}.amplitude"][1]
+        update[j] = s.model_copy(update={"amplitude": min(s.amplitude * scale, top)})
+    return gait.model_copy(update=update)
+
+
+def main() -> None:
+    """One line per gait × scale × servo."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--gaits", default="mujoco-1.0hz")
+    ap.add_argument("--scales", default="1,1.5,2,3")
+    ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--backend", default="mujoco")
+    a = ap.parse_args()
+    robot = load_robot(get_registry().robot_path("hoap2"))
+    for servo in ("pd", "velocity-limited"):
+        b = load_backend(a.backend, robot, {"servo": servo})
+        for name in a.gaits.split(","):
+            base = resolve_gait(robot, name)[1]
+            for scale in (float(s) for s in a.scales.split(",")):
+                res = run_unobserved(b, robot, SineController({"gait": scaled(base, scale)}),
+                                     duration_s=a.duration, seed=0)
+                print(json.dumps({
+                    "gait": name, "scale": scale, "servo": servo, "backend": a.backend,
+                    "forward_m": round(res.forward_m, 3), "fell": res.fell,
+                    "time_s": round(res.sim_time_s, 3),
+                    "speed_m_s": round(res.forward_m / res.sim_time_s, 4)}), flush=True)
+        b.close()
+
+
+if __name__ == "__main__":
+    main()
