@@ -6,7 +6,7 @@ import numpy as np
 
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
-from locoframe.servo import TargetFilter
+from locoframe.servo import TargetFilter, servo_model, velocity_command, velocity_servo_holds
 
 
 def _reference(sign, lo, hi, step, q, role):
@@ -37,3 +37,28 @@ def test_filter_is_the_clip_formula_bit_for_bit() -> None:
     fresh = TargetFilter(robot, dt, q0)
     moved = fresh(robot.standing_roles + 10.0) - q0  # far away: one rate step, no more
     np.testing.assert_allclose(np.abs(moved), step, rtol=1e-12)
+
+
+def test_velocity_command_is_the_clamped_proportional_law() -> None:
+    v_max = np.array([5.0, 5.0, 5.0, 2.0])
+    q, target = np.array([0.0, 0.3, -1.0, 0.0]), np.array([0.1, 0.0, 1.0, -1.0])
+    # P = 10: 1 rad/s, -3 rad/s, 20 -> 5 (clamped), -10 -> -2 (its own limit)
+    np.testing.assert_array_equal(velocity_command(target, q, 10.0, v_max), [1.0, -3.0, 5.0, -2.0])
+
+
+def test_velocity_law_holds_when_reached_or_pushing_at_the_limit() -> None:
+    tau_max = np.full(4, 9.0)
+    v_cmd = np.array([5.0, 5.0, 5.0, 5.0])
+    qd = np.array([5.0, 3.0, 3.0, 3.0])  # reached; short of v*, three torques
+    tau = np.array([2.0, 9.0, -9.0, 4.0])  # any; +limit toward v*; away from it; below limit
+    np.testing.assert_array_equal(velocity_servo_holds(v_cmd, qd, tau, tau_max, 1e-3, 1e-9),
+                                  [True, True, False, False])
+    assert not velocity_servo_holds(v_cmd[:1], qd[:1], np.array([9.5]), tau_max[:1], 1e-3,
+                                    1e-9)[0]  # reached, but beyond the limit
+
+
+def test_servo_model_is_the_specs_unless_chosen() -> None:
+    robot = load_robot(get_registry().robot_path("hoap2"))
+    assert robot.spec.servo == "pd" and robot.spec.servo_gain == 10.0
+    assert servo_model(robot) == "pd"
+    assert servo_model(robot, "velocity-limited") == "velocity-limited"
