@@ -64,7 +64,7 @@ class MujocoSettings(BackendSettings):
     tolerance: float = Field(1e-8, gt=0)
     self_collision: bool = Field(False, description="robot links collide with each other")
     velocity_servo_kv: float = Field(
-        30.0, gt=0, description="velocity-limited servo: the velocity actuators' gain, "
+        5.0, gt=0, description="velocity-limited servo: the velocity actuators' gain, "
         "N·m·s/rad (implicit; leaves a q̇ error of at most tau_max / kv)")
 
     @field_validator("friction")
