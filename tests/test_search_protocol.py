@@ -85,3 +85,16 @@ def test_pick_rewalks_with_the_searchs_servo(tmp_path) -> None:
     for c in res["candidates"]:
         walked = runs[(c["iteration"], c["particle"])]
         assert c["recheck"]["mujoco"]["forward_m"] == walked["forward_m"]
+
+
+def test_cli_budget_is_the_preset_with_the_options_given_over_it() -> None:
+    from locoframe.commands.search import SearchConfig, _budget
+
+    cfg = SearchConfig.model_validate({"out": "x", "protocol": "thesis"})
+    b = _budget(cfg)
+    assert (b["particles"], b["iterations"], b["horizon_s"]) == (100, 400, 60.0)
+    assert b["protocol"] == "thesis" and b["fitness"] == "distance"
+    b = _budget(SearchConfig.model_validate({"out": "x", "protocol": "thesis", "duration": 5}))
+    assert (b["particles"], b["horizon_s"]) == (100, 5.0)
+    plain = _budget(SearchConfig.model_validate({"out": "x"}))  # no preset: the options
+    assert plain == {"particles": 40, "iterations": 100, "horizon_s": 10.0}
