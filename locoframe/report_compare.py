@@ -35,9 +35,9 @@ from locoframe.report import _fmt, _html, _markdown, _read_json, _Section
 TOP = 10
 #: settings that must agree for the sweeps to be one experiment on several engines/gaits
 SAME = ("robot", "forces", "runs_per_level", "cycles", "start_s", "push_direction", "seed",
-        "perturbation", "fixed_perturbations")
+        "perturbation", "perturbation_params", "fixed_perturbations")
 #: what a summary without the key means (written before the key existed: a push sweep)
-_ABSENT = {"perturbation": "push", "fixed_perturbations": {}}
+_ABSENT = {"perturbation": "push", "perturbation_params": {}, "fixed_perturbations": {}}
 
 
 def load_sweeps(dirs: list[Path]) -> list[dict[str, Any]]:

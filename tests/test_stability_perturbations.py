@@ -50,6 +50,15 @@ def test_fixed_perturbations_with_set() -> None:
     assert (swept.params.height_m, swept.params.spacing_m, noise.params.sd) == (0.02, 0.1, 0.05)
 
 
+def test_summary_names_the_swept_perturbations_fields(tmp_path) -> None:
+    """A reader of summary.json alone can tell which obstacle layout a sweep used."""
+    s = run_stability(tmp_path, forces=[0.0], perturbation="terrain",
+                      perturbation_params={"terrain": {"spacing_m": 0.1}}, **SMALL)
+    assert s["perturbation_params"] == {"spacing_m": 0.1}
+    stored = json.loads((tmp_path / "summary.json").read_text())
+    assert stored["perturbation_params"] == {"spacing_m": 0.1}
+
+
 @pytest.mark.parametrize(("items", "match"), [
     (["sensor-noise=0.1"], "NAME.FIELD=VALUE"),
     (["wind.level=1"], "wind"),

@@ -370,7 +370,8 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
         # the swept perturbation and its level's unit; "forces" and the "force_n" columns
         # hold its levels (docs/stability.md §5)
         "perturbation": swept, "level_unit": level_of,
-        "levels": forces, "fixed_perturbations": spec.get("fixed", {}),
+        "levels": forces, "perturbation_params": spec.get("perturbation_params", {}),
+        "fixed_perturbations": spec.get("fixed", {}),
         "runs_per_level": spec["runs"], "cycles": cycles, "steps_per_run": 2 * cycles,
         "start_s": spec["start_s"], "seed": spec["seed"], "confidence": confidence,
         "forces": forces, **{k: v for k, v in unit.items() if k != "fractions"},
