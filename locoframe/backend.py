@@ -28,6 +28,9 @@ from pydantic import BaseModel, ConfigDict, Field
 from locoframe.robot import Robot
 
 GRAVITY = 9.81  # m/s^2, magnitude; the gravity vector is (0, 0, -GRAVITY)
+#: An observer's plan for a step at which it needs only the contacts after the step
+#: (:func:`~locoframe.experiments.open_loop.run_open_loop`).
+CONTACTS = "contacts"
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from importlib.resources import files
 from pathlib import Path
 
 from locoframe.hookspecs import hookimpl
@@ -11,8 +10,9 @@ from locoframe.hookspecs import hookimpl
 @hookimpl
 def locoframe_register_robots() -> list[Path]:
     """The bundled robots (``robots/<name>/robot.toml`` in the source tree)."""
-    root = Path(str(files("locoframe.bundled_robots")))
-    return sorted(root.glob("*/robot.toml"))
+    from locoframe.robot import bundled_specs
+
+    return bundled_specs()
 
 
 @hookimpl

@@ -86,7 +86,10 @@ BASES = {
     "commands": "locoframe.commands.base:Command",
 }
 
-#: Plugin name of locoframe's own hooks (:mod:`locoframe.builtins`): it wins a taken name.
+#: Plugin name of locoframe's own hooks (:mod:`locoframe.builtins`): it wins a taken name. The
+#: module is imported by this name, as an entry point is: it lists parts of every layer, the
+#: commands included, so it sits at the top and the registry never imports it back
+#: (docs/architecture.md §1).
 BUILTINS = "locoframe.builtins"
 
 
@@ -226,10 +229,8 @@ class Registry:
         self._kinds: dict[str, _Kind] = {}  # kinds checked so far; a registration redoes its own
         self._lazy: dict[tuple[str, str], list[md.EntryPoint]] = {}  # (kind, name): not imported
         self._owns: dict[str, tuple[str, str]] = {}  # plugin -> the only (kind, name) it may have
-        from locoframe import builtins
-
-        self.register(builtins, name=BUILTINS, label="locoframe", distribution="locoframe",
-                      version=md.version("locoframe"))
+        self.register(importlib.import_module(BUILTINS), name=BUILTINS, label="locoframe",
+                      distribution="locoframe", version=md.version("locoframe"))
         if load_entry_points:
             self.add_entry_points(md.entry_points(group="locoframe"))
 

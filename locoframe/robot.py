@@ -257,6 +257,13 @@ class Robot:
         return sorted(p.stem for p in self.gaits_dir.glob("*.toml"))
 
 
+def bundled_specs() -> list[Path]:
+    """The ``robot.toml`` of every robot that ships with locoframe (``robots/<name>/``)."""
+    from importlib.resources import files
+
+    return sorted(Path(str(files("locoframe.bundled_robots"))).glob("*/robot.toml"))
+
+
 def load_robot(spec_path: str | Path) -> Robot:
     """Load and cross-check a robot spec and its URDF; bad input raises :class:`ConfigError`."""
     spec_path = Path(spec_path).resolve()

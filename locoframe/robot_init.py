@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -47,12 +46,11 @@ from locoframe.model import read_model
 from locoframe.model.assets import AssetRoots
 from locoframe.model.dynamics import free_joint_inertia, mass_matrix
 from locoframe.model.foot_boxes import foot_boxes
-from locoframe.model.geometry import Geom
 from locoframe.model.poses import file_standing_pose
 from locoframe.model.reframe import shift_root
 from locoframe.model.tree import RobotModel
 from locoframe.robot_cpg import cpg_network_text
-from locoframe.robot_package import check_out, slug, spec_text, write_package
+from locoframe.robot_package import Draft, check_out, slug, spec_text, write_package
 from locoframe.robot_pose import center_com, crouch
 from locoframe.robot_roles import Roles, assign_roles, find_feet
 from locoframe.urdf import matrix_rpy
@@ -78,43 +76,6 @@ VERIFY_S = 3.0  # the verifying stand, s
 #: over: the Booster T1 (32 kg) falls 36 s into the check's static scenario, the H1-2 (67 kg)
 #: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
 ENGINES = {"dart": {"contact_cfm": 1e-3}}
-
-
-@dataclass
-class Draft:
-    """What ``robot init`` decided, and what it could not."""
-
-    model: RobotModel
-    name: str
-    torso: str
-    feet: dict[str, dict[str, Any]]
-    roles: dict[str, dict[str, Any]]
-    standing: dict[str, float]
-    fall: dict[str, float]
-    standing_height: float  # of the torso origin above the ground, m
-    com_height: float = 0.0  # of the COM above the soles, standing, m
-    standing_source: str = "the zero pose"
-    undecided: list[str] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-    roots: AssetRoots | None = None  # where the model's files may come from
-    assumed: dict[str, list[str]] = field(default_factory=dict)  # role -> fields not in the file
-    inertias: dict[str, np.ndarray] = field(default_factory=dict)  # repaired, link frame
-    root_shift: np.ndarray | None = None  # the torso origin's move in the copy, root frame
-    license: Path | None = None  # the model's licence file, copied beside the spec
-    cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
-    foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
-    engines: dict[str, dict[str, Any]] = field(default_factory=dict)  # [engines.<backend>]
-
-    def summary(self) -> dict[str, Any]:
-        """The JSON summary of ``robot init``."""
-        return {"robot": self.name, "model": str(self.model.path), "format": self.model.format,
-                "mass_kg": self.model.total_mass, "torso_link": self.torso,
-                "feet": {s: f["link"] for s, f in self.feet.items()},
-                "roles": {r: v["joint"] for r, v in self.roles.items()},
-                "standing": self.standing, "standing_source": self.standing_source,
-                "standing_height_m": self.standing_height, "com_height_m": self.com_height,
-                "license": str(self.license) if self.license else None,
-                "undecided": self.undecided, "notes": self.notes}
 
 
 def _rpy(r: np.ndarray) -> list[float]:

@@ -22,13 +22,14 @@ import shutil
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from contextlib import suppress
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, BinaryIO
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from locoframe.errors import ConfigError
+from locoframe.execution.files import safe_file_name
 from locoframe.model.assets import AssetRoots
 from locoframe.model.foot_boxes import replace_foot_geometry
 from locoframe.model.geometry import Geom, is_collada, mesh_stl
@@ -36,23 +37,50 @@ from locoframe.model.reframe import shift_root_xml
 from locoframe.model.tree import RobotModel
 from locoframe.toml_text import toml_comment, toml_key, toml_pair
 
-if TYPE_CHECKING:
-    from locoframe.robot_init import Draft
-
 _SLUG = re.compile(r"[a-z0-9_]+")
 CPG_FILE = "cpg_network.toml"
-_UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")
+
+
+@dataclass
+class Draft:
+    """What ``robot init`` decided, and what it could not."""
+
+    model: RobotModel
+    name: str
+    torso: str
+    feet: dict[str, dict[str, Any]]
+    roles: dict[str, dict[str, Any]]
+    standing: dict[str, float]
+    fall: dict[str, float]
+    standing_height: float  # of the torso origin above the ground, m
+    com_height: float = 0.0  # of the COM above the soles, standing, m
+    standing_source: str = "the zero pose"
+    undecided: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    roots: AssetRoots | None = None  # where the model's files may come from
+    assumed: dict[str, list[str]] = field(default_factory=dict)  # role -> fields not in the file
+    inertias: dict[str, np.ndarray] = field(default_factory=dict)  # repaired, link frame
+    root_shift: np.ndarray | None = None  # the torso origin's move in the copy, root frame
+    license: Path | None = None  # the model's licence file, copied beside the spec
+    cpg_network: str | None = None  # the CPG network file's text (robot_cpg)
+    foot_boxes: dict[str, Geom] = field(default_factory=dict)  # mesh feet's boxes (foot_boxes)
+    engines: dict[str, dict[str, Any]] = field(default_factory=dict)  # [engines.<backend>]
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON summary of ``robot init``."""
+        return {"robot": self.name, "model": str(self.model.path), "format": self.model.format,
+                "mass_kg": self.model.total_mass, "torso_link": self.torso,
+                "feet": {s: f["link"] for s, f in self.feet.items()},
+                "roles": {r: v["joint"] for r, v in self.roles.items()},
+                "standing": self.standing, "standing_source": self.standing_source,
+                "standing_height_m": self.standing_height, "com_height_m": self.com_height,
+                "license": str(self.license) if self.license else None,
+                "undecided": self.undecided, "notes": self.notes}
 
 
 def slug(text: str) -> str:
     """``text`` as a name of lower-case letters, digits and ``_`` (never empty)."""
     return re.sub(r"[^a-z0-9_]+", "_", text.lower()).strip("_") or "robot"
-
-
-def safe_file_name(name: str) -> str:
-    """``name`` with every character but letters, digits, ``.``, ``_`` and ``-`` replaced by
-    ``_``, no leading dot (never a path, a quote or a newline)."""
-    return _UNSAFE_FILE_CHAR.sub("_", name).lstrip(".") or "file"
 
 
 def check_out(out: Path, force: bool) -> None:

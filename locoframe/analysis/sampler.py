@@ -27,9 +27,8 @@ import pandas as pd
 
 from locoframe.analysis.gait_frame import GaitFrame
 from locoframe.analysis.poincare import SECTIONS, WRAP_DROP, SectionDetector
-from locoframe.backend import Backend
+from locoframe.backend import CONTACTS, Backend
 from locoframe.controller import Controller
-from locoframe.experiments.open_loop import CONTACTS
 from locoframe.indicator import Indicator
 from locoframe.robot import Robot
 

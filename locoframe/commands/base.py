@@ -29,7 +29,7 @@ class Invocation:
 
     def provenance(self) -> dict[str, Any]:
         """The command line and ``--config`` file, for a results folder's manifest."""
-        from locoframe.experiments.resume import invocation
+        from locoframe.execution.resume import invocation
 
         return invocation(self.argv, self.config)
 

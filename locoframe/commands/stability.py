@@ -143,12 +143,16 @@ class Stability(Command):
             if cfg.record_poses:
                 raise ConfigError("--record-poses records the runs of one sweep, not of a "
                                   "--feedback-grid", field="record_poses")
-            return run_gain_grid(Path(cfg.out), gains_l=cfg.feedback_grid[0],
-                                 gains_f=cfg.feedback_grid[1], **common)
-        from locoframe.experiments.stability import run_stability
+            result = run_gain_grid(Path(cfg.out), gains_l=cfg.feedback_grid[0],
+                                   gains_f=cfg.feedback_grid[1], **common)
+        else:
+            from locoframe.experiments.stability import run_stability
 
-        return run_stability(Path(cfg.out), report=True, record_poses=cfg.record_poses,
-                             **common)
+            result = run_stability(Path(cfg.out), record_poses=cfg.record_poses, **common)
+        from locoframe.report import write_report
+
+        write_report(Path(cfg.out))  # report.html and report.md (docs/stability.md)
+        return result
 
     def show(self, cfg: Any, result: dict[str, Any]) -> None:
         from locoframe.output import print_grid, print_stability

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -15,6 +16,7 @@ from locoframe.commands.options import (
     VideoOptions,
     pair,
 )
+from locoframe.errors import ConfigError
 from locoframe.preflight import MAX_CYCLES, MAX_RUN_S
 from locoframe.render.config import VideoFile
 
@@ -47,6 +49,70 @@ def _pushes(cfg: Any) -> list[Any]:
     return [RandomPush({"force_n": cfg.push})] if cfg.push > 0 else []
 
 
+def _film(cfg: Any) -> Callable[[Any], dict[str, Any]] | None:
+    """``--video FILE``: the recording of the walk rendered to that file (its summary keys)."""
+    if not cfg.video:
+        return None
+
+    def film(recording: Any) -> dict[str, Any]:
+        from locoframe.render.runs import video_keys
+        from locoframe.render.video import render_recordings
+
+        return video_keys(render_recordings([recording], Path(cfg.video),
+                                            options=cfg.render_options()))
+
+    return film
+
+
+def walk_side_by_side(backends: Sequence[str], *, robot: str, controller: str,
+                      gait: str | None, duration_s: float, seed: int,
+                      video: str | Path | None, out: str | Path | None = None,
+                      controller_params: dict[str, Any] | None = None,
+                      settings: dict[str, dict[str, Any]] | None = None,
+                      perturbations: Sequence[Any] = (), fps: float = 30.0,
+                      options: Any = None) -> dict[str, Any]:
+    """The same walk (robot, gait, controller, seed, pushes) on each engine in turn, then one
+    video with a pane per engine. ``settings``: backend name -> its settings."""
+    from locoframe.experiments.walk import run_walk
+    from locoframe.registry import get_registry
+    from locoframe.render.recording import PoseRecorder, finish_recording
+    from locoframe.render.runs import video_keys
+    from locoframe.render.video import render_recordings
+    from locoframe.session import Session, make_controller, resolve_gait
+
+    names = list(backends)
+    if video is None:
+        raise ConfigError("--side-by-side makes a video: give --video FILE.mp4 (or .gif)",
+                          field="side_by_side")
+    if out is not None:
+        raise ConfigError("--side-by-side keeps no run folder: record each engine with "
+                          "'walk --backend B --out DIR', then 'locoframe render DIR1 DIR2 ...'",
+                          field="out")
+    if len(names) < 2 or len(set(names)) != len(names):
+        raise ConfigError(f"side by side needs two or more distinct engines (got {names})",
+                          field="side_by_side")
+    for name in names:  # every engine is there before the first one runs
+        get_registry().get("backends", name)
+    recordings, runs = [], []
+    for name in names:
+        session = Session(name, robot, (settings or {}).get(name))
+        try:
+            gait_name, sine = resolve_gait(session.robot, gait)
+            ctrl = make_controller(controller, session.robot, sine, controller_params)
+            recorder = PoseRecorder(session.robot, session.backend, fps=fps)
+            summary = run_walk(session.backend, session.robot, ctrl, gait=gait_name,
+                               duration_s=duration_s, seed=seed, perturbations=perturbations,
+                               observers=[recorder]) | {"engine": session.backend.describe()}
+        finally:
+            session.close()
+        recordings.append(finish_recording(recorder, summary)["recording"])
+        runs.append(summary)
+    rendered = render_recordings(recordings, video, options=options)
+    return {"backends": names, "forward_m": [r["forward_m"] for r in runs],
+            "fell": [r["fell"] for r in runs], "fall_time_s": [r["fall_time_s"] for r in runs],
+            **video_keys(rendered), "size": rendered["size"], "runs": runs}
+
+
 class Walk(Command):
     """One walk (or one per engine with ``--side-by-side``): distance, fall, samples."""
 
@@ -65,8 +131,6 @@ class Walk(Command):
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
         if cfg.side_by_side:
-            from locoframe.render.runs import walk_side_by_side
-
             return walk_side_by_side(
                 cfg.side_by_side, robot=cfg.robot, controller=cfg.controller, gait=cfg.gait,
                 duration_s=cfg.duration, seed=cfg.seed, video=cfg.video, out=cfg.out,
@@ -83,8 +147,7 @@ class Walk(Command):
                 seed=cfg.seed, controller_params=cfg.controller_parameters(),
                 out=Path(cfg.out) if cfg.out else None, indicators=cfg.indicators,
                 sample_after_s=cfg.sample_after, max_cycles=cfg.max_cycles,
-                perturbations=_pushes(cfg), video=Path(cfg.video) if cfg.video else None,
-                fps=cfg.fps, video_options=cfg.render_options())
+                perturbations=_pushes(cfg), film=_film(cfg), fps=cfg.fps)
         finally:
             session.close()
 

@@ -30,6 +30,7 @@ from locoframe.config import validate
 from locoframe.errors import ConfigError, LocoframeError
 
 M = TypeVar("M", bound=BaseModel)
+_UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")
 
 LINK_HELP = ("locoframe neither reads nor writes through links inside a results folder; "
              "replace it with the file itself or use another folder")
@@ -213,3 +214,9 @@ def remove_own(folder: Path, pattern: str) -> None:
             if name.fullmatch(entry.name) and entry.is_file(follow_symlinks=False):
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(entry.path)
+
+
+def safe_file_name(name: str) -> str:
+    """``name`` with every character but letters, digits, ``.``, ``_`` and ``-`` replaced by
+    ``_``, no leading dot (never a path, a quote or a newline)."""
+    return _UNSAFE_FILE_CHAR.sub("_", name).lstrip(".") or "file"

@@ -46,13 +46,13 @@ from locoframe.execution.files import (
     write_atomic,
     write_table,
 )
-from locoframe.execution.schemas import Manifest, RunRecord, StoredConfig
-from locoframe.experiments.resume import (
+from locoframe.execution.resume import (
     check_same_config,
     check_same_inputs,
     hash_inputs,
     version_changes,
 )
+from locoframe.execution.schemas import Manifest, RunRecord, StoredConfig
 from locoframe.json_safe import json_safe
 
 

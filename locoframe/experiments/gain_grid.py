@@ -88,7 +88,7 @@ def pair_dir(gamma_l: float, gamma_f: float) -> str:
 def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
                   controller: str = "cpg", controller_params: dict[str, Any] | None = None,
                   executor: str | Executor = "processes", workers: int | None = None,
-                  address: str | None = None, report: bool = True, **sweep: Any
+                  address: str | None = None, **sweep: Any
                   ) -> dict[str, Any]:
     """Open loop and every (γ_l, γ_f) pair on the same seeds; writes and returns ``grid.json``.
     ``sweep``: the other arguments of :func:`run_stability` (forces, runs, seed, ...)."""
@@ -144,10 +144,6 @@ def run_gain_grid(out: Path, *, gains_l: list[float], gains_f: list[float],
             "pairs": pairs}
     grid = json_safe(grid)
     write_atomic(out / "grid.json", json.dumps(grid, indent=2))
-    if report:
-        from locoframe.report import write_report
-
-        write_report(out)
     return {"out": str(out), **grid, "runs": runs, "failed": failed}  # runs of every sweep
 
 

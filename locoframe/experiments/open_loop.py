@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from locoframe.backend import Backend
+from locoframe.backend import CONTACTS, Backend
 from locoframe.controller import Controller, Observation
 from locoframe.errors import LocoframeError, SimulationDivergedError
 from locoframe.experiments.episode import (
@@ -47,8 +47,6 @@ from locoframe.hot_loop import gc_paused
 from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.servo import TargetFilter
-
-CONTACTS = "contacts"  # an observer's plan: only the contacts after this step (planned)
 
 
 @gc_paused()

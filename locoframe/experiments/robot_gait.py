@@ -44,12 +44,11 @@ from locoframe.controllers.gait_bounds import (
 from locoframe.controllers.sine import REQUIRED_ROLES, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, load_gait
 from locoframe.errors import ConfigError
-from locoframe.execution.files import write_atomic
+from locoframe.execution.files import safe_file_name, write_atomic
 from locoframe.experiments.gait_pick import pick_gait
 from locoframe.experiments.gait_search import run_search
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
-from locoframe.robot_package import safe_file_name
 from locoframe.toml_text import toml_comment, with_top_level_pair
 
 #: The frequency of the HOAP-2's default gait (``robust-0.75hz``), the Froude anchor, Hz.

@@ -160,7 +160,7 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
-                  push_direction: str = "horizontal", report: bool = False,
+                  push_direction: str = "horizontal",
                   record_poses: bool = False, force_unit: str = "newton",
                   provenance: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
@@ -168,12 +168,12 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     ``force_unit``: ``"newton"`` (default) or ``"weight"``: ``forces`` are fractions of the
     robot's weight M g, pushed as that many newtons (:func:`sweep_forces`).
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
-    axis; module docstring). ``report``: also write ``report.html`` and ``report.md``
-    (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
+    axis; module docstring). ``locoframe stability`` then writes ``report.html`` and
+    ``report.md`` (:mod:`locoframe.report`).
     ``record_poses``: also record every run's frames (30 fps, with the CoP/ZMP/CMP overlays)
     as ``runs/<id>.poses.npz``, for ``locoframe render`` afterwards (never in the workers).
     ``provenance``: more of this command for its entry in ``manifest.json`` (the command line,
-    the ``--config`` file's hash: :func:`locoframe.experiments.resume.invocation`).
+    the ``--config`` file's hash: :func:`locoframe.execution.resume.invocation`).
     """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
@@ -214,10 +214,6 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     finally:
         if own:
             ex.close()
-    if report:
-        from locoframe.report import write_report
-
-        write_report(out)
     return summary
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +14,7 @@ from locoframe.experiments.episode import EpisodeResult, Observer, run_episode
 from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.record import write_run
 from locoframe.perturbation import Perturbation
+from locoframe.render.recording import DEFAULT_FPS, PoseRecorder, Recording, finish_recording
 from locoframe.robot import Robot
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
@@ -57,12 +58,12 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
          controller_params: dict[str, Any] | None = None, out: Path | None = None,
          indicators: list[str] | None = None, sample_after_s: float = 5.0,
          max_cycles: int | None = None, perturbations: list | None = None,
-         video: Path | None = None, fps: float | None = None,
-         video_options: Any = None) -> dict:
+         film: Callable[[Recording], dict[str, Any]] | None = None,
+         fps: float | None = None) -> dict:
     """The ``walk`` summary; with ``out``, indicators sampled and written there too, and the
-    frames recorded for replay (``poses.npz``, :mod:`locoframe.render`); with ``video``, the
-    run rendered to that file (.mp4 or .gif) after it, ``video_options`` a
-    :class:`~locoframe.render.RenderOptions`."""
+    frames recorded for replay (``poses.npz``, :mod:`locoframe.render`); with ``film``, the
+    recording handed to it after the run (``walk --video`` renders it; the keys it returns
+    join the summary)."""
     robot, backend = session.robot, session.backend
     gait_name, sine = resolve_gait(robot, gait)
     ctrl = make_controller(controller, robot, sine, controller_params)
@@ -73,9 +74,7 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
         joints = TrajectoryRecorder(robot, [r for r in LEG_ROLES if r in robot.role_index])
         observers += [sampler, joints]
     recorder = None
-    if out is not None or video is not None:  # frames for replay, at a fixed rate
-        from locoframe.render.recording import DEFAULT_FPS, PoseRecorder
-
+    if out is not None or film is not None:  # frames for replay, at a fixed rate
         recorder = PoseRecorder(robot, backend, fps=fps or DEFAULT_FPS)
         observers.append(recorder)
     summary = run_walk(backend, robot, ctrl, gait=gait_name, duration_s=duration_s, seed=seed,
@@ -83,8 +82,6 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                            "engine": backend.describe()}
     recording = None
     if recorder is not None:
-        from locoframe.render.runs import finish_recording
-
         finished = finish_recording(recorder, summary, out=out)
         summary.update(finished["keys"])
         recording = finished["recording"]
@@ -102,10 +99,6 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                         title=f"{gait_name} on {backend.name}: commanded vs measured")
         summary["samples"] = record["samples"]
         summary["out"] = str(out)
-    if video is not None and recording is not None and len(recording):  # from the recording
-        from locoframe.render.runs import video_keys
-        from locoframe.render.video import render_recordings
-
-        summary.update(video_keys(render_recordings([recording], video,
-                                                    options=video_options)))
+    if film is not None and recording is not None and len(recording):  # from the recording
+        summary.update(film(recording))
     return summary

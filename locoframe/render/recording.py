@@ -246,3 +246,18 @@ def recording_from_rows(rows: list[dict[str, Any]], robot: Robot, backend: Backe
         support_xy=(np.concatenate(support).reshape(-1, 2) if support else np.zeros((0, 2))),
         support_start=starts, push_force=stack("push_force", np.zeros(3), (3,)),
         push_point=stack("push_point", np.zeros(3), (3,)), fall_time_s=fall_time_s)
+
+
+def finish_recording(recorder: PoseRecorder, summary: dict[str, Any], *,
+                     out: Path | None = None, meta: dict[str, Any] | None = None
+                     ) -> dict[str, Any]:
+    """Store a walk's recording in its run folder ``out`` (if any); returns the summary keys
+    to add (``poses``) and the recording."""
+    rec = recorder.recording(fall_time_s=summary.get("fall_time_s") if summary.get("fell")
+                             else None, meta={"gait": summary.get("gait"),
+                                              "controller": summary.get("controller"),
+                                              **(meta or {})})
+    keys: dict[str, Any] = {}
+    if out is not None:
+        keys["poses"] = str(rec.save(Path(out) / POSES_FILE))
+    return {"keys": keys, "recording": rec}

@@ -102,9 +102,9 @@ def walk_push_n(robot: Robot) -> float:
 def bundled_robots() -> list[str]:
     """Names of the robots that ship with locoframe (``robots/``), the HOAP-2 first: the suite
     runs on each."""
-    from locoframe.builtins import locoframe_register_robots
+    from locoframe.robot import bundled_specs
 
-    names = [load_robot(p).name for p in locoframe_register_robots()]
+    names = [load_robot(p).name for p in bundled_specs()]
     return sorted(names, key=lambda n: (n != "hoap2", n))
 
 
