@@ -20,7 +20,13 @@ from collections.abc import Iterator
 from typing import Any, NoReturn, TextIO
 
 from locoframe.commands.base import Command, Invocation
-from locoframe.commands.options import CommandConfig, add_options, options, read_config
+from locoframe.commands.options import (
+    CommandConfig,
+    VideoOptions,
+    add_options,
+    options,
+    read_config,
+)
 from locoframe.errors import ConfigError, LocoframeError, LocoframeWarning
 from locoframe.json_safe import json_safe
 from locoframe.plugin_guard import describe, run_plugin_code
@@ -124,8 +130,8 @@ def run(argv: list[str] | None = None) -> int:
     model = args.command_class.Config
     cfg = read_config(model, {k: getattr(args, k) for k in options(model)}, args.config)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # for provenance records
-    if getattr(cfg, "renderer", None) == "mujoco":  # before mujoco is imported (docs/engines.md)
-        os.environ.setdefault("MUJOCO_GL", "egl")
+    if isinstance(cfg, VideoOptions):  # before an engine is imported (docs/engines.md §2)
+        cfg.check_renderer()
     args.command_class().check(cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)

@@ -66,3 +66,9 @@ def locoframe_register_executors() -> list[type]:
 def locoframe_register_commands() -> list[type]:
     """Command classes (subclasses of :class:`locoframe.commands.base.Command`, each with a
     ``name``: ``locoframe NAME``; two words make a sub-command). docs/architecture.md."""
+
+
+@hookspec
+def locoframe_register_renderers() -> list[type]:
+    """Renderer classes (subclasses of :class:`locoframe.renderer.Renderer`, each with a
+    ``name``: ``--renderer NAME``)."""

@@ -65,7 +65,7 @@ from locoframe.plugin_guard import describe as _why
 from locoframe.plugin_guard import run_plugin_code
 
 KINDS = ("backends", "controllers", "indicators", "perturbations", "robots", "optimizers",
-         "executors", "commands")
+         "executors", "commands", "renderers")
 
 #: Backends locoframe knows by name, and how to install each.
 BACKEND_PACKAGES = {
@@ -73,6 +73,12 @@ BACKEND_PACKAGES = {
     "pybullet": "locoframe-pybullet (pip install ./plugins/bullet_backend)",
     "dart": "locoframe-dart (pip install ./plugins/dart_backend)",
 }
+#: Renderers locoframe knows by name, and how to install each.
+RENDERER_PACKAGES = {
+    "tiny": "locoframe-pybullet (pip install ./plugins/bullet_backend)",
+    "mujoco": "locoframe-mujoco (pip install ./plugins/mujoco_backend)",
+}
+_PACKAGES = {"backends": BACKEND_PACKAGES, "renderers": RENDERER_PACKAGES}
 
 
 #: The base class each kind's classes must subclass ("module:Class"). A kind not listed here
@@ -84,6 +90,7 @@ BASES = {
     "perturbations": "locoframe.perturbation:Perturbation",
     "executors": "locoframe.execution.executors:Executor",
     "commands": "locoframe.commands.base:Command",
+    "renderers": "locoframe.renderer:Renderer",
 }
 
 #: Plugin name of locoframe's own hooks (:mod:`locoframe.builtins`): it wins a taken name. The
@@ -423,12 +430,13 @@ class Registry:
         if name in known:
             return known[name]
         self._raise_broken(self._kind(kind).broken, kind, name)
-        if kind == "backends" and name in BACKEND_PACKAGES:
+        packages = _PACKAGES.get(kind, {})
+        if name in packages:
             whole = [b for b in self._plugin_broken if b.name == name]
             why = (f"plugin {name!r} is broken: {whole[0].error}" if whole else
                    "its plugin is not installed")
-            raise EngineNotInstalledError(f"backend {name!r} is not available ({why}); install "
-                                          f"{BACKEND_PACKAGES[name]}")
+            raise EngineNotInstalledError(f"{kind[:-1]} {name!r} is not available ({why}); "
+                                          f"install {packages[name]}")
         self._raise_broken(self._plugin_broken, kind, name)
         hint = self._broken_hint(kind)
         if kind == "backends":

@@ -16,7 +16,8 @@ from locoframe.render import PoseRecorder, RenderOptions, load_recording
 from locoframe.render.camera import Camera, CameraSpec
 from locoframe.session import Session, make_controller, resolve_gait
 
-pytest.importorskip("pybullet")  # the renderer (TinyRenderer)
+if "tiny" not in get_registry().classes("renderers"):  # the default renderer (TinyRenderer)
+    pytest.skip("the tiny renderer (locoframe-pybullet) is not installed", allow_module_level=True)
 imageio = pytest.importorskip("imageio.v2")
 pytest.importorskip("imageio_ffmpeg")
 
@@ -73,12 +74,12 @@ def test_recording_round_trip(recorded) -> None:
 def test_renderer_poses_the_robot_where_the_engine_had_it(recorded) -> None:
     """The PyBullet scene posed from root pose and joint angles puts every recorded link frame
     where the engine reported it."""
-    from locoframe.render.tiny import RobotScene
     from locoframe.render.video import recording_robot
 
     _, rec = recorded
     robot = recording_robot(rec)
-    scene = RobotScene(robot)
+    renderer = get_registry().get("renderers", "tiny")()
+    scene = renderer.scene(robot)
     try:
         names = rec.meta["body_names"]
         for i in (0, len(rec) - 1):
@@ -137,15 +138,15 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 from locoframe.errors import ConfigError
 from locoframe.render import load_recording
 from locoframe.render.camera import Camera, CameraSpec
-from locoframe.render.tiny import RobotScene
 from locoframe.render.video import Scenes, recording_robot
 rec = load_recording(sys.argv[1])
 robot = recording_robot(rec)
 scenes = Scenes("mujoco")
+tiny_scenes = Scenes("tiny")
 try:
     mj = scenes.get(robot)
     out = []
-    tiny = RobotScene(robot)
+    tiny = tiny_scenes.get(robot)
     for i in (0, len(rec) - 1):
         cam = Camera(CameraSpec(), 320, 240, heading=0.4, scale=robot.standing_base_height())
         cam.move(rec.base_pos[i][:2])
@@ -158,6 +159,7 @@ except ConfigError as exc:
     print(json.dumps({"skip": str(exc)}))
 finally:
     scenes.close()
+    tiny_scenes.close()
 """
 
 
@@ -195,3 +197,48 @@ def test_mujoco_renderer_shows_the_robot_where_tinyrenderer_does(recorded, tmp_p
         assert reader.count_frames() == 15
     finally:
         reader.close()
+
+
+def test_renderers_are_plugins_listed_and_chosen_by_name(recorded) -> None:
+    """Each registered renderer is a :class:`locoframe.renderer.Renderer` from a plugin (the
+    core imports no engine), ``plugins --json`` lists it, and ``--renderer`` picks it."""
+    from locoframe.render.video import Scenes, recording_robot
+    from locoframe.renderer import Renderer
+    from locoframe.session import plugin_table
+
+    found = get_registry().classes("renderers")
+    assert "tiny" in found and all(issubclass(c, Renderer) for c in found.values())
+    assert not found["tiny"].__module__.startswith("locoframe.")  # the PyBullet plugin's
+    assert "tiny" in {row["name"] for row in plugin_table()["renderers"]}
+    _, rec = recorded
+    scenes = Scenes("tiny")
+    try:
+        assert type(scenes.get(recording_robot(rec))).__module__ == found["tiny"].__module__
+    finally:
+        scenes.close()
+
+
+def test_a_renderer_not_installed_is_one_line_and_exit_2(recorded, tmp_path: Path) -> None:
+    """An unknown renderer names the registered ones; a known one whose plugin is absent names
+    the package to install. Both exit with status 2 before anything is drawn."""
+    import subprocess
+    import sys
+
+    from locoframe.errors import EngineNotInstalledError
+    from locoframe.registry import Registry
+
+    bare = Registry(load_entry_points=False)  # only the built-ins: no engine plugin
+    with pytest.raises(EngineNotInstalledError, match=r"renderer 'tiny' is not available.*"
+                                                      r"locoframe-pybullet"):
+        bare.get("renderers", "tiny")
+    folder, _ = recorded
+    video = tmp_path / "v.mp4"
+    res = subprocess.run([sys.executable, "-m", "locoframe", "render", str(folder), "--video",
+                          str(video), "--renderer", "nosuch"], capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.strip().splitlines() == [
+        f"locoframe: error: unknown renderer 'nosuch'; known: "
+        f"{', '.join(sorted(get_registry().classes('renderers')))}"]
+    assert not video.exists()
+

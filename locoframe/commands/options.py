@@ -145,9 +145,21 @@ class VideoOptions(BaseModel):
 
     video_size: Annotated[VideoSize, Cli(default_text="320x240", metavar="WxH")] = Field(
         (320, 240), description="video pane size, pixels")
-    renderer: Literal["tiny", "mujoco"] = Field(
-        "tiny", description="tiny (PyBullet's TinyRenderer, no GPU) or mujoco (MuJoCo's own "
-        "renderer, needs EGL)")
+    renderer: str = Field(
+        "tiny", description="a registered renderer (locoframe plugins): tiny (PyBullet's "
+        "TinyRenderer, no GPU) or mujoco (MuJoCo's own renderer, needs EGL)")
+
+    def check_renderer(self) -> None:
+        """The renderer's environment set (before its engine is imported), and the renderer
+        looked up: one that is not installed is an error before anything runs (exit 2)."""
+        import os
+
+        from locoframe.registry import get_registry
+        from locoframe.render.video import RENDERER_ENVIRONMENT
+
+        for key, value in RENDERER_ENVIRONMENT.get(self.renderer, {}).items():
+            os.environ.setdefault(key, value)
+        get_registry().get("renderers", self.renderer)
 
     def render_options(self) -> RenderOptions:
         """The video's :class:`~locoframe.render.video.RenderOptions`."""

@@ -46,8 +46,8 @@ Seeding follows Gymnasium: ``reset(seed=s)`` seeds ``self.np_random``; each rese
 episode seed from it, and the episode is :func:`run_episode`'s with that seed (controller and
 perturbation generators spawned from it the same way).
 
-``render_mode="rgb_array"``: :class:`~locoframe.render.video.LiveRenderer` (PyBullet's
-TinyRenderer, the same picture as ``walk --video``), ``render_size`` pixels.
+``render_mode="rgb_array"``: :class:`~locoframe.render.video.LiveRenderer` (the default
+renderer, the same picture as ``walk --video``), ``render_size`` pixels.
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
 """Video of any run on any engine: record link poses and stability points during the run
-(:class:`PoseRecorder`, an episode observer), render them afterwards with PyBullet's TinyRenderer
-(:func:`render_recordings`), one engine or several side by side.
+(:class:`PoseRecorder`, an episode observer), render them afterwards with a registered renderer
+(:func:`render_recordings`; :mod:`locoframe.renderer`: PyBullet's TinyRenderer by default), one
+engine or several side by side.
 
-Importing this package imports no engine; PyBullet is imported when the first frame is drawn.
+Importing this package imports no engine: the renderer's plugin is imported when the first
+scene is made.
 """
 
 from locoframe.render.camera import CameraSpec

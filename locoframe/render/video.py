@@ -1,6 +1,6 @@
-"""Frames and videos from recordings: the robot (TinyRenderer), the ground grid, soft shadows and
-the overlays, one pane per recording side by side, encoded to MP4 (imageio + imageio-ffmpeg,
-whose wheel carries its own ffmpeg) or GIF (Pillow).
+"""Frames and videos from recordings: the robot (a renderer plugin), the ground grid, soft
+shadows and the overlays, one pane per recording side by side, encoded to MP4 (imageio +
+imageio-ffmpeg, whose wheel carries its own ffmpeg) or GIF (Pillow).
 
 Overlays are drawn over the picture with the camera's own matrices
 (:meth:`locoframe.render.camera.Camera.project`), so they stay visible under a foot:
@@ -38,7 +38,11 @@ PUSH_M_PER_N = 0.2
 #: Default pane size, pixels (even numbers: H.264 in yuv420p needs them).
 DEFAULT_SIZE = (320, 240)
 VIDEO_SUFFIXES = (".mp4", ".gif")
-RENDERERS = ("tiny", "mujoco")
+#: The default renderer: PyBullet's TinyRenderer (locoframe-pybullet).
+DEFAULT_RENDERER = "tiny"
+#: What a renderer needs in the environment before its engine is imported: MuJoCo chooses its
+#: GL platform at import (docs/engines.md §2).
+RENDERER_ENVIRONMENT = {"mujoco": {"MUJOCO_GL": "egl"}}
 
 _COP, _ZMP, _CMP = (220, 40, 40), (30, 90, 225), (150, 60, 185)
 _SUPPORT = (20, 150, 70)
@@ -56,14 +60,11 @@ class RenderOptions:
     overlays: bool = True
     shadows: bool = True
     text: bool = True
-    #: ``tiny`` (PyBullet's TinyRenderer, no GPU or system library) or ``mujoco`` (MuJoCo's own
-    #: renderer through EGL, where the system has it: docs/engines.md §2)
-    renderer: str = "tiny"
+    #: a registered renderer (:mod:`locoframe.renderer`): ``tiny`` (PyBullet's TinyRenderer, no
+    #: GPU or system library) or ``mujoco`` (MuJoCo's own through EGL: docs/engines.md §2)
+    renderer: str = DEFAULT_RENDERER
 
     def __post_init__(self) -> None:
-        if self.renderer not in RENDERERS:
-            raise ConfigError(f"renderer {self.renderer!r}; allowed: {', '.join(RENDERERS)}",
-                              field="renderer")
         for name in ("width", "height"):
             v = getattr(self, name)
             if not (isinstance(v, int) and 16 <= v <= 4096 and v % 2 == 0):
@@ -264,43 +265,27 @@ class PaneRenderer:
 
 
 class Scenes:
-    """One scene per robot spec (and renderer), shared by the panes that show that robot."""
+    """One scene per robot spec, made by the registered renderer ``renderer`` (a plugin kind:
+    :mod:`locoframe.renderer`) and shared by the panes that show that robot."""
 
-    def __init__(self, renderer: str = "tiny") -> None:
+    def __init__(self, renderer: str = DEFAULT_RENDERER) -> None:
+        from locoframe.registry import get_registry
+
         self.renderer = renderer
+        self._maker = get_registry().get("renderers", renderer)()
         self._scenes: dict[str, Any] = {}
-        self._backends: list[Any] = []
 
     def get(self, robot: Robot) -> Any:
         key = str(robot.spec_path)
         if key not in self._scenes:
-            self._scenes[key] = self._make(robot)
+            self._scenes[key] = self._maker.scene(robot)
         return self._scenes[key]
-
-    def _make(self, robot: Robot) -> Any:
-        from locoframe.render.tiny import BODY, LEFT, RIGHT, RobotScene, leg_links
-
-        if self.renderer == "tiny":
-            return RobotScene(robot)
-        from locoframe.registry import get_registry
-
-        backend = get_registry().get("backends", self.renderer)()
-        self._backends.append(backend)
-        backend.load(robot)
-        colours = {name: {"left": LEFT, "right": RIGHT}[side]
-                   for name, side in leg_links(robot).items()}
-        scene = backend.render_scene(colours, BODY)
-        if scene is None:
-            raise ConfigError(f"the {self.renderer} backend has no renderer", field="renderer")
-        return scene
 
     def close(self) -> None:
         for scene in self._scenes.values():
             scene.close()
         self._scenes.clear()
-        for b in self._backends:
-            b.close()
-        self._backends.clear()
+        self._maker.close()
 
 
 def recording_robot(rec: Recording) -> Robot:
@@ -482,5 +467,5 @@ class LiveRenderer:
         return pane.frame(0)
 
     def close(self) -> None:
-        """Release the renderer's PyBullet client."""
+        """Release the renderer's scenes."""
         self._scenes.close()

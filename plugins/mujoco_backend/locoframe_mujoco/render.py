@@ -1,12 +1,12 @@
 """MuJoCo's own renderer for locoframe's videos (``--renderer mujoco``; docs/engines.md §2).
 
-:class:`MujocoScene` has the interface of :class:`locoframe.render.tiny.RobotScene`: it poses the
-backend's compiled model from a recording's root pose and joint angles and renders it with
-``mujoco.Renderer`` through EGL (no display; ``MUJOCO_GL=egl``, which must be set before mujoco
-is imported: ``locoframe`` sets it when ``--renderer mujoco`` is given). The picture is the
-robot only: locoframe composites it over its own ground, grid, shadows and overlays with the
-robot's pixel mask, from MuJoCo's segmentation rendering, so both renderers share the camera
-and the overlays.
+:class:`MujocoRenderer` is the renderer ``mujoco`` (a :class:`locoframe.renderer.Renderer`).
+Its :class:`MujocoScene` poses the backend's compiled model from a recording's root pose and
+joint angles and renders it with ``mujoco.Renderer`` through EGL (no display;
+``MUJOCO_GL=egl``, which must be set before mujoco is imported: ``locoframe`` sets it when
+``--renderer mujoco`` is given). The picture is the robot only: locoframe composites it over
+its own ground, grid, shadows and overlays with the robot's pixel mask, from MuJoCo's
+segmentation rendering, so both renderers share the camera and the overlays.
 """
 
 from __future__ import annotations
@@ -18,6 +18,9 @@ import mujoco
 import numpy as np
 
 from locoframe.errors import ConfigError
+from locoframe.hookspecs import hookimpl
+from locoframe.renderer import BODY, Renderer, link_colours
+from locoframe.robot import Robot
 
 
 class MujocoScene:
@@ -101,3 +104,35 @@ class MujocoScene:
             self._renderer.close()
             self._renderer = None
             self._size = None
+
+
+class MujocoRenderer(Renderer):
+    """MuJoCo's renderer: each robot compiled by a :class:`~locoframe_mujoco.MujocoBackend`
+    (at its default settings; nothing is simulated), pictured by a :class:`MujocoScene`."""
+
+    name = "mujoco"
+    description = "MuJoCo's own renderer (needs EGL)"
+
+    def __init__(self) -> None:
+        self._backends: list[Any] = []
+
+    def scene(self, robot: Robot) -> MujocoScene:
+        """A copy of the robot's compiled model, its legs coloured."""
+        from locoframe_mujoco.backend import MujocoBackend
+
+        backend = MujocoBackend()
+        self._backends.append(backend)
+        backend.load(robot)
+        return backend.render_scene(link_colours(robot), BODY)
+
+    def close(self) -> None:
+        """Close the backends that compiled the models."""
+        for backend in self._backends:
+            backend.close()
+        self._backends.clear()
+
+
+@hookimpl
+def locoframe_register_renderers() -> list[type]:
+    """The ``mujoco`` renderer."""
+    return [MujocoRenderer]

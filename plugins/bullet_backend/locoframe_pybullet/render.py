@@ -1,14 +1,12 @@
-"""The robot's picture: PyBullet's TinyRenderer (CPU, no GPU, no system library) on a DIRECT
-client that loads the robot's own URDF, its visual geometry included, and is posed from the
-recorded root pose and joint angles. Nothing is simulated on that client.
+"""PyBullet's TinyRenderer for locoframe's videos: the renderer ``tiny`` (``--renderer tiny``,
+the default; CPU only, no GPU or system library; docs/engines.md §2).
 
-Only the robot is in the PyBullet scene: the ground, its grid and the soft shadows are drawn in
-numpy (:mod:`locoframe.render.camera`) and the robot is laid over them with the renderer's
-segmentation mask. A ground plane in the scene would triple the cost of a frame (TinyRenderer
-shades every pixel it covers).
-
-PyBullet is imported here only, when a picture is first asked for: ``import locoframe.render``
-imports no engine.
+:class:`RobotScene` is a DIRECT client that loads the robot's own URDF, its visual geometry
+included, and is posed from the recorded root pose and joint angles. Nothing is simulated on
+that client. Only the robot is in the PyBullet scene: the ground, its grid and the soft shadows
+are drawn by locoframe (:mod:`locoframe.render.camera`) and the robot is laid over them with the
+renderer's segmentation mask. A ground plane in the scene would triple the cost of a frame
+(TinyRenderer shades every pixel it covers).
 """
 
 from __future__ import annotations
@@ -16,50 +14,20 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pybullet
 
-from locoframe.errors import ConfigError, EngineNotInstalledError
+from locoframe.errors import ConfigError
+from locoframe.hookspecs import hookimpl
 from locoframe.quiet import quiet_stdout
+from locoframe.renderer import BODY, LEFT, RIGHT, Renderer, leg_links
 from locoframe.robot import Robot
-
-#: Link colours (RGBA): the left leg, the right leg, everything else.
-LEFT = (0.27, 0.47, 0.80, 1.0)
-RIGHT = (0.90, 0.52, 0.20, 1.0)
-BODY = (0.78, 0.79, 0.82, 1.0)
-
-
-def _pybullet() -> Any:
-    try:
-        with quiet_stdout():
-            import pybullet
-    except ImportError as exc:
-        raise EngineNotInstalledError(
-            "rendering needs PyBullet (its TinyRenderer): pip install 'locoframe[video]'"
-        ) from exc
-    return pybullet
-
-
-def leg_links(robot: Robot) -> dict[str, str]:
-    """Link name -> ``"left"`` / ``"right"`` for the links between each foot and the first
-    link the two feet's chains share (the legs)."""
-    parent = {j.child: j.parent for j in robot.urdf.joints}
-
-    def chain(link: str) -> list[str]:
-        out = [link]
-        while out[-1] in parent:
-            out.append(parent[out[-1]])
-        return out
-
-    left, right = chain(robot.foot("left").link), chain(robot.foot("right").link)
-    shared = set(left) & set(right)
-    return {**{lk: "left" for lk in left if lk not in shared},
-            **{lk: "right" for lk in right if lk not in shared}}
 
 
 class RobotScene:
     """One robot on a PyBullet DIRECT client, posed frame by frame."""
 
     def __init__(self, robot: Robot, *, colours: bool = True):
-        p = self.p = _pybullet()
+        p = self.p = pybullet
         if robot.model_format != "urdf":
             raise ConfigError(f"robot {robot.name!r}: rendering loads a URDF into PyBullet; "
                               f"its model is {robot.model_format.upper()}",
@@ -134,3 +102,20 @@ class RobotScene:
         if self.client is not None:
             self.p.disconnect(self.client)
             self.client = None
+
+
+class TinyRenderer(Renderer):
+    """PyBullet's TinyRenderer on a DIRECT client per robot (:class:`RobotScene`)."""
+
+    name = "tiny"
+    description = "PyBullet's TinyRenderer (CPU, no GPU)"
+
+    def scene(self, robot: Robot) -> RobotScene:
+        """A DIRECT client posing ``robot``'s URDF, its legs coloured."""
+        return RobotScene(robot)
+
+
+@hookimpl
+def locoframe_register_renderers() -> list[type]:
+    """The ``tiny`` renderer."""
+    return [TinyRenderer]
