@@ -40,18 +40,19 @@ def main() -> None:
           f"{'falls':>5} {f'thesis sweep min ({cores} cores)':>28}")
     for name in a.backends.split(","):
         session = Session(name, "hoap2")
-        from locoframe.experiments.stability import _gait_frequency
+        from locoframe.spec import run_spec
 
         spec = {"backend": name, "robot": "hoap2", "controller": "sine", "gait": None,
                 "controller_params": {}, "settings": {}, "indicators": None, "start_s": 5.0,
                 "cycles": 10, "seed": 0}
-        spec["duration_s"] = 5.0 + 10 / _gait_frequency(spec) + 0.5
+        run = run_spec(backend=name, robot="hoap2", gait=None, controller="sine")
+        spec["duration_s"] = 5.0 + 10 / run.gait.frequency_hz + 0.5
         cpu = {"loop": 0.0, "sweep": 0.0}
         unpushed = 0.0  # the sweep's CPU s of the 0 N runs
         falls = 0
         for k, f in enumerate(forces):
             for r in range(a.runs):
-                job = {"spec": spec, "k": k, "r": r, "force": f}
+                job = {"spec": spec, "run": run, "k": k, "r": r, "force": f}
                 out = {}
                 for mode in ("loop", "sweep"):  # interleaved: the same machine moment
                     t = time.process_time()

@@ -31,6 +31,7 @@ from locoframe.perturbations.push import PushParams
 from locoframe.registry import Registry, get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.session import resolve_gait
+from locoframe.spec import engine_spec
 
 #: Longest simulated run a command accepts, s: an hour (hours of wall time on the slower
 #: engines); longer is a typo, not an experiment.
@@ -62,6 +63,9 @@ def check_options(cfg: Any, checks: Callable[[Registry, Robot, float], None] | N
         _video_file(cfg)
     if hasattr(cfg, "robot"):
         robot = _named(cfg, "robot", lambda: load_robot(reg.robot_path(cfg.robot)))
+        if hasattr(cfg, "backend_settings"):  # as the runs have them: the robot's table too
+            dt = _named(cfg, "backend_settings", lambda: engine_spec(
+                cfg.backend, robot, cfg.backend_settings)).settings["timestep"]
         for key in ("gaits", "initial_gaits"):  # transfer, search: gait names or .toml paths
             for name in getattr(cfg, key, None) or []:
                 _named(cfg, key, lambda n=name: resolve_gait(robot, n))

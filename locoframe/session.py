@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from locoframe.backend import Backend
+from locoframe.backend import Backend, BackendSettings
 from locoframe.config import validate
 from locoframe.controller import Controller
 from locoframe.controllers.gait_bounds import gait_bounds
@@ -65,18 +65,24 @@ def make_indicators(names: list[str] | None) -> list[Indicator]:
     return [reg.get("indicators", n)() for n in names]
 
 
-def load_backend(backend: str, robot: Robot, settings: dict[str, Any] | None = None) -> Backend:
-    """Backend ``backend`` with ``robot`` loaded, at the robot's own engine settings
-    (``[engines.<backend>]`` in its spec) with ``settings`` over them."""
+def engine_settings(backend: str, robot: Robot, settings: dict[str, Any] | None = None
+                    ) -> BackendSettings:
+    """The settings ``backend`` runs ``robot`` with: the robot's own (``[engines.<backend>]``
+    in its spec) with ``settings`` over them, validated by the backend's settings model."""
     cls = get_registry().get("backends", backend)
     merged = {**robot.engine_settings(cls.name), **(settings or {})}
     try:
-        checked = validate(cls.Settings, merged)
+        return validate(cls.Settings, merged)
     except ConfigError as exc:
         raise ConfigError(f"backend {backend!r}: {exc} (see the engine's settings with "
                           f"'locoframe stand --backend {backend} --json')",
                           field="backend_settings") from None
-    out: Backend = cls(checked)
+
+
+def load_backend(backend: str, robot: Robot, settings: dict[str, Any] | None = None) -> Backend:
+    """Backend ``backend`` with ``robot`` loaded, at :func:`engine_settings`."""
+    out: Backend = get_registry().get("backends", backend)(
+        engine_settings(backend, robot, settings))
     out.load(robot)
     return out
 

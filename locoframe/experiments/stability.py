@@ -63,17 +63,20 @@ from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
 from locoframe.robot import load_robot
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
+from locoframe.spec import RunSpec, run_spec
 
 
 def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
     """One pushed walk (a job of the execution layer): (record, samples).
 
-    ``job``: ``spec`` (the sweep's), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
-    open-loop runner (the benchmark's reference; same results)."""
+    ``job``: ``spec`` (the sweep's), ``run`` (its :class:`~locoframe.spec.RunSpec`), ``k``,
+    ``r``, ``force``; ``step_loop: True`` skips the open-loop runner (the benchmark's
+    reference; same results)."""
     spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
     robot, backend = session.robot, session.backend
-    gait_name, gait = resolve_gait(robot, spec["gait"])
-    ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
+    run: RunSpec = job["run"]  # resolved once for the sweep (locoframe.spec)
+    gait_name, gait = run.gait_name, run.gait
+    ctrl = make_controller(run.controller, robot, gait, run.controller_params)
     seed = run_seed(spec["seed"], k, r)
 
     def observed() -> tuple[PoincareSampler, RandomPush, list[Any]]:
@@ -189,7 +192,9 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
         spec["push_direction"] = push_direction
     if record_poses:  # absent means not recorded: likewise
         spec["record_poses"] = True
-    duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
+    resolved = run_spec(backend=backend, robot=robot, gait=gait, controller=controller,
+                        controller_params=spec["controller_params"], settings=settings)
+    duration = start_s + cycles / (frequency_hz or resolved.gait.frequency_hz) + 0.5
     inputs = robot_inputs(robot, gaits=[gait], controller=controller,
                           controller_params=spec["controller_params"])
     own = not isinstance(executor, Executor)
@@ -202,15 +207,17 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             with counted(lambda: len(store.finished() & wanted), len(wanted)):
                 # run-major order: a sweep stopped part-way has every force level, with fewer runs
                 done = store.finished()
-                jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
+                jobs = [{"spec": {**spec, "duration_s": duration}, "run": resolved,
+                         "k": k, "r": r, "force": f,
                          "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
                         for r in range(runs) for k, f in enumerate(spec["forces"])
                         if run_id(k, r) not in done]
-                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-                _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
+                store.write_manifest({**_manifest(resolved, ex), **(provenance or {})})
+                _run_jobs(store, ex, WorkerSpec(backend, robot, resolved.engine.settings), jobs,
                           total=len(forces) * runs, progress=progress)
-                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-                summary = summarise(store, asked=asked)
+                store.write_manifest({**_manifest(resolved, ex), **(provenance or {})})
+                summary = summarise(store, asked=asked,
+                                    gait=(resolved.gait_name, resolved.gait.frequency_hz))
     finally:
         if own:
             ex.close()
@@ -250,17 +257,9 @@ def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict
             bar.advance(failed=bool(record.get("failed")))
 
 
-def _manifest(spec: dict[str, Any], ex: Executor) -> dict[str, Any]:
-    """Versions, engine settings and executor for ``manifest.json``."""
-    cls = get_registry().get("backends", spec["backend"])
-    return {**versions([spec["backend"]]), "engine": {
-        "backend": cls.name, "engine_version": cls.engine_version(),
-        "settings": cls.Settings.model_validate(spec["settings"]).model_dump()},
-        **ex.describe()}
-
-
-def _gait_frequency(spec: dict[str, Any]) -> float:
-    return _gait(spec)[1]
+def _manifest(run: RunSpec, ex: Executor) -> dict[str, Any]:
+    """Versions, the engine settings the runs use and the executor for ``manifest.json``."""
+    return {**versions([run.engine.backend]), "engine": run.engine.describe(), **ex.describe()}
 
 
 def _gait(spec: dict[str, Any]) -> tuple[str, float]:
@@ -270,8 +269,8 @@ def _gait(spec: dict[str, Any]) -> tuple[str, float]:
     return name, gait.frequency_hz
 
 
-def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = None
-              ) -> dict[str, Any]:
+def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = None,
+              gait: tuple[str, float] | None = None) -> dict[str, Any]:
     """Success measures, success levels, spread and indicator quality; on disk too.
 
     Writes ``success.csv`` (one row per force: both measures with intervals), ``samples.parquet``,
@@ -283,7 +282,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
     """
     out, spec = store.out, store.config
     forces = list(spec["forces"])
-    gait_name, frequency = _gait(spec)
+    gait_name, frequency = gait or _gait(spec)
     cycles = int(spec["cycles"])
     records = [_with_steps(r, spec, frequency) for r in store.records()]
     notes: list[str] = []
