@@ -31,7 +31,7 @@ from locoframe.perturbations.push import PushParams
 from locoframe.registry import Registry, get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.session import resolve_gait
-from locoframe.spec import engine_spec
+from locoframe.spec import RunSpec, engine_spec, run_spec
 
 #: Longest simulated run a command accepts, s: an hour (hours of wall time on the slower
 #: engines); longer is a typo, not an experiment.
@@ -81,13 +81,25 @@ def check_target(cfg: Any) -> None:
     _named(cfg, "target", lambda: load_robot(reg.robot_path(cfg.target)))
 
 
-def check_controlled(cfg: Any, reg: Registry, robot: Robot, dt: float) -> SineGait:
-    """The gait, the controller with its parameters and the indicators of ``cfg``; the gait."""
-    gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
+def check_controlled(cfg: Any, reg: Registry, robot: Robot, dt: float,
+                     gait: SineGait | None = None) -> SineGait:
+    """The gait (``gait``: already parsed), the controller with its parameters and the
+    indicators of ``cfg``; the gait."""
+    if gait is None:
+        gait = _named(cfg, "gait", lambda: resolve_gait(robot, cfg.gait))[1]
     _controller(reg, cfg, cfg.controller, None, robot, gait, dt)
     for name in getattr(cfg, "indicators", None) or []:
         _named(cfg, "indicators", lambda n=name: reg.get("indicators", n))
     return gait
+
+
+def build_spec(cfg: Any, robot: Robot) -> RunSpec:
+    """The :class:`~locoframe.spec.RunSpec` of ``cfg``'s runs on ``robot`` (loaded): the engine
+    settings merged with the robot's table and validated, the gait parsed; its run uses it."""
+    return _named(cfg, "gait", lambda: run_spec(
+        backend=cfg.backend, robot=cfg.robot, gait=cfg.gait, controller=cfg.controller,
+        controller_params=cfg.controller_parameters(), settings=cfg.backend_settings,
+        model=robot))
 
 
 def check_cpg_plot(cfg: Any, reg: Registry, robot: Robot, dt: float) -> None:

@@ -58,9 +58,10 @@ def engine_spec(backend: str, robot: Robot, settings: dict[str, Any] | None = No
 
 def run_spec(*, backend: str, robot: str, gait: str | None, controller: str,
              controller_params: dict[str, Any] | None = None,
-             settings: dict[str, Any] | None = None) -> RunSpec:
-    """Load the robot, parse its gait and resolve the engine settings: once per batch."""
-    model = load_robot(get_registry().robot_path(robot))
+             settings: dict[str, Any] | None = None, model: Robot | None = None) -> RunSpec:
+    """Load the robot (``model``: loaded already), parse its gait and resolve the engine
+    settings: once per batch."""
+    model = model or load_robot(get_registry().robot_path(robot))
     gait_name, sine = resolve_gait(model, gait)
     return RunSpec(engine_spec(backend, model, settings), robot, gait_name, sine, controller,
                    dict(controller_params or {}))

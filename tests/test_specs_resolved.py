@@ -46,7 +46,8 @@ def test_a_toddlerbot_sweep_records_the_contact_settings_its_runs_used(tmp_path:
 
 def test_the_gait_file_is_parsed_once_per_sweep(tmp_path: Path, monkeypatch) -> None:
     """Counted: the gait file is read and validated once for a sweep of one run and once for
-    a sweep of six (3 forces x 2 runs), in one process (the serial executor)."""
+    a sweep of six (3 forces x 2 runs), in one process (the serial executor); once for the
+    ``stability`` command, its check and its run together."""
     import locoframe.controllers.sine_gait as sine_gait
     from locoframe.experiments.stability import run_stability
 
@@ -69,6 +70,12 @@ def test_the_gait_file_is_parsed_once_per_sweep(tmp_path: Path, monkeypatch) -> 
         assert res["runs"] == len(forces) * runs
         counts.append(len(calls))
     assert counts == [1, 1], counts
+    calls.clear()  # the command: its check builds the sweep's spec, its run uses it
+    from locoframe.cli import run
+
+    assert run(["stability", "--backend", "pybullet", "--out", str(tmp_path / "cli"),
+                *SMALL]) == 0
+    assert len(calls) == 1, calls
 
 
 def test_a_folder_whose_manifest_has_the_default_settings_resumes(tmp_path: Path) -> None:

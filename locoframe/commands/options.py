@@ -73,6 +73,9 @@ class CommandConfig(BaseModel):
     json_output: bool = Field(False, alias="json", description="print one JSON object")
     _file: str | None = PrivateAttr(None)
     _file_keys: frozenset[str] = PrivateAttr(frozenset())
+    #: What the command's ``check`` resolved for its ``run`` (a :class:`~locoframe.spec.RunSpec`
+    #: for a sweep): the preflight builds the spec, the run uses it as it is.
+    _spec: Any = PrivateAttr(None)
 
     def file_of(self, key: str) -> str | None:
         """The ``--config`` file if the top-level ``key`` was read from it (not a flag)."""

@@ -121,10 +121,11 @@ class Stability(Command):
     Config = StabilityConfig
 
     def check(self, cfg: Any) -> None:
-        from locoframe.preflight import check_controlled, check_options, check_sweep
+        from locoframe.preflight import build_spec, check_controlled, check_options, check_sweep
 
         def checks(reg: Any, robot: Any, dt: float) -> None:
-            check_sweep(cfg, check_controlled(cfg, reg, robot, dt))
+            cfg._spec = build_spec(cfg, robot)  # the sweep's spec, built once: here
+            check_sweep(cfg, check_controlled(cfg, reg, robot, dt, gait=cfg._spec.gait))
 
         check_options(cfg, checks)
 
@@ -148,7 +149,8 @@ class Stability(Command):
         else:
             from locoframe.experiments.stability import run_stability
 
-            result = run_stability(Path(cfg.out), record_poses=cfg.record_poses, **common)
+            result = run_stability(Path(cfg.out), record_poses=cfg.record_poses,
+                                   resolved=cfg._spec, **common)
         from locoframe.report import write_report
 
         write_report(Path(cfg.out))  # report.html and report.md (docs/stability.md)

@@ -165,7 +165,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   "processes", address: str | None = None, progress: bool = False,
                   push_direction: str = "horizontal",
                   record_poses: bool = False, force_unit: str = "newton",
-                  provenance: dict[str, Any] | None = None) -> dict[str, Any]:
+                  provenance: dict[str, Any] | None = None, resolved: RunSpec | None = None
+                  ) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
     ``force_unit``: ``"newton"`` (default) or ``"weight"``: ``forces`` are fractions of the
@@ -175,6 +176,8 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     ``report.md`` (:mod:`locoframe.report`).
     ``record_poses``: also record every run's frames (30 fps, with the CoP/ZMP/CMP overlays)
     as ``runs/<id>.poses.npz``, for ``locoframe render`` afterwards (never in the workers).
+    ``resolved``: the sweep's :class:`~locoframe.spec.RunSpec` if the command's check built it
+    (from these same arguments); else it is built here, once.
     ``provenance``: more of this command for its entry in ``manifest.json`` (the command line,
     the ``--config`` file's hash: :func:`locoframe.execution.resume.invocation`).
     """
@@ -192,8 +195,9 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
         spec["push_direction"] = push_direction
     if record_poses:  # absent means not recorded: likewise
         spec["record_poses"] = True
-    resolved = run_spec(backend=backend, robot=robot, gait=gait, controller=controller,
-                        controller_params=spec["controller_params"], settings=settings)
+    resolved = resolved or run_spec(backend=backend, robot=robot, gait=gait,
+                                    controller=controller, settings=settings,
+                                    controller_params=spec["controller_params"])
     duration = start_s + cycles / (frequency_hz or resolved.gait.frequency_hz) + 0.5
     inputs = robot_inputs(robot, gaits=[gait], controller=controller,
                           controller_params=spec["controller_params"])
