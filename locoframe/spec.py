@@ -65,3 +65,11 @@ def run_spec(*, backend: str, robot: str, gait: str | None, controller: str,
     gait_name, sine = resolve_gait(model, gait)
     return RunSpec(engine_spec(backend, model, settings), robot, gait_name, sine, controller,
                    dict(controller_params or {}))
+
+
+def engines_record(robot: str, settings: dict[str, dict[str, Any] | None]) -> dict[str, Any]:
+    """``manifest.json``'s ``engine_settings`` for a batch on several backends: backend ->
+    every setting its runs use (``settings``: backend -> the command's settings for it)."""
+    model = load_robot(get_registry().robot_path(robot))
+    return {"engine_settings": {b: engine_spec(b, model, s).settings
+                                for b, s in settings.items()}}

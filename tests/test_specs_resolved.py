@@ -102,3 +102,15 @@ def test_a_folder_whose_manifest_has_the_default_settings_resumes(tmp_path: Path
     assert [e["engine"]["settings"]["contact_stiffness"] for e in manifest["provenance"]] == [
         defaults["contact_stiffness"], 1e5]
     assert manifest["engine"]["settings"]["contact_stiffness"] == 1e5
+
+
+def test_a_transfer_records_each_engines_settings(tmp_path: Path) -> None:
+    """A transfer runs every engine at the robot's own settings; its manifest gives them."""
+    from locoframe.experiments.transfer import run_transfer
+
+    robot = load_robot(get_registry().robot_path("toddlerbot"))
+    run_transfer([robot.spec.default_gait], backends=["pybullet"], robot="toddlerbot",
+                 duration_s=0.2, out=tmp_path / "t", executor="serial")
+    manifest = json.loads((tmp_path / "t" / "manifest.json").read_text())
+    recorded = manifest["engine_settings"]["pybullet"]
+    assert recorded["contact_stiffness"] == 1e5 and recorded["contact_damping"] == 2000.0

@@ -45,6 +45,7 @@ from locoframe.experiments.records import SearchRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.registry import get_registry
 from locoframe.session import Session
+from locoframe.spec import engines_record
 from locoframe.toml_text import toml_pair
 
 
@@ -311,8 +312,10 @@ def run_search(out: Path, *, workers: int | None = None, executor: str | Executo
         with SearchRun(out, **config) as search, counted(
                 lambda: len(search.store.finished()),
                 search.iterations * search.pso.population * len(search.backends)):
-            search.store.write_manifest({**versions(search.backends), **ex.describe(),
-                                         **(provenance or {})})
+            robot = next(iter(search.workers.values())).robot
+            search.store.write_manifest({**versions(search.backends), **engines_record(
+                robot, {b: w.settings for b, w in search.workers.items()}), **ex.describe(),
+                **(provenance or {})})
             run_searches([search], ex, quiet=quiet)
             return search.pso
     finally:

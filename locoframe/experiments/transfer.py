@@ -27,6 +27,7 @@ from locoframe.experiments.walk import run_walk
 from locoframe.json_safe import json_safe
 from locoframe.registry import get_registry
 from locoframe.session import Session, make_controller, resolve_gait
+from locoframe.spec import engines_record
 
 
 def walk_gait(session: Session, job: dict[str, Any]) -> dict[str, Any]:
@@ -62,6 +63,7 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
     table: dict[str, dict[str, Any]] = {g: {} for g in gaits}
     config = {"gaits": gaits, "backends": names, "robot": robot, "duration_s": duration_s,
               "seed": seed}
+    engines = engines_record(robot, {b: None for b in names}) if out is not None else {}
     own = not isinstance(executor, Executor)
     ex = make_executor(executor, workers, address) if own else executor
     try:
@@ -71,7 +73,8 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
         with opened as store, (counted(lambda: len(store.finished()), len(cells))
                                if store is not None else contextlib.nullcontext()):
             if store is not None:
-                store.write_manifest({**versions(names), **ex.describe(), **(provenance or {})})
+                store.write_manifest({**versions(names), **engines, **ex.describe(),
+                                      **(provenance or {})})
             done = store.finished() if store is not None else set()
             for g, b in cells:  # resumed: finished cells from the store
                 if cell_id(g, b) in done:
@@ -88,7 +91,8 @@ def run_transfer(gaits: list[str], *, backends: list[str] | None = None, robot: 
                 if store is not None:
                     store.add(cell_id(g, b), table[g][b])
             if store is not None:
-                store.write_manifest({**versions(names), **ex.describe(), **(provenance or {})})
+                store.write_manifest({**versions(names), **engines, **ex.describe(),
+                                      **(provenance or {})})
     finally:
         if own:
             ex.close()
