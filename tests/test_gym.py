@@ -4,7 +4,6 @@ seeding. Its speed against the walk loop: ``benchmarks/bench_gym.py``."""
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 import warnings
@@ -24,7 +23,7 @@ from locoframe.registry import get_registry  # noqa: E402
 from locoframe.session import make_controller, resolve_gait  # noqa: E402
 
 BACKENDS = sorted(get_registry().classes("backends"))
-HAS_RENDERER = importlib.util.find_spec("pybullet") is not None  # TinyRenderer: rgb_array
+HAS_RENDERER = "tiny" in get_registry().classes("renderers")  # the default: rgb_array
 PUSH = {"force_n": 3.0, "start_s": 0.1, "pause_s": (0.0, 0.1), "duration_s": (0.1, 0.2)}
 
 
@@ -103,7 +102,7 @@ def test_seeding_follows_gymnasium() -> None:
         env.close()
 
 
-@pytest.mark.skipif(not HAS_RENDERER, reason="rendering needs PyBullet (locoframe[video])")
+@pytest.mark.skipif(not HAS_RENDERER, reason="no tiny renderer (locoframe-pybullet)")
 def test_rgb_array_frames_follow_the_robot() -> None:
     env = gymnasium.make("locoframe/Walk-v0", backend=BACKENDS[0], controller="sine",
                          settle_s=0.05, render_mode="rgb_array", render_size=(160, 120))

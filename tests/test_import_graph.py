@@ -26,8 +26,10 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = "locoframe"
 ARCHITECTURE = ROOT / "docs" / "architecture.md"
 
-#: Engines the core never imports (docs/architecture.md): they live in ``plugins/``.
-ENGINES = frozenset({"mujoco", "pybullet", "pybullet_data", "pybullet_utils", "dartpy", "dart"})
+#: Engines the core never imports (docs/architecture.md), nor their plugins: they live in
+#: ``plugins/`` and are found through entry points.
+ENGINES = frozenset({"mujoco", "pybullet", "pybullet_data", "pybullet_utils", "dartpy", "dart",
+                     "locoframe_mujoco", "locoframe_pybullet", "locoframe_dart"})
 
 #: (importing modules, imported modules, why): edges forbidden whatever the layer table says.
 #: A pattern ending in ``.`` matches a package and everything in it.
