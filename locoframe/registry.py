@@ -429,6 +429,10 @@ class Registry:
         known = self._names(kind, name)
         if name in known:
             return known[name]
+        if kind == "perturbations":  # a perturbation's other names (stored sweeps use them)
+            for cls in known.values():
+                if cls is not None and name in cls.aliases:
+                    return cls
         self._raise_broken(self._kind(kind).broken, kind, name)
         packages = _PACKAGES.get(kind, {})
         if name in packages:

@@ -9,7 +9,9 @@
 
 Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
 ``push_impulse``, ``servo_law``, ``link_pose``, ``contact_bodies``, ``I3_identity``,
-``I3_still_foot`` and the identity checks' names (``CHECK_NAMES``).
+``I3_still_foot``, the identity checks' names (``CHECK_NAMES``) and the world checks'
+(``incline_sticks``, ``incline_slides``, ``incline_static``:
+:mod:`locoframe.testing.conformance_world`).
 
 Every check uses the shared tolerances (``locoframe.experiments.check.TOLERANCES`` and the
 constants of :mod:`locoframe.testing.probes`); an expected failure is reported as XFAIL with its
@@ -35,6 +37,7 @@ from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.testing.conformance_world import WorldConformance
 from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for plugins' tests)
     CHECK_NAMES,
     DIGEST_SCRIPT,
@@ -62,7 +65,7 @@ from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for 
 )
 
 
-class BackendConformance:
+class BackendConformance(WorldConformance):
     """Subclass with ``backend_name`` (and ``expected_failures``) to run the suite."""
 
     backend_name: ClassVar[str]
