@@ -75,12 +75,15 @@ from locoframe.spec import RunSpec, run_spec
 def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
     """One pushed walk (a job of the execution layer): (record, samples).
 
-    ``job``: ``spec`` (the sweep's), ``run`` (its :class:`~locoframe.spec.RunSpec`), ``k``,
-    ``r``, ``force``; ``step_loop: True`` skips the open-loop runner (the benchmark's
-    reference; same results)."""
+    ``job``: ``spec`` (the sweep's), ``run`` (its :class:`~locoframe.spec.RunSpec`; built
+    from ``spec`` if absent), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
+    open-loop runner (the benchmark's reference; same results)."""
     spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
     robot, backend = session.robot, session.backend
-    run: RunSpec = job["run"]  # resolved once for the sweep (locoframe.spec)
+    run: RunSpec = job.get("run") or run_spec(  # a sweep's jobs carry the one it resolved
+        backend=backend.name, robot=robot.name, gait=spec["gait"], model=robot,
+        controller=spec["controller"], controller_params=spec.get("controller_params"),
+        settings=spec.get("settings"))
     gait_name, gait = run.gait_name, run.gait
     ctrl = make_controller(run.controller, robot, gait, run.controller_params)
     seed = run_seed(spec["seed"], k, r)
