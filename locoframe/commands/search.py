@@ -33,6 +33,27 @@ class SearchConfig(ExecutorOptions, SeedOption, EngineOptions, CommandConfig):
     optimizer: str = Field("pso", description="pso (the thesis') or cma (CMA-ES)")
     initial_gaits: list[str] | None = Field(
         None, description="gait names or .toml paths that seed the first particles")
+    protocol: Literal["thesis"] | None = Field(
+        None, description="a preset: thesis = §2.3 as written (Table 2.1 bounds, 100 particles "
+        "x 400 iterations, 60 s, distance fitness, the PSO of eq. 2.1 without velocity clamp "
+        "or seeding); --particles, --iterations, --duration given with it replace its values")
+    servo: Literal["pd", "velocity-limited"] | None = Field(
+        None, description="servo model of every evaluation (default: the robot's)")
+
+
+def _budget(cfg: SearchConfig) -> dict[str, Any]:
+    """The search's size and protocol: the options, or ``--protocol``'s preset with the
+    options given on the command line (or in ``--config``) over it."""
+    from locoframe.experiments.gait_search import search_preset
+
+    if cfg.protocol is None:
+        return {"particles": cfg.particles, "iterations": cfg.iterations,
+                "horizon_s": cfg.duration}
+    given = cfg.model_fields_set
+    return search_preset(cfg.protocol, **{
+        key: getattr(cfg, opt) for opt, key in (("particles", "particles"),
+                                                ("iterations", "iterations"),
+                                                ("duration", "horizon_s")) if opt in given})
 
 
 def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
@@ -63,13 +84,12 @@ class Search(Command):
         from locoframe.experiments.gait_search import run_search
 
         pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
-                         frequency=cfg.frequency, particles=cfg.particles,
-                         iterations=cfg.iterations, horizon_s=cfg.duration,
-                         seed=cfg.seed, workers=cfg.workers, executor=cfg.executor,
-                         address=cfg.address, backends=cfg.backends,
+                         frequency=cfg.frequency, seed=cfg.seed, workers=cfg.workers,
+                         executor=cfg.executor, address=cfg.address, backends=cfg.backends,
                          initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
                          settings=cfg.backend_settings, quiet=cfg.json_output,
-                         task=cfg.task, gait=cfg.gait, provenance=how.provenance())
+                         task=cfg.task, gait=cfg.gait, provenance=how.provenance(),
+                         servo=cfg.servo, **_budget(cfg))
         best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}

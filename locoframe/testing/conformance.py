@@ -8,7 +8,8 @@
         expected_failures = {"I2_sway": "measured 3.1 mm: contact set flickers between steps"}
 
 Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
-``push_impulse``, ``servo_law``, ``link_pose``, ``contact_bodies``, ``I3_identity``,
+``push_impulse``, ``servo_law``, ``velocity_servo`` (:mod:`locoframe.testing.servo_conformance`),
+``link_pose``, ``contact_bodies``, ``I3_identity``,
 ``I3_still_foot``, the identity checks' names (``CHECK_NAMES``) and the world checks'
 (``incline_sticks``, ``incline_slides``, ``incline_static``:
 :mod:`locoframe.testing.conformance_world`).
@@ -58,14 +59,16 @@ from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for 
     hoap2,
     i3_prediction,
     make_backend,
+    make_backend_with,
     servo_check_posture,
     trajectory_digest,
     walk_gait,
     walk_push_n,
 )
+from locoframe.testing.servo_conformance import VelocityServoChecks
 
 
-class BackendConformance(WorldConformance):
+class BackendConformance(WorldConformance, VelocityServoChecks):
     """Subclass with ``backend_name`` (and ``expected_failures``) to run the suite."""
 
     backend_name: ClassVar[str]

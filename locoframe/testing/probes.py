@@ -70,6 +70,11 @@ def make_backend(name: str, robot: Robot) -> Backend:
     return load_backend(name, robot)
 
 
+def make_backend_with(name: str, robot: Robot, settings: dict) -> Backend:
+    """:func:`make_backend` with ``settings`` over the robot's own (e.g. the servo model)."""
+    return load_backend(name, robot, settings)
+
+
 def hoap2() -> Robot:
     """The bundled HOAP-2."""
     return load_robot(get_registry().robot_path("hoap2"))
