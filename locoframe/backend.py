@@ -31,6 +31,9 @@ from locoframe.world import GRAVITY, World
 
 __all__ = ["GRAVITY", "Backend", "BackendSettings", "Bodies", "Contacts", "ExternalForces",
            "Snapshot", "World"]
+#: An observer's plan for a step at which it needs only the contacts after the step
+#: (:func:`~locoframe.experiments.open_loop.run_open_loop`).
+CONTACTS = "contacts"
 
 
 @dataclass(frozen=True)
@@ -257,10 +260,10 @@ class Backend(ABC):
 
     def render_scene(self, colours: dict[str, tuple[float, float, float, float]],
                      body: tuple[float, float, float, float]) -> Any:
-        """Optional: the engine's own renderer for videos (the interface of
-        :class:`locoframe.render.tiny.RobotScene`), links ``colours`` (name -> RGBA) painted,
-        the others ``body``; None: this engine has none (``--renderer`` lists the ones that
-        do)."""
+        """Optional: a :class:`locoframe.renderer.Scene` of the loaded robot in the engine's own
+        renderer, links ``colours`` (name -> RGBA) painted, the others ``body``; None: this
+        engine has none. A renderer plugin may use it (``mujoco``:
+        :class:`locoframe_mujoco.render.MujocoRenderer`)."""
         return None
 
     def engine_joint_torques(self) -> np.ndarray:

@@ -73,6 +73,9 @@ class CommandConfig(BaseModel):
     json_output: bool = Field(False, alias="json", description="print one JSON object")
     _file: str | None = PrivateAttr(None)
     _file_keys: frozenset[str] = PrivateAttr(frozenset())
+    #: What the command's ``check`` resolved for its ``run`` (a :class:`~locoframe.spec.RunSpec`
+    #: for a sweep): the preflight builds the spec, the run uses it as it is.
+    _spec: Any = PrivateAttr(None)
 
     def file_of(self, key: str) -> str | None:
         """The ``--config`` file if the top-level ``key`` was read from it (not a flag)."""
@@ -145,9 +148,21 @@ class VideoOptions(BaseModel):
 
     video_size: Annotated[VideoSize, Cli(default_text="320x240", metavar="WxH")] = Field(
         (320, 240), description="video pane size, pixels")
-    renderer: Literal["tiny", "mujoco"] = Field(
-        "tiny", description="tiny (PyBullet's TinyRenderer, no GPU) or mujoco (MuJoCo's own "
-        "renderer, needs EGL)")
+    renderer: str = Field(
+        "tiny", description="a registered renderer (locoframe plugins): tiny (PyBullet's "
+        "TinyRenderer, no GPU) or mujoco (MuJoCo's own renderer, needs EGL)")
+
+    def check_renderer(self) -> None:
+        """The renderer's environment set (before its engine is imported), and the renderer
+        looked up: one that is not installed is an error before anything runs (exit 2)."""
+        import os
+
+        from locoframe.registry import get_registry
+        from locoframe.render.video import RENDERER_ENVIRONMENT
+
+        for key, value in RENDERER_ENVIRONMENT.get(self.renderer, {}).items():
+            os.environ.setdefault(key, value)
+        get_registry().get("renderers", self.renderer)
 
     def render_options(self) -> RenderOptions:
         """The video's :class:`~locoframe.render.video.RenderOptions`."""

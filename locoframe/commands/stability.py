@@ -134,10 +134,11 @@ class Stability(Command):
     Config = StabilityConfig
 
     def check(self, cfg: Any) -> None:
-        from locoframe.preflight import check_controlled, check_options, check_sweep
+        from locoframe.preflight import build_spec, check_controlled, check_options, check_sweep
 
         def checks(reg: Any, robot: Any, dt: float) -> None:
-            check_sweep(cfg, check_controlled(cfg, reg, robot, dt))
+            cfg._spec = build_spec(cfg, robot)  # the sweep's spec, built once: here
+            check_sweep(cfg, check_controlled(cfg, reg, robot, dt, gait=cfg._spec.gait))
 
         check_options(cfg, checks)
 
@@ -160,14 +161,20 @@ class Stability(Command):
             if cfg.record_poses:
                 raise ConfigError("--record-poses records the runs of one sweep, not of a "
                                   "--feedback-grid", field="record_poses")
-            return run_gain_grid(Path(cfg.out), gains_l=cfg.feedback_grid[0],
-                                 gains_f=cfg.feedback_grid[1], **common)
-        from locoframe.experiments.perturbation_sweep import parse_set
-        from locoframe.experiments.stability import run_stability
+            result = run_gain_grid(Path(cfg.out), gains_l=cfg.feedback_grid[0],
+                                   gains_f=cfg.feedback_grid[1], **common)
+        else:
+            from locoframe.experiments.perturbation_sweep import parse_set
+            from locoframe.experiments.stability import run_stability
 
-        return run_stability(Path(cfg.out), report=True, record_poses=cfg.record_poses,
-                             perturbation=cfg.perturbation,
-                             perturbation_params=parse_set(cfg.set), **common)
+            result = run_stability(Path(cfg.out), record_poses=cfg.record_poses,
+                                   perturbation=cfg.perturbation,
+                                   perturbation_params=parse_set(cfg.set), resolved=cfg._spec,
+                                   **common)
+        from locoframe.report import write_report
+
+        write_report(Path(cfg.out))  # report.html and report.md (docs/stability.md)
+        return result
 
     def show(self, cfg: Any, result: dict[str, Any]) -> None:
         from locoframe.output import print_grid, print_stability

@@ -69,17 +69,23 @@ from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
 from locoframe.robot import load_robot
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
+from locoframe.spec import RunSpec, run_spec
 
 
 def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
     """One pushed walk (a job of the execution layer): (record, samples).
 
-    ``job``: ``spec`` (the sweep's), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
+    ``job``: ``spec`` (the sweep's), ``run`` (its :class:`~locoframe.spec.RunSpec`; built
+    from ``spec`` if absent), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
     open-loop runner (the benchmark's reference; same results)."""
     spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
     robot, backend = session.robot, session.backend
-    gait_name, gait = resolve_gait(robot, spec["gait"])
-    ctrl = make_controller(spec["controller"], robot, gait, spec["controller_params"])
+    run: RunSpec = job.get("run") or run_spec(  # a sweep's jobs carry the one it resolved
+        backend=backend.name, robot=robot.name, gait=spec["gait"], model=robot,
+        controller=spec["controller"], controller_params=spec.get("controller_params"),
+        settings=spec.get("settings"))
+    gait_name, gait = run.gait_name, run.gait
+    ctrl = make_controller(run.controller, robot, gait, run.controller_params)
     seed = run_seed(spec["seed"], k, r)
 
     def observed() -> tuple[PoincareSampler, list[Any], list[Any]]:
@@ -164,11 +170,12 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
                   start_s: float = 5.0, cycles: int = 10, frequency_hz: float | None = None,
                   seed: int = 0, workers: int | None = None, executor: str | Executor =
                   "processes", address: str | None = None, progress: bool = False,
-                  push_direction: str = "horizontal", report: bool = False,
+                  push_direction: str = "horizontal",
                   record_poses: bool = False, force_unit: str = "newton",
                   perturbation: str = "push",
                   perturbation_params: dict[str, dict[str, Any]] | None = None,
-                  provenance: dict[str, Any] | None = None) -> dict[str, Any]:
+                  provenance: dict[str, Any] | None = None, resolved: RunSpec | None = None
+                  ) -> dict[str, Any]:
     """Run (or resume) the sweep; returns the summary also written to ``summary.json``.
 
     ``perturbation``: the registered perturbation swept, ``forces`` its levels (in its unit;
@@ -179,12 +186,14 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
     ``force_unit``: ``"newton"`` (default) or ``"weight"``: ``forces`` are fractions of the
     robot's weight M g, pushed as that many newtons (:func:`sweep_forces`).
     ``push_direction``: ``"horizontal"`` (default) or ``"perpendicular"`` (to the torso's up
-    axis; module docstring). ``report``: also write ``report.html`` and ``report.md``
-    (:mod:`locoframe.report`; ``locoframe stability`` does; a few seconds of matplotlib).
+    axis; module docstring). ``locoframe stability`` then writes ``report.html`` and
+    ``report.md`` (:mod:`locoframe.report`).
     ``record_poses``: also record every run's frames (30 fps, with the CoP/ZMP/CMP overlays)
     as ``runs/<id>.poses.npz``, for ``locoframe render`` afterwards (never in the workers).
+    ``resolved``: the sweep's :class:`~locoframe.spec.RunSpec` if the command's check built it
+    (from these same arguments); else it is built here, once.
     ``provenance``: more of this command for its entry in ``manifest.json`` (the command line,
-    the ``--config`` file's hash: :func:`locoframe.experiments.resume.invocation`).
+    the ``--config`` file's hash: :func:`locoframe.execution.resume.invocation`).
     """
     if not forces or len(set(forces)) != len(forces):
         raise ConfigError(f"forces must be a non-empty list without repeats, got {forces}",
@@ -204,7 +213,10 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
         spec["push_direction"] = push_direction
     if record_poses:  # absent means not recorded: likewise
         spec["record_poses"] = True
-    duration = start_s + cycles / (frequency_hz or _gait_frequency(spec)) + 0.5
+    resolved = resolved or run_spec(backend=backend, robot=robot, gait=gait,
+                                    controller=controller, settings=settings,
+                                    controller_params=spec["controller_params"])
+    duration = start_s + cycles / (frequency_hz or resolved.gait.frequency_hz) + 0.5
     inputs = robot_inputs(robot, gaits=[gait], controller=controller,
                           controller_params=spec["controller_params"])
     own = not isinstance(executor, Executor)
@@ -217,22 +229,20 @@ def run_stability(out: Path, *, forces: list[float], runs: int, backend: str = "
             with counted(lambda: len(store.finished() & wanted), len(wanted)):
                 # run-major order: a sweep stopped part-way has every force level, with fewer runs
                 done = store.finished()
-                jobs = [{"spec": {**spec, "duration_s": duration}, "k": k, "r": r, "force": f,
+                jobs = [{"spec": {**spec, "duration_s": duration}, "run": resolved,
+                         "k": k, "r": r, "force": f,
                          "poses_to": str(out / "runs" / f"{run_id(k, r)}.poses.npz")}
                         for r in range(runs) for k, f in enumerate(spec["forces"])
                         if run_id(k, r) not in done]
-                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-                _run_jobs(store, ex, WorkerSpec(backend, robot, settings or {}), jobs,
+                store.write_manifest({**_manifest(resolved, ex), **(provenance or {})})
+                _run_jobs(store, ex, WorkerSpec(backend, robot, resolved.engine.settings), jobs,
                           total=len(forces) * runs, progress=progress)
-                store.write_manifest({**_manifest(spec, ex), **(provenance or {})})
-                summary = summarise(store, asked=asked)
+                store.write_manifest({**_manifest(resolved, ex), **(provenance or {})})
+                summary = summarise(store, asked=asked,
+                                    gait=(resolved.gait_name, resolved.gait.frequency_hz))
     finally:
         if own:
             ex.close()
-    if report:
-        from locoframe.report import write_report
-
-        write_report(out)
     return summary
 
 
@@ -269,17 +279,9 @@ def _run_jobs(store: RunStore, ex: Executor, worker: WorkerSpec, jobs: list[dict
             bar.advance(failed=bool(record.get("failed")))
 
 
-def _manifest(spec: dict[str, Any], ex: Executor) -> dict[str, Any]:
-    """Versions, engine settings and executor for ``manifest.json``."""
-    cls = get_registry().get("backends", spec["backend"])
-    return {**versions([spec["backend"]]), "engine": {
-        "backend": cls.name, "engine_version": cls.engine_version(),
-        "settings": cls.Settings.model_validate(spec["settings"]).model_dump()},
-        **ex.describe()}
-
-
-def _gait_frequency(spec: dict[str, Any]) -> float:
-    return _gait(spec)[1]
+def _manifest(run: RunSpec, ex: Executor) -> dict[str, Any]:
+    """Versions, the engine settings the runs use and the executor for ``manifest.json``."""
+    return {**versions([run.engine.backend]), "engine": run.engine.describe(), **ex.describe()}
 
 
 def _gait(spec: dict[str, Any]) -> tuple[str, float]:
@@ -289,8 +291,8 @@ def _gait(spec: dict[str, Any]) -> tuple[str, float]:
     return name, gait.frequency_hz
 
 
-def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = None
-              ) -> dict[str, Any]:
+def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = None,
+              gait: tuple[str, float] | None = None) -> dict[str, Any]:
     """Success measures, success levels, spread and indicator quality; on disk too.
 
     Writes ``success.csv`` (one row per force: both measures with intervals), ``samples.parquet``,
@@ -302,7 +304,7 @@ def summarise(store: RunStore, *, confidence: float = 0.95, asked: int | None = 
     """
     out, spec = store.out, store.config
     forces = list(spec["forces"])
-    gait_name, frequency = _gait(spec)
+    gait_name, frequency = gait or _gait(spec)
     cycles = int(spec["cycles"])
     records = [_with_steps(r, spec, frequency) for r in store.records()]
     notes: list[str] = []

@@ -77,7 +77,7 @@ class VelocityServoChecks:
     def test_velocity_limited_servo(self, request, robot: Robot) -> None:
         """Commanded toward their far limits in the air, the joints push at ±tau_max, then
         move at v_max; every step meets the law (module docstring)."""
-        from locoframe.testing.conformance import make_backend_with, servo_check_posture
+        from locoframe.testing.probes import make_backend_with, servo_check_posture
 
         self._maybe_xfail(request, "velocity_servo")
         backend = make_backend_with(self.backend_name, robot, {"servo": "velocity-limited"})
@@ -96,7 +96,7 @@ class VelocityServoChecks:
         """Without a choice, a robot spec's servo is pd, and a backend says which it applies."""
         if robot.spec.servo != "pd":
             pytest.skip(f"{robot.name} chooses {robot.spec.servo}")
-        from locoframe.testing.conformance import make_backend_with
+        from locoframe.testing.probes import make_backend_with
 
         backend = make_backend_with(self.backend_name, robot, {})
         try:
