@@ -300,7 +300,11 @@ def test_plugins_json_shape_with_broken_rows(with_fixtures, monkeypatch) -> None
     for kind in KINDS:
         extra = {"backends": {"engine_version"}, "robots": {"path"}}.get(kind, set())
         for row in table[kind]:
-            assert set(row) == {"name", "distribution", "version", *extra}, (kind, row)
+            # a sweepable perturbation names its level field and the level's unit
+            sweep = {"level", "unit"} if kind == "perturbations" and "level" in row else set()
+            assert set(row) == {"name", "distribution", "version", *extra, *sweep}, (kind, row)
+    levels = {r["name"]: (r.get("level"), r.get("unit")) for r in table["perturbations"]}
+    assert levels["push"] == ("force_n", "N") and levels["slope"] == ("angle_deg", "deg")
     flaky = next(r for r in table["backends"] if r["name"] == "fixture_flaky")
     assert flaky["engine_version"] == "unavailable (RuntimeError: engine library missing)"
     assert all(set(r) == {"name", "kind", "distribution", "error"} for r in table["broken"])
