@@ -60,7 +60,14 @@ from locoframe.urdf import matrix_rpy
 
 __all__ = ["Draft", "draft", "robot_init", "spec_text", "write_package"]
 
-DT = 1e-3
+DT = 1e-3  # the step the stiffness rule is sized at (the HOAP-2's), s
+#: Physics steps a draft may take, largest first: the first at which the stance's ankle
+#: damping ratio (:func:`ankle_damping_ratio`) reaches :data:`ANKLE_ZETA_MIN` is written to
+#: every engine's ``timestep`` (1 ms is the engines' default and not written).
+TIMESTEPS = (1e-3, 5e-4, 2.5e-4)
+#: The HOAP-2's stance has 0.0232 measured (benchmarks/stance_decay.py), the Booster T1's
+#: 0.0165; the H1's 0.0135 and the H1-2's 0.0102 rock through the check's static window.
+ANKLE_ZETA_MIN = 0.01
 SOLE_BAND_M = 5e-4  # footprint: geometry points this close to the lowest point, m
 SENSOR_INSET = 0.75  # sensors at this fraction of the sole's half-length and half-width
 HOAP2_MASS_KG = 7.15989
@@ -81,6 +88,7 @@ VERIFY_S = 3.0  # the verifying stand, s
 #: over: the Booster T1 (32 kg) falls 36 s into the check's static scenario, the H1-2 (67 kg)
 #: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
 ENGINES = {"dart": {"contact_cfm": 1e-3}}
+ENGINE_NAMES = ("dart", "mujoco", "pybullet")  # the bundled engines, given a draft's timestep
 
 
 @dataclass
@@ -217,20 +225,21 @@ def _low_root(model: RobotModel, q: dict[str, float], notes: list[str]
 
 
 def _gains(model: RobotModel, roles: Roles, q: dict[str, float], mgh: float,
-           notes: list[str]) -> tuple[np.ndarray, np.ndarray]:
-    """(kp, kd) per role (module docstring)."""
+           notes: list[str], dt: float = DT) -> tuple[np.ndarray, np.ndarray]:
+    """(kp, kd) per role (module docstring) for the physics step ``dt``: kp sized at
+    :data:`DT` whatever ``dt`` (a smaller step buys damping, not stiffness)."""
     names = [j.name for j, _ in roles.values()]
     inertia = free_joint_inertia(model, names, q)
     kp_max = KP_PER_MGH * mgh
     kps = np.minimum(kp_max, 0.3 * inertia / DT**2)
-    kds = np.minimum(kp_max * 0.01, 0.6 * inertia / DT)
+    kds = np.minimum(kp_max * 0.01, 0.6 * inertia / dt)
     # coupled joints: the explicit servo's stability is set by the eigenvalues of M^-1 K, not
     # by its diagonal; scale the gains of the joints of each mode above the bound until
     # dt lambda(M^-1 Kd) <= KD_SPECTRAL and dt^2 lambda(M^-1 Kp) <= KP_SPECTRAL
     a = np.linalg.inv(mass_matrix(model, names, q))[6:, 6:]
     for gains, bound, power, what in ((kds, KD_SPECTRAL, 1, "damping"),
                                       (kps, KP_SPECTRAL, 2, "stiffness")):
-        rho, scale = _mode_scaling(a, gains, bound, DT**power)
+        rho, scale = _mode_scaling(a, gains, bound, dt**power)
         if rho > bound:
             gains *= scale
             scaled = [n for n, s in zip(names, scale, strict=True) if s < 1.0]
@@ -240,6 +249,52 @@ def _gains(model: RobotModel, roles: Roles, q: dict[str, float], mgh: float,
                          f"{rho:.3f}; the joints of the modes above {bound:g}): "
                          f"{_listed(scaled)}")
     return kps, kds
+
+
+def ankle_damping_ratio(model: RobotModel, roles: Roles, q: dict[str, float],
+                        kps: np.ndarray, kds: np.ndarray) -> float | None:
+    """Damping ratio of the stance rocking on the ankle pitch servos, in closed form: the body
+    a point mass M at the COM height h above the ankle axes on both servos,
+    ζ = Σkd / (2 √((Σkp − M g h) M h²)) (``benchmarks/stance_decay.py`` measures it); None
+    without two ankle pitch roles or with Σkp <= M g h."""
+    names = list(roles)
+    ankles = [r for r in ("l_ankle_pitch", "r_ankle_pitch") if r in roles]
+    if len(ankles) < 2:
+        return None
+    joint = roles[ankles[0]][0]
+    pos, rot = model.link_poses(q)[joint.child]
+    axis_z = float((pos + rot @ model.anchors.get(joint.name, np.zeros(3)))[2])
+    m = model.total_mass
+    h = float(model.com(q)[2]) - axis_z
+    kp = sum(float(kps[names.index(r)]) for r in ankles)
+    kd = sum(float(kds[names.index(r)]) for r in ankles)
+    k_net = kp - m * GRAVITY * h
+    if h <= 0 or k_net <= 0:
+        return None
+    return kd / (2 * math.sqrt(k_net * m * h * h))
+
+
+def _timestep_gains(model: RobotModel, roles: Roles, q: dict[str, float], mgh: float,
+                    notes: list[str]) -> tuple[float, np.ndarray, np.ndarray]:
+    """(dt, kp, kd): the largest of :data:`TIMESTEPS` at which the explicit servo gives the
+    stance's ankles a damping ratio of at least :data:`ANKLE_ZETA_MIN` (the smallest if none
+    does; noted when it is not 1 ms) and the gains at it."""
+    tried: list[str] = []
+    for dt in TIMESTEPS:
+        step_notes: list[str] = []
+        kps, kds = _gains(model, roles, q, mgh, step_notes, dt)
+        zeta = ankle_damping_ratio(model, roles, q, kps, kds)
+        if zeta is None or zeta >= ANKLE_ZETA_MIN or dt == TIMESTEPS[-1]:
+            break
+        tried.append(f"{zeta:.4f} at {dt * 1e3:g} ms")
+    notes.extend(step_notes)
+    if dt != DT:
+        reach = "reaches" if zeta >= ANKLE_ZETA_MIN else "still below"
+        notes.append(f"physics step {dt * 1e3:g} ms on every engine ([engines.*] timestep): "
+                     f"the ankle servos' damping ratio is {', '.join(tried)} (the explicit "
+                     f"servo's kd is bounded by the foot's inertia / dt) and {zeta:.4f} at "
+                     f"{dt * 1e3:g} ms, {reach} {ANKLE_ZETA_MIN:g}")
+    return dt, kps, kds
 
 
 def _mode_scaling(a: np.ndarray, gains: np.ndarray, bound: float, dt_power: float
@@ -347,7 +402,7 @@ def draft(model_path: str | Path, name: str | None = None,
     height = -model.lowest_z(q)
     com_height = float(model.com(q)[2]) + height
     mgh = model.total_mass * GRAVITY * com_height
-    kps, kds = _gains(model, roles, q, mgh, notes)
+    dt, kps, kds = _timestep_gains(model, roles, q, mgh, notes)
     role_out, assumed = _joint_table(roles, kps, kds, mgh, notes, undecided)
     if "torso_pitch" not in role_out:
         notes.append("no torso_pitch role: the sine gait leaves the torso as it stands")
@@ -373,7 +428,17 @@ def draft(model_path: str | Path, name: str | None = None,
                  standing_source=source, undecided=undecided, notes=notes, roots=roots,
                  assumed=assumed, inertias=repaired, root_shift=shift, license=license_file,
                  cpg_network=network, foot_boxes=boxes, locked=locked,
-                 engines={b: dict(s) for b, s in ENGINES.items()})
+                 engines=_engines(dt))
+
+
+def _engines(dt: float) -> dict[str, dict[str, Any]]:
+    """The ``[engines.<backend>]`` tables: :data:`ENGINES`, and ``timestep`` on every bundled
+    engine when the draft's step is not the default 1 ms."""
+    out = {b: dict(s) for b, s in ENGINES.items()}
+    if dt != DT:
+        for b in ENGINE_NAMES:
+            out.setdefault(b, {})["timestep"] = dt
+    return out
 
 
 def _sig(v: float, digits: int = 4) -> float:
