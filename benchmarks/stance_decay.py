@@ -2,10 +2,10 @@
 
     python benchmarks/stance_decay.py SPEC [--backend mujoco] [--duration 30]
 
-Holds the standing posture (``HoldPosture``, no settle) for ``--duration`` s, samples the left
-ankle pitch every 10 ms from 2 s on, and prints the period and the damping ratio of its
-oscillation (log decrement over the positive peaks), next to the closed form of the body as a
-point mass at the COM height above the ankle axes on both ankle servos:
+Holds the standing posture (``HoldPosture``, no settle) for ``--duration`` s on the robot's
+physics step, samples the left ankle pitch every 10 ms from 2 s on, and prints the period
+and the damping ratio of its oscillation (log decrement over the positive peaks), next to the
+closed form of the body as a point mass at the COM height above the ankle axes on both ankle servos:
 ω² = (2 kp − M g h) / (M h²), ζ = 2 kd / (2 √((2 kp − M g h) M h²)).
 """
 
@@ -23,18 +23,19 @@ from locoframe.session import Session
 
 
 class AnkleLog:
-    """Observer: the joint angles every 10 steps."""
+    """Observer: the joint angles every ``every`` steps."""
 
-    def __init__(self) -> None:
+    def __init__(self, every: int) -> None:
         self.q: list[np.ndarray] = []
         self.k = 0
+        self.every = every
 
     def before_step(self, t: float, backend, controller) -> None:
         """Nothing to prepare."""
 
     def on_step(self, t: float, backend, controller) -> None:
-        """Keep every tenth step's joint angles."""
-        if self.k % 10 == 0:
+        """Keep every ``every``-th step's joint angles."""
+        if self.k % self.every == 0:
             self.q.append(backend.joint_state()[0].copy())
         self.k += 1
 
@@ -47,7 +48,7 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=30.0)
     cfg = ap.parse_args()
     with Session(cfg.backend, cfg.spec) as s:
-        robot, log = s.robot, AnkleLog()
+        robot, log = s.robot, AnkleLog(max(1, round(0.01 / s.backend.dt)))
         res = run_episode(s.backend, robot, HoldPosture(), duration_s=cfg.duration, seed=0,
                           settle_s=0.0, observers=[log])
         if res.fell:
@@ -67,8 +68,9 @@ def main() -> None:
         h, m = float(com[2] - axis[2]), robot.mass
         k_net, inertia = kp - m * GRAVITY * h, m * h * h
         print(f"{cfg.backend}: {len(peaks)} peaks, {q[peaks[0]]:.2e} -> {q[peaks[-1]]:.2e} rad;"
-              f" period {period:.3f} s, damping ratio {zeta:.4f} ({zeta * 2 * math.pi / period:.3f}"
-              f"/s); closed form (M {m:.2f} kg, h {h:.3f} m, 2 kp {kp:.0f}, 2 kd {kd:.3f}): "
+              f" dt {s.backend.dt * 1e3:g} ms, period {period:.3f} s, damping ratio {zeta:.4f}"
+              f" ({zeta * 2 * math.pi / period:.3f}/s); closed form (M {m:.2f} kg, h {h:.3f} m,"
+              f" 2 kp {kp:.0f}, 2 kd {kd:.3f}): "
               f"period {2 * math.pi / math.sqrt(k_net / inertia):.3f} s, damping ratio "
               f"{kd / (2 * math.sqrt(k_net * inertia)):.4f}")
 
