@@ -88,6 +88,9 @@ VERIFY_S = 3.0  # the verifying stand, s
 #: over: the Booster T1 (32 kg) falls 36 s into the check's static scenario, the H1-2 (67 kg)
 #: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
 ENGINES = {"dart": {"contact_cfm": 1e-3}}
+#: ... and at a step below 1 ms: there DART's CoP stands off the ground COM at 1e-3 (the H1
+#: standing at 0.5 ms: 3.4 mm; at 1e-4: 0.15 mm; docs/robots.md §6).
+ENGINES_FINE_STEP = {"dart": {"contact_cfm": 1e-4}}
 ENGINE_NAMES = ("dart", "mujoco", "pybullet")  # the bundled engines, given a draft's timestep
 
 
@@ -432,9 +435,9 @@ def draft(model_path: str | Path, name: str | None = None,
 
 
 def _engines(dt: float) -> dict[str, dict[str, Any]]:
-    """The ``[engines.<backend>]`` tables: :data:`ENGINES`, and ``timestep`` on every bundled
-    engine when the draft's step is not the default 1 ms."""
-    out = {b: dict(s) for b, s in ENGINES.items()}
+    """The ``[engines.<backend>]`` tables: :data:`ENGINES` at 1 ms; else
+    :data:`ENGINES_FINE_STEP` and ``timestep`` on every bundled engine."""
+    out = {b: dict(s) for b, s in (ENGINES if dt == DT else ENGINES_FINE_STEP).items()}
     if dt != DT:
         for b in ENGINE_NAMES:
             out.setdefault(b, {})["timestep"] = dt
