@@ -13,7 +13,8 @@ Every rule is in ``docs/robots.md`` §2; in short:
 * standing posture: :mod:`locoframe.robot_pose` (the files' keyframe or SRDF group state, else
   a slight crouch, the COM over the soles);
 * gains: I = 1 / (M⁻¹)_ii at the standing posture (:mod:`locoframe.model.dynamics`),
-  kp = min(kp_max, 0.3 I / dt²), kd = min(kd_max, 0.6 I / dt), dt = 1 ms, with
+  kp = min(kp_max, 0.3 I / (1 ms)²), kd = min(kd_max, 0.6 I / dt), dt the physics step
+  (the largest of 1, 0.5, 0.25 ms whose ankle damping ratio is >= ANKLE_ZETA_MIN), with
   kp_max = KP_PER_MGH · M g h and kd_max = kp_max · 0.01 s (h the standing height of the COM
   above the soles: the HOAP-2's 300 and 3 scaled by its gravity stiffness M g h); then all kd
   (kp) are scaled down together until dt·λmax(M⁻¹Kd) <= 1 (dt²·λmax(M⁻¹Kp) <= 0.5);
@@ -61,12 +62,10 @@ from locoframe.urdf import matrix_rpy
 __all__ = ["Draft", "draft", "robot_init", "spec_text", "write_package"]
 
 DT = 1e-3  # the step the stiffness rule is sized at (the HOAP-2's), s
-#: Physics steps a draft may take, largest first: the first at which the stance's ankle
-#: damping ratio (:func:`ankle_damping_ratio`) reaches :data:`ANKLE_ZETA_MIN` is written to
-#: every engine's ``timestep`` (1 ms is the engines' default and not written).
+#: Physics steps of a draft, largest first: the first whose closed-form ankle damping ratio
+#: (:func:`ankle_damping_ratio`) reaches ANKLE_ZETA_MIN is every engine's ``timestep``. At
+#: 1 ms the drafts that pass the check have 0.013-0.016, the H1's 0.0066, the H1-2's 0.0057.
 TIMESTEPS = (1e-3, 5e-4, 2.5e-4)
-#: The HOAP-2's stance has 0.0232 measured (benchmarks/stance_decay.py), the Booster T1's
-#: 0.0165; the H1's 0.0135 and the H1-2's 0.0102 rock through the check's static window.
 ANKLE_ZETA_MIN = 0.01
 SOLE_BAND_M = 5e-4  # footprint: geometry points this close to the lowest point, m
 SENSOR_INSET = 0.75  # sensors at this fraction of the sole's half-length and half-width
@@ -267,8 +266,7 @@ def ankle_damping_ratio(model: RobotModel, roles: Roles, q: dict[str, float],
     joint = roles[ankles[0]][0]
     pos, rot = model.link_poses(q)[joint.child]
     axis_z = float((pos + rot @ model.anchors.get(joint.name, np.zeros(3)))[2])
-    m = model.total_mass
-    h = float(model.com(q)[2]) - axis_z
+    m, h = model.total_mass, float(model.com(q)[2]) - axis_z
     kp = sum(float(kps[names.index(r)]) for r in ankles)
     kd = sum(float(kds[names.index(r)]) for r in ankles)
     k_net = kp - m * GRAVITY * h
@@ -435,13 +433,11 @@ def draft(model_path: str | Path, name: str | None = None,
 
 
 def _engines(dt: float) -> dict[str, dict[str, Any]]:
-    """The ``[engines.<backend>]`` tables: :data:`ENGINES` at 1 ms; else
-    :data:`ENGINES_FINE_STEP` and ``timestep`` on every bundled engine."""
-    out = {b: dict(s) for b, s in (ENGINES if dt == DT else ENGINES_FINE_STEP).items()}
-    if dt != DT:
-        for b in ENGINE_NAMES:
-            out.setdefault(b, {})["timestep"] = dt
-    return out
+    """``[engines.<backend>]``: :data:`ENGINES` at 1 ms, else :data:`ENGINES_FINE_STEP` and
+    ``timestep`` on every bundled engine."""
+    if dt == DT:
+        return {b: dict(s) for b, s in ENGINES.items()}
+    return {b: {**ENGINES_FINE_STEP.get(b, {}), "timestep": dt} for b in ENGINE_NAMES}
 
 
 def _sig(v: float, digits: int = 4) -> float:
