@@ -113,7 +113,7 @@ def loop_rate(backend, robot, steps: int, *, controller: str = "sine",
 def walk_cmd_rate(backend, robot, steps: int) -> float:
     """Steps per CPU second of the walk as ``locoframe walk`` runs it (settling excluded)."""
     _, gait = resolve_gait(robot, None)
-    getattr(backend, "forget_rollouts", lambda: None)()  # computed, as by one walk command
+    backend.forget_rollouts()  # computed, as by one walk command
     res = run_unobserved(backend, robot, make_controller("sine", robot, gait),
                          duration_s=steps * backend.dt, seed=0)
     return res.steps / res.cpu_time_s

@@ -18,19 +18,20 @@ convention (``role = sign * joint``); bodies follow ``body_names``.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 from typing import Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from locoframe.errors import ConfigError
+from locoframe.errors import ConfigError, LocoframeError
 from locoframe.robot import Robot
 from locoframe.world import GRAVITY, World
 
-__all__ = ["GRAVITY", "Backend", "BackendSettings", "Bodies", "Contacts", "ExternalForces",
-           "Snapshot", "World"]
+__all__ = ["GRAVITY", "Backend", "BackendSettings", "Bodies", "Capabilities", "CapabilityError",
+           "Contacts", "ExternalForces", "Snapshot", "World"]
 #: An observer's plan for a step at which it needs only the contacts after the step
 #: (:func:`~locoframe.experiments.open_loop.run_open_loop`).
 CONTACTS = "contacts"
@@ -108,6 +109,60 @@ class Snapshot:
 TIMESTEP_RANGE = (1e-6, 0.02)
 
 
+class CapabilityError(LocoframeError, NotImplementedError):
+    """A backend was asked for something its :class:`Capabilities` do not declare."""
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a backend offers beyond the engine I/O every backend has, declared up front so that
+    a caller chooses how to run before stepping (docs/engines.md §1). A method whose capability
+    is not declared raises :class:`CapabilityError`, naming the capability (the conformance
+    suite checks both sides, :mod:`locoframe.testing.capability_conformance`).
+
+    An engine declares its own as the class attribute ``capabilities`` (what it offers at its
+    default settings); a loaded backend may narrow its instance's for its settings or robot
+    (:meth:`without`), never widen them.
+    """
+
+    #: ``open_loop_rollout``: n steps whose targets and COM forces are known in advance, run by
+    #: the engine alone, bit-identical to the step loop (MuJoCo: ``mujoco.rollout``).
+    open_loop_rollout: bool = False
+    #: ``foot_sensor_loads``: the foot load sensors straight from the engine's contact arrays
+    #: in one call, the same bits as the generic path (MuJoCo; docs/timing.md §3).
+    foot_sensor_loads: bool = False
+    #: ``engine_joint_torques``: the joint torques as the engine's own state reports them (the
+    #: conformance suite's servo checks compare them with the law).
+    engine_joint_torques: bool = False
+    #: What of the world ``set_world`` can change once loaded (:mod:`locoframe.world`'s
+    #: ``GRAVITY_CHANGE``, ``FRICTION_CHANGE``, ``BOXES_CHANGE``).
+    world_changes: frozenset[str] = frozenset()
+    #: The renderer plugins (``--renderer NAME``) the engine's distribution registers.
+    renderers: tuple[str, ...] = ()
+
+    def without(self, *names: str) -> Capabilities:
+        """These capabilities with the flags ``names`` off (a backend narrowing its own)."""
+        flags = {f.name for f in fields(self) if f.type in ("bool", bool)}
+        unknown = set(names) - flags
+        if unknown:
+            raise ValueError(f"not a capability flag: {sorted(unknown)}; flags: {sorted(flags)}")
+        return replace(self, **dict.fromkeys(names, False))
+
+    def within(self, other: Capabilities) -> bool:
+        """Whether every capability declared here is declared in ``other`` too."""
+        return (all(getattr(other, f.name) or not getattr(self, f.name) for f in fields(self)
+                    if f.type in ("bool", bool))
+                and self.world_changes <= other.world_changes
+                and set(self.renderers) <= set(other.renderers))
+
+    def as_dict(self) -> dict[str, Any]:
+        """For ``describe()`` and ``plugins --json``: flags, sorted lists."""
+        out: dict[str, Any] = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["world_changes"] = sorted(self.world_changes)
+        out["renderers"] = list(self.renderers)
+        return out
+
+
 class BackendSettings(BaseModel):
     """Engine settings that change results; each backend subclasses this (validated: every
     number finite, ``extra`` keys rejected)."""
@@ -130,9 +185,11 @@ class Backend(ABC):
     name: ClassVar[str]
     distribution: ClassVar[str]
     Settings: ClassVar[type[BackendSettings]] = BackendSettings
-    #: What of the world ``set_world`` can change once loaded (:mod:`locoframe.world`'s
-    #: ``GRAVITY_CHANGE``, ``FRICTION_CHANGE``, ``BOXES_CHANGE``); declared by each engine.
-    world_changes: ClassVar[frozenset[str]] = frozenset()
+    #: The model formats the engine loads (:mod:`locoframe.model`).
+    model_formats: ClassVar[tuple[str, ...]] = ("urdf",)
+    #: What the engine offers beyond the required methods: declared on the class by each engine
+    #: (at its default settings); a loaded backend may narrow its own (:class:`Capabilities`).
+    capabilities: Capabilities = Capabilities()
 
     def __init__(self, settings: BackendSettings | dict[str, Any] | None = None):
         if isinstance(settings, BackendSettings):
@@ -153,14 +210,15 @@ class Backend(ABC):
         if it is the same world. Gravity and friction may change during a run; other boxes
         rebuild the engine's world, so ``reset`` must come before the next step (perturbations
         change them before the robot is placed). A change the engine did not declare in
-        ``world_changes`` is refused."""
+        ``capabilities.world_changes`` is refused."""
         if world == self.world:
             return
-        missing = world.changes(self.world) - self.world_changes
+        declared = self.capabilities.world_changes
+        missing = world.changes(self.world) - declared
         if missing:
             raise ConfigError(f"{self.name}: cannot change the world's "
                               f"{', '.join(sorted(missing))} once loaded; it can change: "
-                              f"{', '.join(sorted(self.world_changes)) or 'nothing'}",
+                              f"{', '.join(sorted(declared)) or 'nothing'}",
                               field="world")
         self._engine_world(world)
         self.world = world
@@ -251,34 +309,42 @@ class Backend(ABC):
 
     def foot_sensor_loads(self, feet: tuple[int, int], sensors: np.ndarray, tol: float,
                           out: np.ndarray) -> bool:
-        """Optional: the foot load sensors (corrected eq. 5.6, :mod:`locoframe.sensor_kernels`)
-        straight from the engine's contact arrays into ``out`` (2, S) N, for ``feet`` (left,
-        right) with ``sensors`` (2, S, 2) in the link frames; False: not here (then
+        """Capability ``foot_sensor_loads``: the foot load sensors (corrected eq. 5.6,
+        :mod:`locoframe.sensor_kernels`) straight from the engine's contact arrays into ``out``
+        (2, S) N, for ``feet`` (left, right) with ``sensors`` (2, S, 2) in the link frames.
+        False: this step's contacts cannot be read that way (then
         :class:`~locoframe.sensors.RobotSensors` uses ``foot_contacts`` and ``link_frames``,
-        which it must equal bit for bit; tested in the engine's plugin)."""
-        return False
-
-    def render_scene(self, colours: dict[str, tuple[float, float, float, float]],
-                     body: tuple[float, float, float, float]) -> Any:
-        """Optional: a :class:`locoframe.renderer.Scene` of the loaded robot in the engine's own
-        renderer, links ``colours`` (name -> RGBA) painted, the others ``body``; None: this
-        engine has none. A renderer plugin may use it (``mujoco``:
-        :class:`locoframe_mujoco.render.MujocoRenderer`)."""
-        return None
+        which the loads must equal bit for bit; conformance suite)."""
+        raise self._refuse("foot_sensor_loads")
 
     def engine_joint_torques(self) -> np.ndarray:
-        """Optional: joint torques (nj,) the engine applied during the step just taken, N m.
+        """Capability ``engine_joint_torques``: joint torques (nj,) the engine applied during
+        the step just taken, N m.
 
         Joint convention, role order, as the engine's *own* state reports them (not this
         package's servo law): the conformance suite compares them with the law evaluated at the
         snapshot's q, qd, so they must come from somewhere the law cannot reach, e.g. the
-        engine's generalised actuator force or its inverse dynamics of the measured motion.
+        engine's generalised actuator force or its inverse dynamics of the measured motion
+        (generic mechanics for that: :func:`locoframe.physics.contact_joint_torques`).
         Contact forces are not included; a joint-limit constraint acting during the step may
         be (engines differ), so a check keeps the joints off their limits. Call it after a step
-        prepared with ``prepare_snapshot()`` (engines that can do without may). Backends that
-        cannot read this raise ``NotImplementedError`` (the default).
+        prepared with ``prepare_snapshot()`` (engines that can do without may).
         """
-        raise NotImplementedError(f"{self.name}: engine_joint_torques() is not implemented")
+        raise self._refuse("engine_joint_torques")
+
+    @property
+    def velocity_servo_kv(self) -> float:
+        """The velocity-limited servo's motor: ``inf`` where it is a velocity constraint (the
+        default: PyBullet, DART), else the gain kv, N m s/rad, of a stiff implicit damper
+        tau = kv (v* − q̇) (MuJoCo; :mod:`locoframe.testing.servo_conformance`)."""
+        return math.inf
+
+    def _refuse(self, capability: str) -> CapabilityError:
+        """The error for a method whose capability this backend does not declare."""
+        offered = [k for k, v in self.capabilities.as_dict().items() if v is True]
+        return CapabilityError(f"{self.name}: {capability}() is not offered by this engine "
+                               f"(capabilities.{capability} is False; it offers: "
+                               f"{', '.join(offered) or 'no optional method'})")
 
     @property
     @abstractmethod
@@ -291,9 +357,11 @@ class Backend(ABC):
         """Simulated time since reset, s."""
 
     def describe(self) -> dict[str, Any]:
-        """Engine name, version and the settings that change results (recorded in every result)."""
+        """Engine name, version, the settings that change results and the capabilities
+        (recorded in every result); no side effects."""
         return {"backend": self.name, "engine_version": self.engine_version(),
-                "settings": self.settings.model_dump()}
+                "settings": self.settings.model_dump(),
+                "capabilities": self.capabilities.as_dict()}
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release engine resources."""
@@ -302,9 +370,14 @@ class Backend(ABC):
         """Index of the link called ``name`` in the snapshot's body arrays."""
         return self.body_names.index(name)
 
+    def forget_rollouts(self) -> None:  # noqa: B027 - optional hook
+        """Drop what the engine stored of past open-loop stretches (MuJoCo's rollout memo), so
+        that a benchmark times computing them rather than reusing them; nothing by default."""
+
     def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray,
                           contacts_after: np.ndarray | None = None) -> tuple | None:
-        """Optional: ``n`` steps whose inputs are known in advance, run by the engine alone.
+        """Capability ``open_loop_rollout``: ``n`` steps whose inputs are known in advance, run
+        by the engine alone.
 
         Exactly (bit for bit) the step loop ``set_targets(targets[i])``; ``apply_force(b,
         forces[i, b])`` for each body with a nonzero force; ``step()``. ``targets`` (n, nj):
@@ -322,7 +395,9 @@ class Backend(ABC):
         of what ``contact_bodies()`` would have returned right after each of those steps (the
         sampler's contact windows, docs/timing.md §3).
 
-        None (the default): not supported, nothing done. A zero-step call (``n = 0``) returns
-        empty arrays if supported, and changes nothing.
+        A zero-step call (``n = 0``) changes nothing: empty arrays with the capability, None
+        without it; any other call without it raises :class:`CapabilityError`.
         """
-        return None
+        if len(targets) == 0:
+            return None
+        raise self._refuse("open_loop_rollout")

@@ -24,6 +24,10 @@ from locoframe.backend import Backend, BackendSettings, Bodies, Contacts, Extern
 from locoframe.errors import LocoframeError, SimulationDivergedError
 from locoframe.kinematics import Chains, fk_chains
 from locoframe.robot import Robot
+from locoframe.servo import MAX_TARGET, MAX_TARGET2, ServoLaw, servo_model
+
+__all__ = ["MAX_ROOT_SPEED", "MAX_SPEED", "MAX_TARGET", "MAX_TARGET2", "MIN_ROOT_Z", "BackendCore",
+           "PreStep", "empty_contacts", "rotation_inertia"]
 
 #: Divergence thresholds, the same on every engine (docs/engines.md §1): a generalised velocity
 #: vector longer than this (rad/s and m/s mixed; NaN and Inf fail too) is impossible for a
@@ -40,11 +44,6 @@ _SCREEN2 = MAX_ROOT_SPEED**2
 #: ... as is a root link this far below the floor (m). Positions need no check of their own:
 #: they start finite and each step adds dt times a velocity that passed the check.
 MIN_ROOT_Z = -1.0
-#: Servo targets (rad) are refused when their vector is NaN, Inf or longer than this: MuJoCo's
-#: mjMAXVAL, beyond which MuJoCo itself treats a control as bad (BADCTRL). Backends whose servo
-#: law runs in Python check ``targets @ targets < MAX_TARGET2`` before each step.
-MAX_TARGET = 1.0e10
-MAX_TARGET2 = MAX_TARGET**2
 _STATE_HINT = "an absurd force or target, or try a smaller timestep or softer contacts"
 _INPUT_HINT = "the step was not taken"
 
@@ -88,6 +87,7 @@ class BackendCore(Backend):
         self._cache: Snapshot | None = None
         self._chains: Chains | None = None
         self._bad_force: str | None = None  # why a queued force cannot be applied
+        self._law: ServoLaw | None = None
 
     # -- engine primitives (the plugin's part) ------------------------------------------
     @abstractmethod
@@ -199,6 +199,58 @@ class BackendCore(Backend):
         self._k += 1
         self._cache = None
         self._check_health()
+
+    # -- the servo law, for engines that evaluate it (docs/engines.md §1) ---------------------
+    def _use_servo(self, robot: Robot) -> ServoLaw:
+        """The servo law of ``robot`` under the ``servo`` setting (or the spec's), kept for
+        :meth:`_servo_command`; call it at load."""
+        self._law = ServoLaw(robot, servo_model(robot, self.settings.servo))
+        return self._law
+
+    def _servo_command(self, targets: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """What the engine applies this step, from the state at its start: the torques (pd) or
+        velocity commands (velocity-limited) of :meth:`_use_servo`'s law, once the targets pass
+        the screen (else the step is refused, not taken)."""
+        law = self._law
+        if law.refuses(targets):
+            raise self._bad_targets(targets)
+        return law.command(targets, q, qd)
+
+    # -- steps taken by the engine outside step() (an open-loop rollout) ------------------
+    @property
+    def steps(self) -> int:
+        """Steps taken since ``reset`` (``time`` is ``steps * dt``)."""
+        return self._k
+
+    @property
+    def forces_queued(self) -> bool:
+        """Whether ``apply_force`` queued forces for the next step."""
+        return bool(self._pending)
+
+    def engine_advanced(self, n: int, applied: ExternalForces | None = None) -> None:
+        """The engine advanced ``n`` >= 0 steps outside ``step()`` (an open-loop rollout), with
+        the state health-checked by the caller: the time moves on, the snapshot cache and the
+        pre-step record are dropped (a snapshot needs a ``prepare_snapshot()`` before a later
+        ``step()``), and ``applied`` (default none) are the forces of the last of those steps.
+        No force may be queued."""
+        if n < 0 or self._pending:
+            raise LocoframeError(f"{self.name}: engine_advanced({n}) with "
+                                 f"{len(self._pending)} forces queued")
+        self._k += n
+        self._applied = _NO_FORCES if applied is None else applied
+        self._want_pre = False
+        self._pre = None
+        self._cache = None
+
+    def engine_restored(self, k: int) -> None:
+        """The engine's state was set back to the one after step ``k`` of this run (before a
+        rollout that is then replayed through ``step()``): the time is step ``k``'s and the
+        snapshot cache dropped."""
+        if not 0 <= k <= self._k or self._pending:
+            raise LocoframeError(f"{self.name}: engine_restored({k}) after {self._k} steps "
+                                 f"with {len(self._pending)} forces queued")
+        self._k = k
+        self._cache = None
 
     def _check_health(self) -> None:
         """Raise :class:`SimulationDivergedError` if the state has left the physical (docs §1).

@@ -18,6 +18,9 @@ def _fmt(v: Any) -> str:
         return f"{v:.6g}"
     if isinstance(v, list):
         return escape("[" + ", ".join(_fmt(x) for x in v) + "]")
+    if isinstance(v, dict):  # a backend's capabilities: the flags set, the lists
+        return "; ".join(k if x is True else f"{k}: {_fmt(x)}" for k, x in v.items()
+                         if x is not False and x != [])
     return escape(str(v))
 
 

@@ -12,6 +12,10 @@ formulas hold with the vector g in place of −g ẑ. Equations:
   Ḣ_i = I_i (ω_{k+1} − ω_k)/dt + ω_i × I_i ω_i.
 * CMP (5.5): G_xy − (F_xy / F_z) G_z with F the ground reaction force.
 * FRI (5.4 corrected): the stance foot treated as motionless.
+
+Two helpers for an engine's inverse dynamics (``Backend.engine_joint_torques``), engine-free:
+the contact forces' share at each joint (:func:`contact_joint_torques`, Jᵀ f by virtual work)
+and a floating base's motion over a step in its own frame (:func:`base_frame_motion`).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from locoframe.backend import GRAVITY, Snapshot
+from locoframe.robot import Robot
 from locoframe.rotations import cross
 
 Z = np.array([0.0, 0.0, 1.0])
@@ -191,3 +196,54 @@ def residuals(snap: Snapshot) -> Residuals:
         cmp_identity=float(np.linalg.norm(cmp_point(snap) - cmp_from_moment(snap))),
         normal_load=float(f[2] / weight),  # cos θ on an incline of θ
     )
+
+
+def contact_joint_torques(snap: Snapshot, robot: Robot) -> np.ndarray:
+    """The contact forces' generalised force at each joint (nj,), role order, joint convention:
+    Jᵀ f, the torque (N m; N for a prismatic joint) the contacts exert about each joint.
+
+    By virtual work: moving joint i by δq moves a point p on a link below it by a × (p − o) δq
+    (revolute; a δq prismatic), with o and a the joint's origin and axis in the world, so a
+    force f there contributes a · ((p − o) × f) (a · f). o and a are the child link's frame at
+    the snapshot's instant (``link_pos``, ``link_rot``: a URDF joint frame is its child's), and
+    the contacts are the snapshot's, which the frames belong to (docs/timing.md §1)."""
+    tau = np.zeros(len(robot.joint_names))
+    con = snap.contacts
+    if not len(con.body):
+        return tau
+    urdf, names = robot.urdf, snap.body_names
+    parent = {j.child: j.parent for j in urdf.joints}
+    chains = []
+    for b in con.body:  # the links from each contact's link up to the root
+        link, chain = names[b], {names[b]}
+        while link in parent:
+            link = parent[link]
+            chain.add(link)
+        chains.append(chain)
+    for i, name in enumerate(robot.joint_names):
+        joint = urdf.joint(name)
+        below = np.array([joint.child in chain for chain in chains])
+        if below.any():
+            child = names.index(joint.child)
+            o, axis = snap.link_pos[child], snap.link_rot[child] @ joint.axis
+            if joint.type == "prismatic":
+                tau[i] = axis @ con.force[below].sum(0)
+            else:
+                tau[i] = axis @ cross(con.position[below] - o, con.force[below]).sum(0)
+    return tau
+
+
+def base_frame_motion(rot: np.ndarray, w0: np.ndarray, v0: np.ndarray, w1: np.ndarray,
+                      v1: np.ndarray, dt: float, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A floating base's velocity (ω, v) (6,) at a step's start and its acceleration over the
+    step (6,), both in the base's own frame ``rot`` (3, 3) at the start, for an inverse dynamics
+    that puts the base at the identity orientation under the world's gravity ``g`` (3,).
+
+    ω, v at the start (``w0``, ``v0``) and end (``w1``, ``v1``) of the step, world frame, v of
+    the frame's origin; the acceleration is the semi-implicit step's (v_{k+1} − v_k) / dt.
+    Uniform gravity is a uniform acceleration field, so the frame's gravity error (the engine
+    applies ``g`` in base axes, where it is Rᵀ g) is added to the linear acceleration:
+    m (a − g) in base axes is then Rᵀ m (a_world − g) (tests/test_physics_dynamics.py)."""
+    rt = rot.T
+    return (np.r_[rt @ w0, rt @ v0],
+            np.r_[rt @ (w1 - w0) / dt, rt @ (v1 - v0) / dt + g - rt @ g])

@@ -445,7 +445,7 @@ def _verify_stand(spec: Path, d: Draft) -> dict[str, dict[str, Any]]:
 
     out: dict[str, dict[str, Any]] = {}
     for backend, cls in sorted(get_registry().classes("backends").items()):
-        if d.model.format not in getattr(cls, "model_formats", ("urdf",)):
+        if d.model.format not in cls.model_formats:
             continue
         try:
             with Session(backend, str(spec)) as s:

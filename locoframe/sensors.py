@@ -54,9 +54,10 @@ class RobotSensors:
         against it) on ``backend.foot_contacts`` (the feet's contacts only, tested against the
         full decode): a feedback controller reads this every step, so the model is one compiled
         call (:mod:`locoframe.sensor_kernels`, docs/timing.md §3). An engine that can apply it
-        to its contact arrays directly does (``Backend.foot_sensor_loads``).
+        to its contact arrays directly does (capability ``foot_sensor_loads``).
         """
-        if self._sole_rot is None:  # sensors in the link frames: the engine may do it all
+        # sensors in the link frames, and an engine that reads them in one call
+        if self._sole_rot is None and self.backend.capabilities.foot_sensor_loads:
             out = np.empty((2, self._sensors_link.shape[1]))
             if self.backend.foot_sensor_loads(self._foot_bodies, self._sensors_link,
                                               AT_SENSOR_TOL_M, out):

@@ -10,7 +10,10 @@ docs/servo_and_gaits.md §11):
   the engine's implicit velocity motor within ±tau_max: after the step either q̇ = v* or the
   torque is at ±tau_max, with the sign of v* - q̇ (:func:`velocity_servo_holds`).
 
-Targets are clipped to the joint limits and rate-limited to the servo's velocity limit first.
+Targets are clipped to the joint limits and rate-limited to the servo's velocity limit first
+(:class:`TargetFilter`). A backend that evaluates the law itself (PyBullet, DART) applies
+:class:`ServoLaw`: the target screen (:data:`MAX_TARGET`), then the pd torques or the velocity
+commands, from the state at the start of the step (docs/engines.md §1).
 """
 
 from __future__ import annotations
@@ -21,6 +24,13 @@ import numba
 import numpy as np
 
 from locoframe.robot import Robot
+
+#: Servo targets (rad) are refused when their vector is NaN, Inf or longer than this: MuJoCo's
+#: mjMAXVAL, beyond which MuJoCo itself treats a control as bad (BADCTRL). A backend whose servo
+#: law runs in Python screens ``targets @ targets < MAX_TARGET2`` before each step
+#: (:meth:`ServoLaw.refuses`; docs/engines.md §1).
+MAX_TARGET = 1.0e10
+MAX_TARGET2 = MAX_TARGET**2
 
 
 def servo_torque(q_target: np.ndarray, q: np.ndarray, qd: np.ndarray, kp: np.ndarray,
@@ -56,6 +66,32 @@ def velocity_servo_holds(v_cmd: np.ndarray, qd_after: np.ndarray, tau: np.ndarra
     at_limit = (np.abs(np.abs(tau) - tau_max) <= tau_atol) & (
         np.sign(tau) == np.sign(v_cmd - qd_after))
     return within & (reached | at_limit)
+
+
+class ServoLaw:
+    """One robot's servo law under one servo model, as a backend evaluates it every step."""
+
+    def __init__(self, robot: Robot, model: str):
+        if model not in SERVO_MODELS:
+            raise ValueError(f"servo model {model!r}: one of {SERVO_MODELS}")
+        self.model = model
+        #: whether the law gives velocity commands (velocity-limited) rather than torques (pd)
+        self.velocity = model == "velocity-limited"
+        self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
+        self._gain, self._v_max = robot.spec.servo_gain, robot.velocity_limit
+
+    @staticmethod
+    def refuses(targets: np.ndarray) -> bool:
+        """Whether the targets (n,) are NaN, Inf or beyond :data:`MAX_TARGET` (one dot
+        product: the law would turn Inf into ±tau_max, NaN into NaN)."""
+        return not targets.dot(targets) < MAX_TARGET2
+
+    def command(self, targets: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """pd: the torques :func:`servo_torque`; velocity-limited: the velocity commands
+        :func:`velocity_command` (n,), from ``q``, ``qd`` at the step's start."""
+        if self.velocity:
+            return velocity_command(targets, q, self._gain, self._v_max)
+        return servo_torque(targets, q, qd, self._kp, self._kd, self._tau_max)
 
 
 class TargetFilter:

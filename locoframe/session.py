@@ -124,6 +124,7 @@ def plugin_table() -> dict[str, list[dict[str, Any]]]:
                     engine, exc = run_plugin_code(cls.engine_version)
                     row["engine_version"] = (engine if exc is None
                                              else f"unavailable ({describe(exc)})")
+                    row["capabilities"] = cls.capabilities.as_dict()
                 if kind == "perturbations" and getattr(cls, "level", None):  # sweepable
                     row.update(level=cls.level, unit=cls.unit)
                 rows.append(row)

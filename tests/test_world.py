@@ -104,13 +104,13 @@ def test_ground_com_lies_on_the_gravity_line(mujoco_session) -> None:
 
 def test_set_world_refuses_what_the_engine_did_not_declare(mujoco_session) -> None:
     b = mujoco_session.backend
-    declared = type(b).world_changes
+    declared = b.capabilities
     try:
-        type(b).world_changes = frozenset({"friction"})
+        b.capabilities = dataclasses.replace(declared, world_changes=frozenset({"friction"}))
         with pytest.raises(ConfigError, match="gravity"):
             b.set_world(World().incline(3.0))
     finally:
-        type(b).world_changes = declared
+        b.capabilities = declared
 
 
 @pytest.mark.parametrize("engine", ENGINES)

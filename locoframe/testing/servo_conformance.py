@@ -38,7 +38,7 @@ def velocity_servo_check(backend: Backend, robot: Robot, start: np.ndarray) -> d
     target = np.where(hi - start >= start - lo, hi - VELOCITY_MARGIN, lo + VELOCITY_MARGIN)
     backend.reset(start, np.array([0.0, 0.0, 2.0]), IDENTITY_QUAT)
     backend.set_targets(target)
-    kv = getattr(backend, "velocity_servo_kv", math.inf)
+    kv = backend.velocity_servo_kv
     tau_max, v_max, gain = robot.torque_limit, robot.velocity_limit, robot.spec.servo_gain
     saturated = np.zeros(len(start), dtype=bool)
     for k in range(VELOCITY_STEPS):

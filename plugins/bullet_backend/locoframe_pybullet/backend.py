@@ -27,18 +27,13 @@ from typing import Any
 
 import numpy as np
 
-from locoframe.backend import Contacts
-from locoframe.backend_core import (
-    MAX_ROOT_SPEED,
-    MAX_TARGET2,
-    BackendCore,
-    PreStep,
-    rotation_inertia,
-)
+from locoframe.backend import Capabilities, Contacts
+from locoframe.backend_core import MAX_ROOT_SPEED, BackendCore, PreStep, rotation_inertia
 from locoframe.errors import ModelLoadError
+from locoframe.physics import base_frame_motion, contact_joint_torques
 from locoframe.quiet import quiet_stdout
 from locoframe.robot import Robot
-from locoframe.servo import servo_model, servo_torque, velocity_command
+from locoframe.rotations import cross, quat_to_matrix
 from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_pybullet.bodies import read_bodies, write_forces
 from locoframe_pybullet.contacts import decode_contacts, has_force
@@ -66,8 +61,12 @@ class PybulletBackend(BackendCore):
     model_formats = ("urdf", "mjcf")  # MJCF as locoframe's URDF of it (locoframe.model)
     Settings = PybulletSettings
     settings: PybulletSettings
-    #: gravity and friction change at once; boxes rebuild the world
-    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
+    #: gravity and friction change at once; boxes rebuild the world. ``engine_joint_torques``
+    #: needs every movable joint of the model to have a role (narrowed at load).
+    capabilities = Capabilities(
+        engine_joint_torques=True,
+        world_changes=frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE}),
+        renderers=("tiny",))
 
     @classmethod
     def engine_version(cls) -> str:
@@ -126,9 +125,16 @@ class PybulletBackend(BackendCore):
             raise ModelLoadError(f"{robot.urdf_path}: PyBullet's base link is "
                                  f"{self._link_name(-1)!r}, not the URDF root {robot.urdf.root!r}")
         nlinks = p.getNumJoints(rid, physicsClientId=c)
-        joint_of = {p.getJointInfo(rid, j, physicsClientId=c)[1].decode(): j
-                    for j in range(nlinks)}
+        info = [p.getJointInfo(rid, j, physicsClientId=c) for j in range(nlinks)]
+        joint_of = {row[1].decode(): j for j, row in enumerate(info)}
         self._jidx = [joint_of[name] for name in robot.joint_names]
+        role_of = {j: i for i, j in enumerate(self._jidx)}
+        movable = [j for j, row in enumerate(info) if row[2] != p.JOINT_FIXED]
+        # Bullet's inverse dynamics takes every movable joint: the roles must be all of them
+        self._dof_roles = [role_of[j] for j in movable] if set(movable) == set(role_of) else None
+        self._movable = movable
+        self.capabilities = type(self).capabilities if self._dof_roles is not None else (
+            type(self).capabilities.without("engine_joint_torques"))
         links = [lk for lk in range(-1, nlinks) if self._link_name(lk) in robot.urdf.inertials]
         self._links = links
         self._child_links = [lk for lk in links if lk >= 0]
@@ -146,8 +152,7 @@ class PybulletBackend(BackendCore):
         self._base_orn = tuple(base[4])
         x, y, z, w = self._base_orn
         self._base_orn_inv = (-x, -y, -z, w)
-        self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
-        self._servo = servo_model(robot, self.settings.servo)
+        self._servo = self._use_servo(robot).model
         self._forces_max = robot.torque_limit.tolist()
 
     # -- engine primitives ---------------------------------------------------------------
@@ -176,22 +181,18 @@ class PybulletBackend(BackendCore):
         self._target[:] = q_target
 
     def _engine_step(self) -> None:
-        """Servo torques from the state at the step's start, one ``stepSimulation``; NaN, Inf
-        or absurd targets are refused first (the law would turn Inf into ±tau_max)."""
+        """The core's servo law (``_servo_command``: the target screen, then torques or velocity
+        commands) on the state at the step's start, one ``stepSimulation``."""
         c, rid = self._client, self._rid
-        target = self._target
-        if not target.dot(target) < MAX_TARGET2:
-            raise self._bad_targets(target)
         q, qd = self._joint_state()
+        command = self._servo_command(self._target, q, qd)
         if self._servo == "velocity-limited":
-            v_cmd = velocity_command(target, q, self.robot.spec.servo_gain,
-                                     self.robot.velocity_limit)
             p.setJointMotorControlArray(rid, self._jidx, p.VELOCITY_CONTROL,
-                                        targetVelocities=v_cmd.tolist(),
+                                        targetVelocities=command.tolist(),
                                         forces=self._forces_max, physicsClientId=c)
             tau = None  # the motors' torques, read after the step
         else:
-            tau = servo_torque(self._target, q, qd, self._kp, self._kd, self._tau_max)
+            tau = command
             p.setJointMotorControlArray(rid, self._jidx, p.TORQUE_CONTROL,
                                         forces=tau.tolist(), physicsClientId=c)
         raw = self._base_raw()
@@ -365,62 +366,30 @@ class PybulletBackend(BackendCore):
         (0 under TORQUE_CONTROL). So ``calculateInverseDynamics`` (btInverseDynamics, separate
         from the Featherstone solver that steps) is evaluated at the step's start state with the
         accelerations (u_{k+1} - u_k) / dt the semi-implicit step produced: every generalised
-        force that acted. The contact forces' share at each joint, axis · Σ (p - o) × f over the
-        contacts on the links below it, is then taken off. Bullet's floating-base entry gets the
-        base orientation wrong (its quaternion-to-Euler conversion), so the base is passed at the
-        identity with its velocity and acceleration in its (COM) frame and gravity put back as a
-        base acceleration (uniform gravity is a uniform acceleration field). A joint-limit
-        impulse or the max_joint_velocity clamp during the step would show up here too.
+        force that acted. The contacts' share (:func:`locoframe.physics.contact_joint_torques`)
+        is then taken off. Bullet's floating-base entry gets the base orientation wrong (its
+        quaternion-to-Euler conversion), so the base is passed at the identity with its motion
+        in its (COM) frame (:func:`locoframe.physics.base_frame_motion`). A joint-limit impulse
+        or the max_joint_velocity clamp during the step would show up here too.
         """
-        from locoframe.backend import GRAVITY
-        from locoframe.rotations import cross, quat_to_matrix
-
+        if self._dof_roles is None:
+            raise self._refuse("engine_joint_torques")
         snap = self.snapshot()
-        robot = self._robot()
-        c, rid = self._client, self._rid
-        movable = [j for j in range(p.getNumJoints(rid, physicsClientId=c))
-                   if p.getJointInfo(rid, j, physicsClientId=c)[2] != p.JOINT_FIXED]
-        role_of = {j: i for i, j in enumerate(self._jidx)}
-        if set(movable) != set(role_of):
-            raise NotImplementedError("pybullet: engine_joint_torques() needs every movable "
-                                      "joint of the model to have a role")
-        dof_roles = [role_of[j] for j in movable]  # Bullet's dof order -> role index
-        info = p.getDynamicsInfo(rid, -1, physicsClientId=c)
-        x, y, z, w = info[4]
+        c, rid, dof_roles = self._client, self._rid, self._dof_roles
+        x, y, z, w = self._base_orn
         root_rot = quat_to_matrix(snap.base_quat)
         rot = root_rot @ quat_to_matrix(np.array([w, x, y, z]))  # base COM frame, step start
         w0 = snap.base_ang_vel
-        v0 = snap.base_lin_vel + cross(w0, root_rot @ np.asarray(info[3], dtype=float))
+        v0 = snap.base_lin_vel + cross(w0, root_rot @ np.asarray(self._base_com, dtype=float))
         v1, w1 = (np.asarray(a, dtype=float) for a in
                   p.getBaseVelocity(rid, physicsClientId=c))
-        qd1 = np.array([s[1] for s in p.getJointStates(rid, movable, physicsClientId=c)])
+        qd1 = np.array([s[1] for s in p.getJointStates(rid, self._movable, physicsClientId=c)])
         dt = snap.dt
-        g = np.array([0.0, 0.0, -GRAVITY]) if self.world.flat else self.world.gravity_vector()
+        base_u, base_a = base_frame_motion(rot, w0, v0, w1, v1, dt, self.gravity)
         q0, qd0 = snap.q[dof_roles], snap.qd[dof_roles]
-        base_u = np.r_[rot.T @ w0, rot.T @ v0]
-        base_a = np.r_[rot.T @ (w1 - w0) / dt, rot.T @ (v1 - v0) / dt + g - rot.T @ g]
         gen = p.calculateInverseDynamics(
             rid, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, *q0], [*base_u, *qd0],
             [*base_a, *((qd1 - qd0) / dt)], physicsClientId=c)
         tau = np.empty(len(dof_roles))
         tau[dof_roles] = gen[6:]
-        con = snap.contacts
-        if len(con.body):
-            urdf = robot.urdf
-            parent = {j.child: j.parent for j in urdf.joints}
-            names = self.body_names
-            chains = []
-            for b in con.body:  # the links from each contact's link up to the root
-                link, chain = names[b], {names[b]}
-                while link in parent:
-                    link = parent[link]
-                    chain.add(link)
-                chains.append(chain)
-            for i, name in enumerate(robot.joint_names):
-                joint = urdf.joint(name)
-                below = np.array([joint.child in chain for chain in chains])
-                if below.any():
-                    child = names.index(joint.child)
-                    o, axis = snap.link_pos[child], snap.link_rot[child] @ joint.axis
-                    tau[i] -= axis @ cross(con.position[below] - o, con.force[below]).sum(0)
-        return tau
+        return tau - contact_joint_torques(snap, self._robot())

@@ -21,12 +21,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoframe.backend import Contacts
-from locoframe.backend_core import MAX_TARGET2, BackendCore, PreStep
+from locoframe.backend import Capabilities, Contacts
+from locoframe.backend_core import BackendCore, PreStep
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import quat_to_matrix
-from locoframe.servo import servo_model, servo_torque, velocity_command
 from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_dart.contact_constraint import _CONTACT
 from locoframe_dart.contacts import decode_contacts
@@ -60,7 +59,9 @@ class DartBackend(BackendCore):
     settings: DartSettings
     #: every change rebuilds the templates each reset clones; gravity and friction also act
     #: at once
-    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
+    capabilities = Capabilities(
+        engine_joint_torques=True,
+        world_changes=frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE}))
 
     @classmethod
     def engine_version(cls) -> str:
@@ -94,7 +95,7 @@ class DartBackend(BackendCore):
             raise ModelLoadError(f"{robot.urdf_path}: DART's root is {root.getName()!r} with a "
                                  f"{skel.getRootJoint().getType()}, want {robot.urdf.root!r} free")
         configure_skeleton(skel, self.settings, robot_friction(self.settings, self.world))
-        self._servo = servo_model(robot, self.settings.servo)
+        self._servo = self._use_servo(robot).model
         if self._servo == "velocity-limited":  # DART's servo motors: velocity constraints
             for name, tau_max in zip(robot.joint_names, robot.torque_limit, strict=True):
                 joint = skel.getJoint(name)
@@ -112,7 +113,6 @@ class DartBackend(BackendCore):
         self._moment = np.array([bn.getInertia().getMoment() for bn in skel.getBodyNodes()])
         self._forces = np.zeros(self._ndof)
         self._targets = np.zeros(len(self._dofs))
-        self._kp, self._kd, self._tau_max = robot.kp, robot.kd, robot.torque_limit
         self.reset(robot.standing_joints, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0, 0, 0]))
 
     def _build_world(self) -> None:
@@ -175,22 +175,17 @@ class DartBackend(BackendCore):
         self._targets[:] = q_target
 
     def _engine_step(self) -> None:
-        """One world step with the servo torques of the state at its start; NaN, Inf or absurd
-        targets are refused first (DART would zero the NaN accelerations, the law clip Inf)."""
-        target = self._targets
-        if not target.dot(target) < MAX_TARGET2:
-            raise self._bad_targets(target)
+        """One world step with the core's servo law (``_servo_command``: the target screen,
+        then torques or velocity commands) on the state at its start (DART would zero NaN
+        accelerations, the law clip Inf: the screen refuses both first)."""
         q, v = self._q, self._v
+        command = self._servo_command(self._targets, q[self._dofs], v[self._dofs])
+        self._forces[self._dofs] = command
         if self._servo == "velocity-limited":
-            self._forces[self._dofs] = velocity_command(
-                target, q[self._dofs], self._robot().spec.servo_gain,
-                self._robot().velocity_limit)
             self.skel.setCommands(self._forces)
             tau = None
         else:
-            tau = servo_torque(self._targets, q[self._dofs], v[self._dofs], self._kp,
-                               self._kd, self._tau_max)
-            self._forces[self._dofs] = tau
+            tau = command
             self.skel.setForces(self._forces)
         if _CONTACT.active != self._contact_params:  # another backend in this process
             _CONTACT.apply(self._contact_params)
@@ -323,7 +318,9 @@ class DartBackend(BackendCore):
                                self._ground_ids)
 
     def describe(self) -> dict:
-        """Engine, version, settings, and the servo and limit implementation."""
+        """Engine, version, settings, and the servo and limit implementation; no side effects:
+        the contact parameters are this backend's (DART accepted them when they were applied,
+        ``contact_constraint``), whatever another DART backend in the process set since."""
         out = super().describe()
         out["servo"] = (
             "velocity-limited: DART's SERVO actuators (velocity constraints), command "
@@ -333,9 +330,8 @@ class DartBackend(BackendCore):
         out["joint_limits"] = "position limits enforced; velocity limits, damping, springs off"
         out["ground"] = (f"box {list(GROUND_SIZE)} m, top face z = 0"
                          if self.settings.ground_shape == "box" else "plane z = 0")
-        if _CONTACT.active != self._contact_params:
-            _CONTACT.apply(self._contact_params)
-        out["contact_constraint"] = _CONTACT.get()  # as DART reads them back
+        out["contact_constraint"] = dict(zip(("erp", "cfm", "allowance"), self._contact_params,
+                                             strict=True))
         joint = dartpy.constraint.JointConstraint
         out["joint_limit_constraint"] = {"erp": joint.getErrorReductionParameter(),
                                          "cfm": joint.getConstraintForceMixing(),

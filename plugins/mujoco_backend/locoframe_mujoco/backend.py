@@ -23,12 +23,11 @@ import mujoco
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
-from locoframe.backend import GRAVITY, BackendSettings, Contacts
-from locoframe.backend_core import MAX_TARGET, MAX_TARGET2, BackendCore, PreStep, rotation_inertia
+from locoframe.backend import GRAVITY, BackendSettings, Capabilities, Contacts
+from locoframe.backend_core import MAX_TARGET, BackendCore, PreStep, rotation_inertia
 from locoframe.errors import ModelLoadError
 from locoframe.robot import Robot
 from locoframe.rotations import cross
-from locoframe.servo import servo_model
 from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, World
 from locoframe_mujoco.contacts import ContactReader
 from locoframe_mujoco.velocity_servo import VelocityServo
@@ -39,6 +38,11 @@ _INTEGRATORS = {"Euler": mujoco.mjtIntegrator.mjINT_EULER,
 _CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
 _SOLVERS = {"Newton": mujoco.mjtSolver.mjSOL_NEWTON, "CG": mujoco.mjtSolver.mjSOL_CG,
             "PGS": mujoco.mjtSolver.mjSOL_PGS}
+try:  # mujoco.rollout.Rollout: MuJoCo 3.3 and later
+    from mujoco.rollout import Rollout as _Rollout  # noqa: F401
+    _HAS_ROLLOUT = True
+except ImportError:
+    _HAS_ROLLOUT = False
 
 
 #: Largest friction coefficient with the pyramidal cone. Its contacts soften as friction grows
@@ -98,8 +102,13 @@ class MujocoBackend(BackendCore):
     model_formats = ("urdf", "mjcf")
     Settings = MujocoSettings
     settings: MujocoSettings
-    #: gravity and friction change in the compiled model; boxes recompile it
-    world_changes = frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE})
+    #: gravity and friction change in the compiled model; boxes recompile it. A loaded backend
+    #: narrows these: no rollout with the velocity-limited servo (its control follows the
+    #: state), no one-call load sensors with the elliptic cone.
+    capabilities = Capabilities(
+        open_loop_rollout=_HAS_ROLLOUT, foot_sensor_loads=True, engine_joint_torques=True,
+        world_changes=frozenset({GRAVITY_CHANGE, FRICTION_CHANGE, BOXES_CHANGE}),
+        renderers=("mujoco",))
 
     @classmethod
     def engine_version(cls) -> str:
@@ -147,8 +156,11 @@ class MujocoBackend(BackendCore):
                 body.mass = inertial.mass
                 body.ipos = [0.0, 0.0, 0.0]
                 body.inertia = np.diag(inertial.inertia).tolist()
-        self._servo = servo_model(robot, s.servo)
+        self._servo = self._use_servo(robot).model
         velocity = self._servo == "velocity-limited"
+        off = (("open_loop_rollout",) if velocity else ()) + (
+            ("foot_sensor_loads",) if s.cone != "pyramidal" else ())
+        self.capabilities = type(self).capabilities.without(*off)
         spec.option.timestep = s.timestep
         spec.option.integrator = _INTEGRATORS["implicitfast" if velocity else s.integrator]
         spec.option.cone = _CONES[s.cone]
@@ -227,6 +239,9 @@ class MujocoBackend(BackendCore):
         ) if self._servo == "velocity-limited" else None
         self._xfrc_dirty = False
         self._forced = True  # until a reset: whether anything pushed (rollout_memo)
+        #: the open-loop rollout's runner of this model (locoframe_mujoco.rollout), made at the
+        #: first rollout
+        self.rollout_runner: Any = None
         # views held once: attribute reads on MjData cost more than the arithmetic
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
         self._xpos, self._xmat = d.xpos[1:], d.xmat[1:].reshape(-1, 3, 3)  # without the world
@@ -258,7 +273,7 @@ class MujocoBackend(BackendCore):
     def _engine_step(self) -> None:
         if self._velocity is not None:  # v* from the state at the step's start
             target = self._q_target
-            if not target.dot(target) < MAX_TARGET2:
+            if self._law.refuses(target):  # the core's screen (locoframe.servo)
                 raise self._bad_targets(target)
             self._velocity.step(target)
         else:
@@ -431,27 +446,20 @@ class MujocoBackend(BackendCore):
     def open_loop_rollout(self, targets: np.ndarray, forces: np.ndarray,
                           contacts_after: np.ndarray | None = None) -> tuple | None:
         """``n`` steps in ``mujoco.rollout``, bit-identical to the step loop (see
-        :mod:`locoframe_mujoco.rollout`); None if this MuJoCo has no ``rollout.Rollout``."""
-        if self._velocity is not None:  # its control follows the state: the loop
-            return None
-        try:
-            from mujoco import rollout
-        except ImportError:
-            return None
-        if not hasattr(rollout, "Rollout"):
-            return None
-        from locoframe_mujoco.rollout import open_loop_rollout
+        :mod:`locoframe_mujoco.rollout`), where the capability is declared."""
+        if not self.capabilities.open_loop_rollout:
+            return super().open_loop_rollout(targets, forces, contacts_after)
+        from locoframe_mujoco.rollout import Runner
 
-        return open_loop_rollout(self, targets, forces, contacts_after)
+        if self.rollout_runner is None or self.rollout_runner.model is not self.model:
+            self.rollout_runner = Runner(self.model)
+        return self.rollout_runner.run(self, targets, forces, contacts_after)
 
     def forget_rollouts(self) -> None:
         """Drop the stored push-free stretches (``rollout_memo``): for benchmarks that time
         computing them rather than reusing them."""
-        from locoframe_mujoco.rollout import _RUNNERS
-
-        runner = _RUNNERS.get(self)
-        if runner is not None:
-            runner.memo.clear()
+        if self.rollout_runner is not None:
+            self.rollout_runner.memo.clear()
 
     def engine_joint_torques(self) -> np.ndarray:
         """Joint torques MuJoCo applied during the step just taken: ``qfrc_actuator`` at the

@@ -1,7 +1,8 @@
 """Open-loop stretches on MuJoCo through ``mujoco.rollout``: no Python between the steps.
 
-:func:`open_loop_rollout` runs ``n`` steps whose servo targets and COM forces are known in
-advance (``Backend.open_loop_rollout``). ``mujoco.rollout`` takes them as per-step controls with
+A :class:`Runner` runs ``n`` steps whose servo targets and COM forces are known in advance
+(``Backend.open_loop_rollout``; the backend keeps one per compiled model).
+``mujoco.rollout`` takes them as per-step controls with
 ``control_spec = mjSTATE_CTRL | mjSTATE_XFRC_APPLIED``, starts from the backend's own
 ``mjSTATE_FULLPHYSICS`` state and ``qacc_warmstart``, and steps the backend's own ``MjData``
 with ``mj_step`` in C (GIL released), so the engine is left in the state after the last step.
@@ -19,16 +20,17 @@ start with the backend's own ``set_targets``/``apply_force``/``step``, which rai
 error (message, step) the step loop raises. Only states that pass the screen are trusted.
 
 Asked for (``contacts_after``), the floor contacts after given steps are found from the
-returned states (:meth:`_Runner.contacts`). Push-free stretches are stored and reused exactly
+returned states (:meth:`Runner.contacts`). Push-free stretches are stored and reused exactly
 (:mod:`locoframe_mujoco.rollout_memo`; docs/timing.md §3).
 
 One :class:`mujoco.rollout.Rollout` is kept per backend (``nthread=0``: a single trajectory
-always runs on the calling thread; a thread pool only helps a batch of trajectories).
+always runs on the calling thread; a thread pool only helps a batch of trajectories). The
+runner tells the backend's core what happened through its public methods (``steps``,
+``forces_queued``, ``engine_advanced``, ``engine_restored``).
 """
 
 from __future__ import annotations
 
-import weakref
 from typing import Any
 
 import mujoco
@@ -45,27 +47,7 @@ _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_XFRC_APPLIED)
 _MARGIN = 1e-6  # relative, on the squared norms: far above the rounding of a dot product
 
-_RUNNERS: weakref.WeakKeyDictionary[Any, _Runner] = weakref.WeakKeyDictionary()
-
-
-def open_loop_rollout(backend: Any, targets: np.ndarray, forces: np.ndarray,
-                      contacts_after: np.ndarray | None = None) -> tuple:
-    """Steps ``targets`` (n, nj) joint-convention servo targets with ``forces`` (n, nb, 3) N at
-    the body COMs (world); base positions (n, 3) and quaternions (n, 4) after each step, and,
-    if ``contacts_after`` (k,) step indices are given, the bodies touching the floor after
-    each of those steps (as ``contact_bodies()`` then; :meth:`_Runner.contacts`).
-
-    Raises :class:`SimulationDivergedError` as ``step()`` would, with ``step`` (index within
-    this call of the step that diverged), ``base_pos`` and ``base_quat`` (the poses of the
-    steps before it) set on the exception.
-    """
-    runner = _RUNNERS.get(backend)
-    if runner is None or runner.model is not backend.model:
-        runner = _RUNNERS[backend] = _Runner(backend.model)
-    return runner.run(backend, targets, forces, contacts_after)
-
-
-class _Runner:
+class Runner:
     """The Rollout object, sizes and scratch data of one compiled model."""
 
     def __init__(self, model: mujoco.MjModel):
@@ -83,6 +65,16 @@ class _Runner:
 
     def run(self, be: Any, targets: np.ndarray, forces: np.ndarray,
             contacts_after: np.ndarray | None = None) -> tuple:
+        """Steps ``targets`` (n, nj) joint-convention servo targets with ``forces`` (n, nb, 3)
+        N at the body COMs (world) on the backend ``be``; base positions (n, 3) and quaternions
+        (n, 4) after each step, and, if ``contacts_after`` (k,) step indices are given, the
+        bodies touching the floor after each of those steps (as ``contact_bodies()`` then;
+        :meth:`contacts`).
+
+        Raises :class:`SimulationDivergedError` as ``step()`` would, with ``step`` (index within
+        this call of the step that diverged), ``base_pos`` and ``base_quat`` (the poses of the
+        steps before it) set on the exception.
+        """
         m, d = self.model, be.data
         targets = np.asarray(targets, dtype=float)
         forces = np.asarray(forces, dtype=float)
@@ -90,13 +82,13 @@ class _Runner:
         if targets.shape != (n, m.nu) or forces.shape != (n, nb, 3):
             raise ValueError(f"targets must be (n, {m.nu}) and forces (n, {nb}, 3), got "
                              f"{targets.shape} and {forces.shape}")
-        if be._pending:
+        if be.forces_queued:
             raise LocoframeError("open_loop_rollout: forces queued with apply_force() would "
                                  "act in its first step; pass them in `forces` instead")
         ask = None if contacts_after is None else np.asarray(contacts_after, dtype=int)
         if n == 0:
             return (np.empty((0, 3)), np.empty((0, 4))) + (() if ask is None else ([],))
-        k0 = be._k
+        k0 = be.steps
         warnings0 = d.warning.number.copy()  # one array read (a list of structs: 0.3 ms)
         state0 = self._now(d)
         warm0 = d.qacc_warmstart.copy()[None]
@@ -126,16 +118,13 @@ class _Runner:
             touching = None if ask is None else self.contacts(state0[0], state, ask)
             if key is not None:
                 self.memo.put(key, Stretch(pos.copy(), quat.copy(), before_last, touching))
-            be._applied = self._applied(state0[0] if n == 1 else state[-2], forces[-1])
+        # a stored stretch has no push
+        applied = (None if hit is not None
+                   else self._applied(state0[0] if n == 1 else state[-2], forces[-1]))
         d.xfrc_applied[:] = 0.0  # the step loop clears them after each step
         d.warning.number[:] = warnings0  # no warning arose (else not trusted): as before
-        be._k = k0 + n
         be._xfrc_dirty = False
-        be._cache = None
-        be._pre = None
-        be._want_pre = False
-        if hit is not None:
-            be._applied = ExternalForces.empty()  # a stored stretch has no push
+        be.engine_advanced(n, applied)
         return (pos, quat) if ask is None else (pos, quat, touching)
 
     def _reuse(self, d: mujoco.MjData, hit: Stretch, last_target: np.ndarray,
@@ -216,9 +205,8 @@ class _Runner:
         d.qacc_warmstart[:] = warm0
         d.xfrc_applied[:] = 0.0
         d.warning.number[:] = warnings0
-        be._k = k0
         be._xfrc_dirty = False
-        be._cache = None
+        be.engine_restored(k0)
         n = len(targets)
         pos, quat = np.empty((n, 3)), np.empty((n, 4))
         pushed = np.flatnonzero(forces.any(axis=2).any(axis=1))

@@ -177,21 +177,19 @@ def test_rollout_equals_the_step_loop_and_continues_like_it(backend, robot) -> N
 
 def test_replay_path_equals_the_rollout(backend, robot) -> None:
     """The fallback used when the screen distrusts a chunk gives the same steps."""
-    from locoframe_mujoco.rollout import _RUNNERS
-
     n = 200
     targets, forces = _inputs(backend, robot, n)
     _start(backend, robot)
     m, d = backend.model, backend.data
     state0 = np.empty(mujoco.mj_stateSize(m, int(mujoco.mjtState.mjSTATE_FULLPHYSICS)))
     mujoco.mj_getState(m, d, state0, int(mujoco.mjtState.mjSTATE_FULLPHYSICS))
-    warm0, k0 = d.qacc_warmstart.copy(), backend._k
+    warm0, k0 = d.qacc_warmstart.copy(), backend.steps
     warnings0 = [w.number for w in d.warning]
     ask = np.r_[np.arange(0, n, 7), 14]  # a step asked twice (two observers): two answers
     pos, quat, touching = backend.open_loop_rollout(targets, forces, contacts_after=ask)
     qpos, t = d.qpos.copy(), backend.time
-    pos2, quat2, touching2 = _RUNNERS[backend]._replay(backend, state0, warm0, warnings0, k0,
-                                                       targets, forces, ask)
+    pos2, quat2, touching2 = backend.rollout_runner._replay(backend, state0, warm0, warnings0,
+                                                            k0, targets, forces, ask)
     assert touching2 == touching and len(touching) == len(ask) and any(touching)
     np.testing.assert_array_equal(pos2, pos)
     np.testing.assert_array_equal(quat2, quat)

@@ -6,7 +6,6 @@ import mujoco
 import numpy as np
 import pytest
 from locoframe_mujoco.backend import MujocoBackend
-from locoframe_mujoco.rollout import _RUNNERS
 from locoframe_mujoco.rollout_memo import INTEGRATION
 
 from locoframe.analysis.sampler import PoincareSampler
@@ -29,7 +28,7 @@ def _sine(robot: Robot):
 
 
 def _memo(backend: MujocoBackend):
-    return _RUNNERS[backend].memo
+    return backend.rollout_runner.memo
 
 
 def _data_now(backend: MujocoBackend) -> dict[str, np.ndarray]:
