@@ -56,12 +56,21 @@ class RobotSensors:
         call (:mod:`locoframe.sensor_kernels`, docs/timing.md §3). An engine that can apply it
         to its contact arrays directly does (capability ``foot_sensor_loads``).
         """
-        # sensors in the link frames, and an engine that reads them in one call
+        out = self.engine_foot_loads()
+        return self.contact_foot_loads() if out is None else out
+
+    def engine_foot_loads(self) -> np.ndarray | None:
+        """:meth:`foot_loads` through the engine's one call (capability ``foot_sensor_loads``,
+        sensors in the link frames), or None where the engine does not read them here."""
         if self._sole_rot is None and self.backend.capabilities.foot_sensor_loads:
             out = np.empty((2, self._sensors_link.shape[1]))
             if self.backend.foot_sensor_loads(self._foot_bodies, self._sensors_link,
                                               AT_SENSOR_TOL_M, out):
                 return out
+        return None
+
+    def contact_foot_loads(self) -> np.ndarray:
+        """:meth:`foot_loads` from ``foot_contacts`` and ``link_frames`` (every engine)."""
         body, position, fn = self.backend.foot_contacts(self._foot_bodies)
         out = np.zeros((2, 4))
         if len(body):

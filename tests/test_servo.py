@@ -6,7 +6,14 @@ import numpy as np
 
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
-from locoframe.servo import TargetFilter, servo_model, velocity_command, velocity_servo_holds
+from locoframe.servo import (
+    MAX_TARGET,
+    ServoLaw,
+    TargetFilter,
+    servo_model,
+    velocity_command,
+    velocity_servo_holds,
+)
 
 
 def _reference(sign, lo, hi, step, q, role):
@@ -62,3 +69,29 @@ def test_servo_model_is_the_specs_unless_chosen() -> None:
     assert robot.spec.servo == "pd" and robot.spec.servo_gain == 10.0
     assert servo_model(robot) == "pd"
     assert servo_model(robot, "velocity-limited") == "velocity-limited"
+
+
+def test_servo_law_is_the_written_out_law_and_screens_the_targets() -> None:
+    """``ServoLaw`` (what PyBullet and DART apply): pd torques clip(kp (q* − q) − kd q̇,
+    ±tau_max), velocity commands clip(P (q* − q), ±v_max); NaN, Inf and targets beyond
+    MAX_TARGET refused, finite absurd ones within it not."""
+    robot = load_robot(get_registry().robot_path("hoap2"))
+    rng = np.random.default_rng(9)
+    n = len(robot.roles)
+    target, q, qd = (rng.normal(0, 2.0, n) for _ in range(3))
+    pd = ServoLaw(robot, "pd")
+    want = np.clip(robot.kp * (target - q) - robot.kd * qd, -robot.torque_limit,
+                   robot.torque_limit)
+    assert not pd.velocity and np.array_equal(pd.command(target, q, qd), want)
+    assert (np.abs(want) == robot.torque_limit).any(), "some torques clipped"
+    vel = ServoLaw(robot, "velocity-limited")
+    v_want = np.clip(robot.spec.servo_gain * (target - q), -robot.velocity_limit,
+                     robot.velocity_limit)
+    assert vel.velocity and np.array_equal(vel.command(target, q, qd), v_want)
+    for bad in (np.nan, np.inf, -np.inf, 2 * MAX_TARGET):
+        t = target.copy()
+        t[3] = bad
+        assert pd.refuses(t) and vel.refuses(t), bad
+    t = target.copy()
+    t[3] = 0.5 * MAX_TARGET
+    assert not pd.refuses(t) and not pd.refuses(target)

@@ -10,9 +10,10 @@
 Keys of ``expected_failures``: ``masses``, ``coms_inertias``, ``base_velocity``, ``free_fall``,
 ``push_impulse``, ``servo_law``, ``velocity_servo`` (:mod:`locoframe.testing.servo_conformance`),
 ``link_pose``, ``contact_bodies``, ``I3_identity``,
-``I3_still_foot``, the identity checks' names (``CHECK_NAMES``) and the world checks'
+``I3_still_foot``, the identity checks' names (``CHECK_NAMES``), the world checks'
 (``incline_sticks``, ``incline_slides``, ``incline_static``:
-:mod:`locoframe.testing.conformance_world`).
+:mod:`locoframe.testing.conformance_world`) and the capability checks' (``capability_<name>``:
+:mod:`locoframe.testing.capability_conformance`).
 
 Every check uses the shared tolerances (``locoframe.experiments.check.TOLERANCES`` and the
 constants of :mod:`locoframe.testing.probes`); an expected failure is reported as XFAIL with its
@@ -29,7 +30,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from locoframe.backend import GRAVITY, Backend, Snapshot
+from locoframe.backend import GRAVITY, Backend, CapabilityError, Snapshot
 from locoframe.controllers.sine import SineController
 from locoframe.experiments.check import run_check
 from locoframe.experiments.check_scale import time_scale
@@ -38,6 +39,7 @@ from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.testing.capability_conformance import CapabilityChecks
 from locoframe.testing.conformance_world import WorldConformance
 from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for plugins' tests)
     CHECK_NAMES,
@@ -68,7 +70,7 @@ from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for 
 from locoframe.testing.servo_conformance import VelocityServoChecks
 
 
-class BackendConformance(WorldConformance, VelocityServoChecks):
+class BackendConformance(WorldConformance, VelocityServoChecks, CapabilityChecks):
     """Subclass with ``backend_name`` (and ``expected_failures``) to run the suite."""
 
     backend_name: ClassVar[str]
@@ -259,7 +261,7 @@ class BackendConformance(WorldConformance, VelocityServoChecks):
             snap = backend.snapshot()
             try:
                 applied = backend.engine_joint_torques()
-            except NotImplementedError as exc:
+            except CapabilityError as exc:
                 pytest.fail(f"{exc}: the servo check needs the engine's own torque read "
                             "(or declare 'servo_law' in expected_failures)")
             assert np.all((snap.q > lo) & (snap.q < hi)), f"step {k}: a joint reached its limit"

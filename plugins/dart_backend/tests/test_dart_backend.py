@@ -76,6 +76,24 @@ def test_contact_parameters_follow_the_stepping_backend(robot) -> None:
     assert a.describe()["contact_constraint"] == {"erp": 0.01, "cfm": 5e-3, "allowance": 0.0}
 
 
+def test_describe_changes_no_process_wide_state(robot) -> None:
+    """DART's contact parameters are process-wide (``contact_constraint``): describing a
+    backend reports its own without applying them; only stepping applies them."""
+    from locoframe_dart.contact_constraint import _CONTACT
+
+    a = make_backend("dart", robot)
+    b = DartBackend({"contact_cfm": 1e-4, "contact_erp": 0.2})
+    b.load(robot)  # b's parameters in effect
+    before = _CONTACT.get()
+    assert before == {"erp": 0.2, "cfm": 1e-4, "allowance": 0.0}
+    described = a.describe()
+    assert described["contact_constraint"] == {"erp": 0.01, "cfm": 5e-3, "allowance": 0.0}
+    assert _CONTACT.get() == before and _CONTACT.active == (0.2, 1e-4, 0.0)
+    assert a.describe() == described  # and describing twice gives the same
+    a.step()  # stepping applies a's
+    assert _CONTACT.get() == {"erp": 0.01, "cfm": 5e-3, "allowance": 0.0}
+
+
 @pytest.mark.parametrize("bad", [{"collision_detector": "physx"}, {"lcp_solver": "lemke"},
                                  {"contact_cfm": 0.0}, {"friction": -1.0}, {"unknown": 1}])
 def test_settings_are_validated(bad) -> None:

@@ -390,7 +390,9 @@ class MujocoBackend(BackendCore):
     def foot_sensor_loads(self, feet: tuple[int, int], sensors: np.ndarray, tol: float,
                           out: np.ndarray) -> bool:
         """The load sensors from the contact arrays and the link frames in one compiled call
-        (``ContactReader.sensor_loads``; docs/timing.md §3)."""
+        (``ContactReader.sensor_loads``; docs/timing.md §3); refused with the elliptic cone."""
+        if not self.capabilities.foot_sensor_loads:
+            raise self._refuse("foot_sensor_loads")
         return self._contacts.sensor_loads(feet, self._xpos, self._xmat, sensors, tol, out)
 
     # -- kinematics ----------------------------------------------------------------------
