@@ -15,7 +15,8 @@ formulas hold with the vector g in place of −g ẑ. Equations:
 
 Two helpers for an engine's inverse dynamics (``Backend.engine_joint_torques``), engine-free:
 the contact forces' share at each joint (:func:`contact_joint_torques`, Jᵀ f by virtual work)
-and a floating base's motion over a step in its own frame (:func:`base_frame_motion`).
+and a floating base's motion over a step in its own frame (:func:`base_frame_motion`);
+docs/physics.md §6.
 """
 
 from __future__ import annotations
@@ -243,7 +244,7 @@ def base_frame_motion(rot: np.ndarray, w0: np.ndarray, v0: np.ndarray, w1: np.nd
     the frame's origin; the acceleration is the semi-implicit step's (v_{k+1} − v_k) / dt.
     Uniform gravity is a uniform acceleration field, so the frame's gravity error (the engine
     applies ``g`` in base axes, where it is Rᵀ g) is added to the linear acceleration:
-    m (a − g) in base axes is then Rᵀ m (a_world − g) (tests/test_physics_dynamics.py)."""
+    m (a − g) in base axes is then Rᵀ m (a_world − g) (docs/physics.md §6)."""
     rt = rot.T
     return (np.r_[rt @ w0, rt @ v0],
             np.r_[rt @ (w1 - w0) / dt, rt @ (v1 - v0) / dt + g - rt @ g])

@@ -298,7 +298,8 @@ def test_plugins_json_shape_with_broken_rows(with_fixtures, monkeypatch) -> None
     table = json.loads(json.dumps(locoframe.session.plugin_table()))
     assert set(table) == {*KINDS, "broken"}
     for kind in KINDS:
-        extra = {"backends": {"engine_version"}, "robots": {"path"}}.get(kind, set())
+        extra = {"backends": {"engine_version", "capabilities"},
+                 "robots": {"path"}}.get(kind, set())
         for row in table[kind]:
             # a sweepable perturbation names its level field and the level's unit
             sweep = {"level", "unit"} if kind == "perturbations" and "level" in row else set()
@@ -307,6 +308,9 @@ def test_plugins_json_shape_with_broken_rows(with_fixtures, monkeypatch) -> None
     assert levels["push"] == ("force_n", "N") and levels["slope"] == ("angle_deg", "deg")
     flaky = next(r for r in table["backends"] if r["name"] == "fixture_flaky")
     assert flaky["engine_version"] == "unavailable (RuntimeError: engine library missing)"
+    assert flaky["capabilities"]["world_changes"] == []  # what a Backend declares by default
+    mujoco = next(r for r in table["backends"] if r["name"] == "mujoco")
+    assert mujoco["capabilities"]["open_loop_rollout"] is True
     assert all(set(r) == {"name", "kind", "distribution", "error"} for r in table["broken"])
     listed = {(r["kind"], r["name"], r["distribution"]) for r in table["broken"]}
     assert set(EXPECTED_BROKEN) <= listed
