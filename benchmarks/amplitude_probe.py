@@ -16,7 +16,7 @@ import json
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS
-from locoframe.experiments.open_loop import run_unobserved
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import load_backend, resolve_gait
@@ -48,8 +48,8 @@ def main() -> None:
         for name in a.gaits.split(","):
             base = resolve_gait(robot, name)[1]
             for scale in (float(s) for s in a.scales.split(",")):
-                res = run_unobserved(b, robot, SineController({"gait": scaled(base, scale)}),
-                                     duration_s=a.duration, seed=0)
+                res = run(b, robot, SineController({"gait": scaled(base, scale)}),
+                          duration_s=a.duration, seed=0)
                 print(json.dumps({
                     "gait": name, "scale": scale, "servo": servo, "backend": a.backend,
                     "forward_m": round(res.forward_m, 3), "fell": res.fell,

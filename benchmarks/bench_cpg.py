@@ -29,7 +29,7 @@ from locoframe.controllers.hopf import (
 )
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import load_gait
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 
@@ -116,7 +116,7 @@ def walk_rates(robot: Robot, gait: object, seconds: float, repeats: int) -> None
     rates: dict[str, list[float]] = {}
     for _ in range(repeats):  # interleaved
         for label, ctrl in controller_variants(gait).items():
-            res = run_episode(backend, robot, ctrl, duration_s=seconds, seed=0, settle_s=0.2)
+            res = run(backend, robot, ctrl, duration_s=seconds, seed=0, settle_s=0.2)
             rates.setdefault(label, []).append(res.steps_per_second)
     backend.close()
     sine = statistics.median(rates["sine"])

@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.gym import WalkEnv
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder, RenderOptions
@@ -43,8 +43,8 @@ def walk_rate(env: WalkEnv, seconds: float, *, record: bool = False) -> float:
     _, gait = resolve_gait(env.robot, None)
     ctrl = make_controller("sine", env.robot, gait)
     observers = [PoseRecorder(env.robot, env.backend)] if record else []
-    res = run_episode(env.backend, env.robot, ctrl, duration_s=seconds, seed=0, settle_s=0.1,
-                      observers=observers)
+    res = run(env.backend, env.robot, ctrl, duration_s=seconds, seed=0, settle_s=0.1,
+              observers=observers)
     return res.steps / res.cpu_time_s
 
 
@@ -73,8 +73,8 @@ def render_ms(backend: str, seconds: float) -> float:
     try:
         _, gait = resolve_gait(env.robot, None)
         rec = PoseRecorder(env.robot, env.backend)
-        run_episode(env.backend, env.robot, make_controller("sine", env.robot, gait),
-                    duration_s=seconds, seed=0, settle_s=0.1, observers=[rec])
+        run(env.backend, env.robot, make_controller("sine", env.robot, gait),
+            duration_s=seconds, seed=0, settle_s=0.1, observers=[rec])
         recording = rec.recording()
     finally:
         env.close()

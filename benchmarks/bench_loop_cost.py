@@ -18,7 +18,7 @@ import argparse
 import statistics
 
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import make_controller, make_indicators, resolve_gait
@@ -47,8 +47,8 @@ def main() -> None:
     for _ in range(1 + a.repeats):  # the first round warms caches and first calls: dropped
         for name, make in kinds.items():
             ctrl, observers = make()
-            res = run_episode(backend, robot, ctrl, duration_s=a.steps * backend.dt, seed=0,
-                              settle_s=0.0, observers=observers)
+            res = run(backend, robot, ctrl, duration_s=a.steps * backend.dt, seed=0,
+                      settle_s=0.0, observers=observers)
             us[name].append(res.cpu_time_s / res.steps * 1e6)
     print(f"{a.backend}: CPU µs a step, median of {a.repeats}: " + ", ".join(
         f"{k} {statistics.median(v[1:]):.1f}" for k, v in us.items()))

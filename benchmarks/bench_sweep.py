@@ -56,7 +56,8 @@ def main() -> None:
                 out = {}
                 for mode in ("loop", "sweep"):  # interleaved: the same machine moment
                     t = time.process_time()
-                    out[mode] = pushed_walk(session, {**job, "step_loop": mode == "loop"})
+                    stepping = "step" if mode == "loop" else None
+                    out[mode] = pushed_walk(session, {**job, "stepping": stepping})
                     cpu[mode] += time.process_time() - t
                     if mode == "sweep" and f == 0.0:
                         unpushed += time.process_time() - t

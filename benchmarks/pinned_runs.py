@@ -27,7 +27,7 @@ from locoframe.backend import GRAVITY
 from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.experiments.cpg_plots import simulate_cpg
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.sensors import RobotSensors
@@ -101,14 +101,14 @@ def main() -> None:
             print(f"  {gait_name} gait, {a.duration:g} s, seed 0:")
             ref = None
             for label, ctrl, extra in VARIANTS:
-                res = run_episode(backend, robot, make_controller(ctrl, robot, gait, extra),
-                                  duration_s=a.duration, seed=0)
+                res = run(backend, robot, make_controller(ctrl, robot, gait, extra),
+                          duration_s=a.duration, seed=0)
                 print(walk_line(label, res, ref))
                 ref = res.forward_m if ref is None else ref
-        res = run_episode(backend, robot,
-                          make_controller("cpg", robot, gaits["starter"],
-                                          {"feedback_gains": (0.01, 0.01)}),
-                          duration_s=a.duration, seed=0)
+        res = run(backend, robot,
+                  make_controller("cpg", robot, gaits["starter"],
+                                  {"feedback_gains": (0.01, 0.01)}),
+                  duration_s=a.duration, seed=0)
         print(walk_line("starter + load feedback γ = 0.01", res, None))
         print("  leaning posture, mean |ε_l|, |ε_f|:")
         for label, gains in (("off", (0.0, 0.0)), ("on", (0.1, 0.1)),
@@ -117,7 +117,7 @@ def main() -> None:
                                   "feedback_gains": gains, "feedback_td": 0.0,
                                   "feedback_filter_s": 0.5})
             rec = LoadErrors(robot)
-            res = run_episode(backend, robot, ctrl, duration_s=6.0, seed=0, observers=[rec])
+            res = run(backend, robot, ctrl, duration_s=6.0, seed=0, observers=[rec])
             state = ctrl.state()
             print(f"    {label:8s} 1.5–2 s {np.round(rec.mean_abs(1.5, 2.0), 3)}  2–2.5 s "
                   f"{np.round(rec.mean_abs(2.0, 2.5), 3)}  5.5–6 s "

@@ -18,7 +18,7 @@ import numpy as np
 
 from locoframe.backend import GRAVITY
 from locoframe.controllers.scripted import HoldPosture
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.session import Session
 
 
@@ -49,8 +49,8 @@ def main() -> None:
     cfg = ap.parse_args()
     with Session(cfg.backend, cfg.spec) as s:
         robot, log = s.robot, AnkleLog(max(1, round(0.01 / s.backend.dt)))
-        res = run_episode(s.backend, robot, HoldPosture(), duration_s=cfg.duration, seed=0,
-                          settle_s=0.0, observers=[log])
+        res = run(s.backend, robot, HoldPosture(), duration_s=cfg.duration, seed=0,
+                  settle_s=0.0, observers=[log])
         if res.fell:
             raise SystemExit(f"stance_decay: the robot fell at {res.fall_time_s} s")
         ankle = robot.spec.joints["l_ankle_pitch"].joint

@@ -74,9 +74,27 @@ class Controller(ABC):
 
     name: ClassVar[str]
     Params: ClassVar[type[ControllerParams]] = ControllerParams
-    #: True iff ``step`` never reads the Observation (its targets follow from t and its own
-    #: state): such runs can be computed ahead (``locoframe.experiments.open_loop``).
+    #: Declarations, read once by :func:`locoframe.run.plan_run` before a run steps
+    #: (docs/architecture.md §4):
+    #:
+    #: - ``open_loop``: ``step`` never reads the Observation (its targets follow from t and
+    #:   its own state), so a run's targets can be computed ahead of its physics;
+    #: - ``phase_ahead``: ``phase()`` is finite at every step and follows from t and the
+    #:   controller's own state (an observer planning from the phase can then plan ahead);
+    #: - ``block_targets``: ``open_loop_block(ts) -> (targets (m, n), phases (m,))`` gives
+    #:   exactly what ``step`` and ``phase`` give one by one at the times ``ts`` (the same
+    #:   bits), without moving the controller's time. It is the one declaration a subclass
+    #:   does not inherit (``__init_subclass__`` sets it False unless the subclass states it):
+    #:   a subclass that changes ``step``, ``targets`` or ``phase`` would otherwise be run
+    #:   from its parent's block.
     open_loop: ClassVar[bool] = False
+    phase_ahead: ClassVar[bool] = False
+    block_targets: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "block_targets" not in cls.__dict__:
+            cls.block_targets = False
 
     def __init__(self, params: ControllerParams | dict[str, Any] | None = None):
         if isinstance(params, ControllerParams):
@@ -104,22 +122,3 @@ class Controller(ABC):
     def describe(self) -> dict[str, Any]:
         """Name and parameters, recorded with every result."""
         return {"controller": self.name, "params": self.params.model_dump()}
-
-
-#: The methods an ``open_loop_block`` stands for (it gives ``step``'s targets and ``phase``'s
-#: phases for many times at once; ``step`` may compute them through ``targets``).
-BLOCK_STANDS_FOR = ("step", "phase", "targets", "reset")
-
-
-def draws_blocks(controller: Controller) -> bool:
-    """Whether ``controller.open_loop_block`` can stand in for its ``step`` and ``phase``: the
-    controller is open loop, has the method, and no subclass below the class that defines it
-    overrides what the block reproduces (:data:`BLOCK_STANDS_FOR`; e.g. a sine controller
-    whose ``phase`` is NaN, so that the phase comes from the contacts, must be stepped)."""
-    if not controller.open_loop:
-        return False
-    mro = type(controller).__mro__
-    owner = next((i for i, c in enumerate(mro) if "open_loop_block" in vars(c)), None)
-    if owner is None:
-        return False
-    return not any(name in vars(c) for c in mro[:owner] for name in BLOCK_STANDS_FOR)

@@ -36,6 +36,20 @@ class Perturbation(ABC):
     #: -1 where a lower level is the harsher one (friction μ): success levels then read the
     #: grid from high to low levels
     harsher: ClassVar[int] = 1
+    #: What ``apply`` does to the engine, declared for :func:`locoframe.run.plan_run`
+    #: (docs/architecture.md §4; a class attribute, or a property where it depends on the
+    #: params; a subclass that changes ``apply`` declares again):
+    #:
+    #: - ``"engine"``: anything (reads the state, forces at points): the run steps in Python;
+    #: - ``"none"``: nothing (it changes the world or the sensors only);
+    #: - ``"forces"``: only ``apply_force(body, force)`` at body COMs (``body_index`` to find
+    #:   them), decided from t and its own state: its forces can be drawn ahead of the physics
+    #:   (the engine's rollout). It must survive ``copy.deepcopy`` (so must ``"none"``
+    #:   and ``"blocks"``);
+    #: - ``"blocks"``: as ``"forces"``, and ``apply_block(ts, forces)`` adds what ``apply``
+    #:   would push at each of the ascending times ``ts`` (m,) into ``forces`` (m, nb, 3), the
+    #:   same draws, log and sums.
+    ahead: ClassVar[str] = "engine"
 
     def __init__(self, params: PerturbationParams | dict[str, Any] | None = None):
         if isinstance(params, PerturbationParams):

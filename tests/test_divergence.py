@@ -2,7 +2,7 @@
 every installed engine alike (docs/engines.md §1), never a result.
 
 Each case injects one fault at controller time 0.3 s through a tiny test controller or
-perturbation and runs :func:`run_episode`; the per-engine native behaviour behind each case is
+perturbation and runs :func:`locoframe.run.run`; the per-engine native behaviour behind each case is
 in docs/engines.md §2–§4. The command line is checked with engine settings that make standing
 itself diverge.
 """
@@ -21,7 +21,7 @@ import pytest
 
 from locoframe.backend import Backend
 from locoframe.controller import Controller, Observation
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.perturbation import Perturbation
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
@@ -71,6 +71,7 @@ class InjectForce(Perturbation):
     """``force`` (3,) N on the torso COM during the one step that starts at ``FAULT_S``."""
 
     name = "inject-force"
+    ahead = "forces"  # a COM force from t and its own state (MuJoCo: also in the rollout)
 
     def __init__(self, force: tuple[float, float, float]):
         super().__init__()
@@ -116,8 +117,8 @@ def test_fault_is_a_failed_run_at_the_true_time(backend_name, case, hoap2) -> No
     backend = engine(backend_name)
     backend.load(hoap2)
     try:
-        res = run_episode(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
-                          settle_s=SETTLE_S, perturbations=make_perturbations())
+        res = run(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
+                  settle_s=SETTLE_S, perturbations=make_perturbations())
     finally:
         backend.close()
     dt = backend.dt
@@ -136,7 +137,7 @@ def test_absurd_timestep_is_a_failed_run(backend_name, hoap2) -> None:
     backend = engine(backend_name, DIVERGING[backend_name])
     backend.load(hoap2)
     try:
-        res = run_episode(backend, hoap2, HoldStill(), duration_s=1.0, seed=0, settle_s=0.0)
+        res = run(backend, hoap2, HoldStill(), duration_s=1.0, seed=0, settle_s=0.0)
     finally:
         backend.close()
     assert res.diverged and res.fell
@@ -151,7 +152,7 @@ def test_absurd_timestep_is_a_failed_run(backend_name, hoap2) -> None:
 def test_a_batch_goes_on_after_failed_runs(backend_name, hoap2) -> None:
     """Runs after failed ones on the same backend are healthy and exactly as on a fresh one."""
     def healthy(backend: Backend):
-        res = run_episode(backend, hoap2, HoldStill(), duration_s=0.5, seed=0, settle_s=0.2)
+        res = run(backend, hoap2, HoldStill(), duration_s=0.5, seed=0, settle_s=0.2)
         assert res.diverged is None and not res.fell, res
         return res.forward_m, res.lateral_m, backend.joint_state()[0].tolist()
 
@@ -160,8 +161,8 @@ def test_a_batch_goes_on_after_failed_runs(backend_name, hoap2) -> None:
     try:
         first = healthy(backend)
         for make_controller, make_perturbations, _ in CASES.values():
-            res = run_episode(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
-                              settle_s=SETTLE_S, perturbations=make_perturbations())
+            res = run(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
+                      settle_s=SETTLE_S, perturbations=make_perturbations())
             assert res.diverged
         assert healthy(backend) == first
     finally:
@@ -171,20 +172,18 @@ def test_a_batch_goes_on_after_failed_runs(backend_name, hoap2) -> None:
 @pytest.mark.skipif("mujoco" not in BACKENDS, reason="the MuJoCo backend is not installed")
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_open_loop_rollout_reports_the_same_failure(case, hoap2) -> None:
-    """Through mujoco.rollout (``run_open_loop``) the failed run is the step loop's."""
-    from locoframe.experiments.open_loop import run_open_loop
-
+    """Through mujoco.rollout (the ``rollout`` plan) the failed run is the step plan's."""
     make_controller, make_perturbations, _ = CASES[case]
     backend = engine("mujoco")
     backend.load(hoap2)
     try:
-        a = run_episode(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
-                        settle_s=SETTLE_S, perturbations=make_perturbations())
-        b = run_open_loop(backend, hoap2, make_controller(), duration_s=0.6, seed=0,
-                          settle_s=SETTLE_S, perturbations=make_perturbations())
+        a = run(backend, hoap2, make_controller(), duration_s=0.6, seed=0, settle_s=SETTLE_S,
+                perturbations=make_perturbations(), stepping="step")
+        b = run(backend, hoap2, make_controller(), duration_s=0.6, seed=0, settle_s=SETTLE_S,
+                perturbations=make_perturbations(), stepping="rollout")
     finally:
         backend.close()
-    assert b is not None and a.diverged and b.diverged == a.diverged
+    assert b.plan.stepping == "rollout" and a.diverged and b.diverged == a.diverged
     assert (b.fall_time_s, b.steps, b.fell) == (a.fall_time_s, a.steps, a.fell)
 
 

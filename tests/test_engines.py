@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from locoframe.errors import ConfigError
-from locoframe.experiments.episode import IDENTITY_QUAT
+from locoframe.run import IDENTITY_QUAT
 from locoframe.experiments.walk import walk
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot

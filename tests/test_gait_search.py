@@ -116,7 +116,7 @@ def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> No
     the one that does not fall and walks furthest, each figure the walk of that vector."""
     from locoframe.cli import run as cli_run
     from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
-    from locoframe.experiments.episode import run_episode
+    from locoframe.run import run
     from locoframe.experiments.gait_pick import pick_gait
     from locoframe.session import Session, resolve_gait
 
@@ -132,8 +132,8 @@ def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> No
     defaults = robot_gait_defaults(session.robot)
     for c in cands:  # each re-check is the walk of that vector
         gait = SineGait.from_vector(c["x"], frequency_hz=0.75, **defaults)
-        want = run_episode(session.backend, session.robot, SineController({"gait": gait}),
-                           duration_s=3.0, seed=0)
+        want = run(session.backend, session.robot, SineController({"gait": gait}),
+                   duration_s=3.0, seed=0, stepping="step")
         assert c["recheck"]["mujoco"]["forward_m"] == want.forward_m
         assert c["walks"] == (not want.fell)
     walking = [c for c in cands if c["walks"]]

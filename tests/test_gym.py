@@ -16,7 +16,7 @@ gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import locoframe.gym  # noqa: E402, F401  (registers locoframe/Walk-v0)
-from locoframe.experiments.episode import run_episode  # noqa: E402
+from locoframe.run import run  # noqa: E402
 from locoframe.gym import WalkEnv  # noqa: E402
 from locoframe.perturbations.push import RandomPush  # noqa: E402
 from locoframe.registry import get_registry  # noqa: E402
@@ -61,9 +61,9 @@ def test_zero_residual_walks_the_episode_loop(backend: str) -> None:
         pos, quat = (a.copy() for a in env.backend.base_pose())
         q = env.backend.joint_state()[0].copy()
         _, sine = resolve_gait(env.robot, None)
-        res = run_episode(env.backend, env.robot, make_controller("sine", env.robot, sine),
-                          duration_s=0.4, seed=info["episode_seed"], settle_s=0.1,
-                          perturbations=[RandomPush(PUSH)])
+        res = run(env.backend, env.robot, make_controller("sine", env.robot, sine),
+                  duration_s=0.4, seed=info["episode_seed"], settle_s=0.1,
+                  perturbations=[RandomPush(PUSH)])
         assert res.steps == 400
         np.testing.assert_array_equal(env.backend.base_pose()[0], pos)
         np.testing.assert_array_equal(env.backend.base_pose()[1], quat)

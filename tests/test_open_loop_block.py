@@ -1,4 +1,4 @@
-"""The open-loop runner's block draws equal the step-by-step draws bit for bit: the sine
+"""The rollout plan's block draws equal the step-by-step draws bit for bit: the sine
 controller's targets and phases, the target filter, the random pushes, the observers' quiet
 steps (docs/timing.md §3). The end-to-end identity with the step loop is in the MuJoCo plugin's
 tests/test_rollout.py."""
@@ -10,7 +10,7 @@ import pytest
 
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.controller import Observation
-from locoframe.experiments.open_loop import _ForceRecorder
+from locoframe.run.rollout import _ForceRecorder
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
@@ -77,7 +77,7 @@ def test_push_block_is_apply_per_step(session, params) -> None:
     want = np.zeros((n, nb, 3))
     rec = _ForceRecorder(backend, nb)
     for i in range(n):
-        assert rec.draw([pushes[0]], i * DT, want[i])
+        rec.draw([pushes[0]], i * DT, want[i])
     got = np.zeros((n, nb, 3))
     for a, b in ((0, 700), (700, 701), (701, 3333), (3333, n)):
         assert pushes[1].apply_block(np.arange(a, b) * DT, got[a:b])

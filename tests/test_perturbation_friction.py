@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from locoframe.experiments.episode import hold, place_standing
+from locoframe.run import hold, place_standing
 from locoframe.perturbations.friction import Friction
 from locoframe.session import Session
 from locoframe.world import World

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoframe.experiments.episode import place_standing, run_episode
+from locoframe.run import place_standing, run
 from locoframe.perturbations.sensor_delay import SensorDelay
 from locoframe.sensors import RobotSensors
 from locoframe.session import Session, make_controller, resolve_gait
@@ -41,8 +41,8 @@ def test_open_loop_unchanged_feedback_changed() -> None:
             _, gait = resolve_gait(s.robot, gait_name)
             for steps in (0, 20):
                 ctrl = make_controller(name, s.robot, gait, params)
-                r = run_episode(s.backend, s.robot, ctrl, duration_s=3.0, seed=2,
-                                perturbations=[SensorDelay({"steps": steps})])
+                r = run(s.backend, s.robot, ctrl, duration_s=3.0, seed=2,
+                        perturbations=[SensorDelay({"steps": steps})])
                 out[name, steps] = (r.forward_m, r.lateral_m, r.fall_time_s)
     assert out["sine", 0] == out["sine", 20]
     assert out["cpg", 0] != out["cpg", 20]

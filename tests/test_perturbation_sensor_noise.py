@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from locoframe.experiments.episode import hold, place_standing, run_episode
+from locoframe.run import hold, place_standing, run
 from locoframe.experiments.stability import pushed_walk
 from locoframe.perturbations.sensor_noise import SensorNoise
 from locoframe.sensors import RobotSensors
@@ -40,7 +40,7 @@ def test_open_loop_runs_are_the_same_bits_with_noise() -> None:
     noisy = {**SPEC, "fixed": {"sensor-noise": {"sd": 0.2}}}
     with Session("mujoco", "hoap2") as s:
         for step_loop in (True, False):
-            job = {"k": 0, "r": 1, "force": 6.0, "step_loop": step_loop}
+            job = {"k": 0, "r": 1, "force": 6.0, "stepping": "step" if step_loop else None}
             a, sa = pushed_walk(s, {**job, "spec": SPEC})
             b, sb = pushed_walk(s, {**job, "spec": noisy})
             assert a == b
@@ -54,6 +54,6 @@ def test_load_feedback_reads_the_noise() -> None:
         out = []
         for sd in (0.0, 0.05):
             ctrl = make_controller("cpg", s.robot, gait, {"feedback_gains": (0.01, 0.01)})
-            out.append(run_episode(s.backend, s.robot, ctrl, duration_s=3.0, seed=2,
-                                   perturbations=[SensorNoise({"sd": sd})]))
+            out.append(run(s.backend, s.robot, ctrl, duration_s=3.0, seed=2,
+                           perturbations=[SensorNoise({"sd": sd})]))
     assert (out[0].forward_m, out[0].lateral_m) != (out[1].forward_m, out[1].lateral_m)

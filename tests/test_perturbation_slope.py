@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.perturbations.slope import Slope
 from locoframe.session import Session, make_controller, resolve_gait
 from locoframe.world import GRAVITY, World
@@ -28,7 +28,7 @@ def test_the_imu_reads_the_incline_standing_on_it() -> None:
     """Standing (nearly still) on a 3° uphill incline, the accelerometer reads −g of the
     incline's world in the torso's axes, R^T (−g), not the flat world's R^T (0, 0, g): they
     differ by 2 g sin(1.5°) = 0.51 m/s²."""
-    from locoframe.experiments.episode import hold, place_standing
+    from locoframe.run import hold, place_standing
     from locoframe.rotations import quat_to_matrix
     from locoframe.sensors import RobotSensors
 
@@ -55,6 +55,6 @@ def test_uphill_is_harder_than_flat() -> None:
         out = []
         for deg in (0.0, 3.0):
             ctrl = make_controller("sine", s.robot, gait, {})
-            out.append(run_episode(s.backend, s.robot, ctrl, duration_s=6.0, seed=1,
-                                   perturbations=[Slope({"angle_deg": deg})]))
+            out.append(run(s.backend, s.robot, ctrl, duration_s=6.0, seed=1,
+                           perturbations=[Slope({"angle_deg": deg})]))
     assert out[1].fell or out[1].forward_m < out[0].forward_m

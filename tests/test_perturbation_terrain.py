@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from locoframe.experiments.episode import place_standing
+from locoframe.run import place_standing
 from locoframe.perturbations.terrain import Terrain
 from locoframe.session import Session
 from locoframe.world import Box, World

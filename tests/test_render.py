@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder, RenderOptions, load_recording
 from locoframe.render.camera import Camera, CameraSpec
@@ -51,8 +51,8 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
     with Session(BACKENDS[0], "hoap2") as s:
         _, sine = resolve_gait(s.robot, None)
         recorder = PoseRecorder(s.robot, s.backend, fps=30)
-        run_episode(s.backend, s.robot, make_controller("sine", s.robot, sine),
-                    duration_s=0.5, seed=0, settle_s=0.2, observers=[recorder])
+        run(s.backend, s.robot, make_controller("sine", s.robot, sine),
+            duration_s=0.5, seed=0, settle_s=0.2, observers=[recorder])
         rec = recorder.recording()
     rec.save(folder / "poses.npz")
     return folder, rec

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from locoframe.controller import Observation
-from locoframe.experiments.episode import hold, place_standing
+from locoframe.run import hold, place_standing
 from locoframe.registry import get_registry
 from locoframe.sensors import RobotSensors
 
@@ -72,7 +72,7 @@ def test_cheap_foot_contacts_equal_the_full_decode_during_a_walk(backend_name, h
     (same points, normal force = force · normal), and the per-step sensor loads = the reference
     :func:`sensor_loads` on the full decode."""
     from locoframe.analysis.load_sensors import sensor_loads
-    from locoframe.experiments.episode import run_episode
+    from locoframe.run import run
     from locoframe.perturbations.push import RandomPush
     from locoframe.session import make_controller, resolve_gait
 
@@ -110,7 +110,7 @@ def test_cheap_foot_contacts_equal_the_full_decode_during_a_walk(backend_name, h
 
     _, gait = resolve_gait(hoap2, None)
     push = RandomPush({"force_n": 3.0, "start_s": 0.2, "pause_s": (0.0, 0.3)})
-    run_episode(backend, hoap2, make_controller("sine", hoap2, gait), duration_s=1.5, seed=3,
-                perturbations=[push], observers=[Compare()])
+    run(backend, hoap2, make_controller("sine", hoap2, gait), duration_s=1.5, seed=3,
+        perturbations=[push], observers=[Compare()])
     backend.close()
     assert seen["steps"] == 1500 and seen["contacts"] > 1500  # the feet did touch the ground

@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from locoframe import cli
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.experiments.stand import run_stand
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder
@@ -181,8 +181,8 @@ def recording(tmp_path_factory) -> dict[str, np.ndarray]:
     with Session("mujoco", "hoap2") as s:
         _, sine = resolve_gait(s.robot, None)
         recorder = PoseRecorder(s.robot, s.backend, fps=30)
-        run_episode(s.backend, s.robot, make_controller("sine", s.robot, sine),
-                    duration_s=0.2, seed=0, settle_s=0.1, observers=[recorder])
+        run(s.backend, s.robot, make_controller("sine", s.robot, sine),
+            duration_s=0.2, seed=0, settle_s=0.1, observers=[recorder])
         recorder.recording().save(path)
     with np.load(path) as data:
         return dict(data)

@@ -269,7 +269,7 @@ def test_sweep_records_poses_for_rendering_afterwards(tmp_path) -> None:
     in the step loop (the sweep runs it through the open-loop runner), rendered afterwards."""
     from locoframe.controllers.sine import SineController
     from locoframe.execution import run_seed
-    from locoframe.experiments.episode import run_episode
+    from locoframe.run import run
     from locoframe.render import PoseRecorder, load_recording
     from locoframe.session import Session, resolve_gait
 
@@ -290,9 +290,9 @@ def test_sweep_records_poses_for_rendering_afterwards(tmp_path) -> None:
             assert rec.meta["force_n"] == r["force_n"] and rec.meta["gait"] == name
             ref = PoseRecorder(s.robot, s.backend)
             push = RandomPush({"force_n": r["force_n"], "start_s": 1.0})
-            run_episode(s.backend, s.robot, SineController({"gait": gait}),
-                        duration_s=r["sim_time_s"], seed=run_seed(0, r["force_index"], r["run"]),
-                        perturbations=[push], observers=[ref])
+            run(s.backend, s.robot, SineController({"gait": gait}),
+                duration_s=r["sim_time_s"], seed=run_seed(0, r["force_index"], r["run"]),
+                perturbations=[push], observers=[ref])
             want = ref.recording()
             for key in ("base_pos", "q", "cop", "push_force"):
                 np.testing.assert_array_equal(getattr(rec, key), getattr(want, key)[:len(rec)])

@@ -13,7 +13,7 @@ from locoframe.cli import run as cli_run
 from locoframe.config import load_toml
 from locoframe.controllers.cpg import CpgController
 from locoframe.errors import ConfigError
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.experiments.gait_search import run_search
 from locoframe.experiments.startup import (
     DEFAULT,
@@ -96,10 +96,10 @@ def test_fitness_is_the_mean_over_the_postures_of_their_walks(session) -> None:
     res = evaluate_startup(session, {"x": list(X), "gait": None, "horizon_s": 1.5, "seed": 0})
     gait = resolve_gait(robot, None)[1]
     scores = []
-    for (name, posture), run in zip(postures(robot), res["postures"], strict=True):
-        want = run_episode(backend, robot, StartupController(gait, posture, cpg_params(X)),
-                           duration_s=RAMP_S + 1.5, seed=0)  # the step loop
-        assert run["posture"] == name and run["forward_m"] == want.forward_m
+    for (name, posture), got in zip(postures(robot), res["postures"], strict=True):
+        want = run(backend, robot, StartupController(gait, posture, cpg_params(X)),
+                   duration_s=RAMP_S + 1.5, seed=0, stepping="step")
+        assert got["posture"] == name and got["forward_m"] == want.forward_m
         scores.append(max(want.forward_m, 0.0) * want.sim_time_s / (RAMP_S + 1.5))
     assert res["fitness"] == pytest.approx(np.mean(scores), rel=1e-12)
 

@@ -7,7 +7,7 @@ import pytest
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import load_gait
-from locoframe.experiments.open_loop import run_unobserved
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
 from locoframe.session import load_backend
@@ -36,8 +36,8 @@ def test_it_stands_with_velocity_limited_servos_and_falls_with_pd() -> None:
     out = {}
     for servo in ("velocity-limited", "pd"):
         b = load_backend("dart", robot, {"servo": servo})
-        out[servo] = run_unobserved(b, robot, SineController({"gait": gait}), duration_s=5.0,
-                                    seed=0)
+        out[servo] = run(b, robot, SineController({"gait": gait}), duration_s=5.0,
+                         seed=0)
         b.close()
     assert not out["velocity-limited"].fell and out["velocity-limited"].forward_m > 0
     assert out["pd"].fell

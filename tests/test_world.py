@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from locoframe.errors import ConfigError
-from locoframe.experiments.episode import hold, place_standing, run_episode
+from locoframe.run import hold, place_standing, run
 from locoframe.perturbations.push import RandomPush
 from locoframe.perturbations.slope import Slope
 from locoframe.physics import fri, ground_com, residuals, zmp
@@ -126,8 +126,8 @@ def test_a_perturbed_world_is_undone_for_the_next_run(engine) -> None:
 
         def walk(perts):
             ctrl = make_controller("sine", s.robot, gait, {})
-            return run_episode(s.backend, s.robot, ctrl, duration_s=1.5, seed=4,
-                               perturbations=perts)
+            return run(s.backend, s.robot, ctrl, duration_s=1.5, seed=4,
+                       perturbations=perts)
 
         push = {"force_n": 5.0, "start_s": 0.2}
         a = walk([RandomPush(push)])

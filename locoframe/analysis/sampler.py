@@ -30,6 +30,7 @@ from locoframe.analysis.poincare import SECTIONS, WRAP_DROP, SectionDetector
 from locoframe.backend import CONTACTS, Backend
 from locoframe.controller import Controller
 from locoframe.indicator import Indicator
+from locoframe.observer import Needs, Observer
 from locoframe.robot import Robot
 
 
@@ -104,8 +105,11 @@ class ContactWindow:
         return len({b for _, b in h[lo:hi]}) > 1
 
 
-class PoincareSampler:
-    """Samples ``indicators`` at the Poincaré sections after ``start_s``."""
+class PoincareSampler(Observer):
+    """Samples ``indicators`` at the Poincaré sections after ``start_s``. It plans its steps
+    from the controller's phase and counts its quiet steps (:class:`~locoframe.observer.Needs`)."""
+
+    needs = Needs(plan=True, phase=True, quiet=True)
 
     def __init__(self, robot: Robot, backend: Backend, indicators: Sequence[Indicator], *,
                  start_s: float = 5.0, max_cycles: int | None = None,
@@ -146,12 +150,12 @@ class PoincareSampler:
             backend.prepare_snapshot()
 
     def plan(self, t: float, controller: Controller) -> bool | str | None:
-        """``before_step`` without the backend, for :func:`~locoframe.experiments.open_loop.
-        run_open_loop`: True if the coming step must run in the step loop (a sample; it then
-        gets ``before_step_planned`` and ``on_step``), :data:`CONTACTS` for a step of a
-        contact window (only the contacts after it: ``contacts_step``, then ``on_contacts``
-        once they are known; or the step-loop calls), False for neither (``skip_step``), None
-        if the phase needs the contacts (no controller phase)."""
+        """``before_step`` without the backend, for the rollout plans (``needs.plan``): True
+        if the coming step must run in the step loop (a sample; it then gets
+        ``before_step_planned`` and ``on_step``), :data:`CONTACTS` for a step of a contact
+        window (only the contacts after it: ``contacts_step``, then ``on_contacts`` once they
+        are known; or the step-loop calls), False for neither (``skip_step``), None if the
+        phase needs the contacts (no controller phase)."""
         s = controller.phase()
         if not math.isfinite(s):
             return None

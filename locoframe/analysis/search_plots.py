@@ -14,6 +14,7 @@ import numpy as np
 from locoframe.backend import Backend
 from locoframe.controller import Controller
 from locoframe.execution.files import write_figure
+from locoframe.observer import Needs, Observer
 from locoframe.robot import Robot
 
 
@@ -31,9 +32,11 @@ def plot_convergence(iterations: list[int], best: list[float], mean: list[float]
     return write_figure(path, fig, dpi=110)
 
 
-class TrajectoryRecorder:
+class TrajectoryRecorder(Observer):
     """Observer: servo targets sent (after the target filter) and angles measured after the
     step, of chosen roles, every ``every`` steps; role convention, for :meth:`plot`."""
+
+    needs = Needs(targets=True)
 
     def __init__(self, robot: Robot, roles: list[str], every: int = 5):
         self.idx = [robot.role_index[r] for r in roles]

@@ -99,6 +99,8 @@ class SineController(Controller):
     name = "sine"
     Params = SineParams
     open_loop = True
+    phase_ahead = True
+    block_targets = True  # open_loop_block
     params: SineParams
 
     def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,

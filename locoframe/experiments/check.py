@@ -1,6 +1,6 @@
 """``check``: the physics identities (docs/physics.md §2) on scripted motions of a robot.
 
-Each scenario is one :func:`~locoframe.experiments.episode.run_episode`: a scripted controller
+Each scenario is one :func:`~locoframe.run.run`: a scripted controller
 (:mod:`locoframe.controllers.scripted`), a perturbation, and an observer that computes the
 residuals of every step. Scenarios (each starts from the standing posture, settled), scaled to
 the robot by :mod:`locoframe.experiments.check_scale` (times k = :func:`time_scale`, 1 for the
@@ -42,11 +42,12 @@ from locoframe.experiments.check_scale import (
     sway_params,
     time_scale,
 )
-from locoframe.experiments.episode import run_episode
+from locoframe.observer import Needs, Observer
 from locoframe.perturbation import Perturbation
 from locoframe.perturbations.push import ConstantPush
 from locoframe.physics import Residuals, residuals
 from locoframe.robot import Robot
+from locoframe.run import run
 
 SCENARIOS = ("static", "sway", "push")
 SETTLE_S = 2.0
@@ -100,9 +101,12 @@ TOLERANCES: tuple[Tolerance, ...] = (
 )
 
 
-class ResidualObserver:
+class ResidualObserver(Observer):
     """Observer: the identity residuals of every step with F_z >= 0.2 M g, for ``window_s``
-    (after the motion has decayed, with ``wait_for_decay``: the static scenario)."""
+    (after the motion has decayed, with ``wait_for_decay``: the static scenario); it ends the
+    run when the window is over (``needs.finishes``)."""
+
+    needs = Needs(finishes=True)
 
     def __init__(self, robot: Robot, *, window_s: float, wait_for_decay: bool = False):
         self.min_fz = 0.2 * robot.mass * GRAVITY
@@ -181,8 +185,8 @@ def run_scenario(backend: Backend, robot: Robot, scenario: str) -> ScenarioRun:
     window = WINDOW_S * k
     observer = ResidualObserver(robot, window_s=window, wait_for_decay=static)
     duration = k * STATIC_SETTLE_S + window + 0.01 if static else window
-    res = run_episode(backend, robot, controller, duration_s=duration, seed=0,
-                      settle_s=settle, perturbations=perturbations, observers=[observer])
+    res = run(backend, robot, controller, duration_s=duration, seed=0,
+              settle_s=settle, perturbations=perturbations, observers=[observer])
     if res.diverged:
         raise SimulationDivergedError(f"check, scenario {scenario!r}: {res.diverged}")
     return ScenarioRun(observer.samples, duration, res.fell,

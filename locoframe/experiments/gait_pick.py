@@ -23,10 +23,10 @@ from locoframe.execution import JobError, RunStore, WorkerSpec, make_executor
 from locoframe.execution.files import read_json, write_atomic
 from locoframe.execution.schemas import Manifest
 from locoframe.experiments.gait_search import gait_text
-from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.records import SearchConfigFile, SearchRecord
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import Session
 from locoframe.toml_text import toml_comment
 
@@ -37,7 +37,7 @@ def walk_vector(session: Session, job: dict[str, Any]) -> dict[str, Any]:
     gait = SineGait.from_vector(job["x"], frequency_hz=job["frequency"],
                                 **robot_gait_defaults(robot))
     ctrl = SineController({"gait": gait})
-    res = run_unobserved(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
+    res = run(backend, robot, ctrl, duration_s=job["duration_s"], seed=job["seed"])
     return {"forward_m": None if res.diverged else res.forward_m, "fell": res.fell,
             "fall_time_s": res.fall_time_s, "failed": res.diverged is not None}
 

@@ -46,11 +46,11 @@ from locoframe.execution import (
 from locoframe.execution.files import read_json, write_atomic
 from locoframe.execution.interrupt import shielded
 from locoframe.execution.schemas import SearchState
-from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.records import SearchRecord
 from locoframe.experiments.resume import robot_inputs, versions
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
+from locoframe.run import run
 from locoframe.session import Session
 from locoframe.spec import engines_record
 from locoframe.toml_text import toml_pair
@@ -135,8 +135,8 @@ def evaluate(session: Session, job: Any) -> dict[str, Any]:
     gait = SineGait.from_vector(x, frequency_hz=frequency, **robot_gait_defaults(robot))
     controller = SineController({"gait": gait})
     # open loop: MuJoCo's rollout where the engine has one (bit-identical, tested), else the loop
-    res = run_unobserved(backend, robot, controller, duration_s=horizon, seed=seed,
-                         chunk_s=0.5)
+    res = run(backend, robot, controller, duration_s=horizon, seed=seed,
+              chunk_s=0.5)
     failed = res.diverged is not None
     if fitness_name == "distance":  # thesis §2.3: distance from the start, end or fall
         fitness = 0.0 if failed else float(np.hypot(res.forward_m, res.lateral_m))

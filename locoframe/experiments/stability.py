@@ -52,8 +52,6 @@ from locoframe.execution import (
     run_seed,
 )
 from locoframe.execution.files import write_atomic, write_table
-from locoframe.experiments.episode import run_episode
-from locoframe.experiments.open_loop import run_open_loop
 from locoframe.experiments.perturbation_sweep import (
     harsher,
     level_unit,
@@ -68,6 +66,7 @@ from locoframe.json_safe import json_safe
 from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 from locoframe.spec import RunSpec, run_spec
 
@@ -76,34 +75,25 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
     """One pushed walk (a job of the execution layer): (record, samples).
 
     ``job``: ``spec`` (the sweep's), ``run`` (its :class:`~locoframe.spec.RunSpec`; built
-    from ``spec`` if absent), ``k``, ``r``, ``force``; ``step_loop: True`` skips the
-    open-loop runner (the benchmark's reference; same results)."""
+    from ``spec`` if absent), ``k``, ``r``, ``force``; ``stepping`` insists on a plan
+    (``"step"``: the benchmark's reference; every plan gives the same results)."""
     spec, k, r, force = job["spec"], job["k"], job["r"], job["force"]
     robot, backend = session.robot, session.backend
-    run: RunSpec = job.get("run") or run_spec(  # a sweep's jobs carry the one it resolved
+    run_: RunSpec = job.get("run") or run_spec(  # a sweep's jobs carry the one it resolved
         backend=backend.name, robot=robot.name, gait=spec["gait"], model=robot,
         controller=spec["controller"], controller_params=spec.get("controller_params"),
         settings=spec.get("settings"))
-    gait_name, gait = run.gait_name, run.gait
-    ctrl = make_controller(run.controller, robot, gait, run.controller_params)
+    gait_name, gait = run_.gait_name, run_.gait
+    ctrl = make_controller(run_.controller, robot, gait, run_.controller_params)
     seed = run_seed(spec["seed"], k, r)
-
-    def observed() -> tuple[PoincareSampler, list[Any], list[Any]]:
-        sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
-                                  start_s=spec["start_s"], max_cycles=spec["cycles"])
-        extra = [PoseRecorder(robot, backend)] if spec.get("record_poses") else []
-        return sampler, run_perturbations(spec, force), extra
-
-    # open loop on MuJoCo: the rollout between the samples (bit-identical to the step loop,
-    # tested); anything else, or a run it cannot take, through the step loop afresh
-    sampler, perts, extra = observed()
-    res = None if job.get("step_loop") else run_open_loop(
-        backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed, perturbations=perts,
-        observers=[sampler, *extra])
-    if res is None:
-        sampler, perts, extra = observed()
-        res = run_episode(backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed,
-                          perturbations=perts, observers=[sampler, *extra])
+    sampler = PoincareSampler(robot, backend, make_indicators(spec["indicators"]),
+                              start_s=spec["start_s"], max_cycles=spec["cycles"])
+    extra = [PoseRecorder(robot, backend)] if spec.get("record_poses") else []
+    perts = run_perturbations(spec, force)
+    # planned once from what the parts declare (docs/architecture.md §4): on MuJoCo an open-loop
+    # gait runs through the engine's rollout between the samples
+    res = run(backend, robot, ctrl, duration_s=spec["duration_s"], seed=seed,
+              perturbations=perts, observers=[sampler, *extra], stepping=job.get("stepping"))
     if extra and job.get("poses_to"):  # beside the run's record (docs/stability.md §1)
         extra[0].recording(fall_time_s=res.fall_time_s if res.fell else None,
                            meta={"gait": gait_name, "force_n": force, "seed": seed}
@@ -124,7 +114,7 @@ def pushed_walk(session: Session, job: dict[str, Any]) -> tuple[dict[str, Any], 
                   fell=None if failed else summary["fell"], fall_time_s=summary["fall_time_s"],
                   start_s=spec["start_s"], frequency_hz=gait.frequency_hz,
                   cycles=spec["cycles"]),
-              "gait_frequency_hz": gait.frequency_hz,
+              "gait_frequency_hz": gait.frequency_hz, "plan": summary["plan"],
               "pushes": len(pushes),
               "push_s": sum(min(e["duration_s"], end - e["t_s"]) for e in pushes)}
     if "error" in summary:

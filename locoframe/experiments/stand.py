@@ -1,6 +1,6 @@
 """``stand``: hold the standing posture and report the static balance (JSON contract keys).
 
-One :func:`~locoframe.experiments.episode.run_episode` with the :class:`HoldPosture` controller;
+One :func:`~locoframe.run.run` with the :class:`HoldPosture` controller;
 an observer averages forces and points over the last half second.
 """
 
@@ -11,9 +11,9 @@ import numpy as np
 from locoframe.backend import GRAVITY, Backend
 from locoframe.controller import Controller
 from locoframe.controllers.scripted import HoldPosture
-from locoframe.experiments.episode import has_fallen, run_episode
 from locoframe.physics import com, cop, zmp
 from locoframe.robot import Robot
+from locoframe.run import has_fallen, run
 from locoframe.session import Session
 
 AVERAGE_S = 0.5  # forces and points are averaged over the last half second
@@ -60,8 +60,8 @@ def run_stand(backend: Backend, robot: Robot, *, duration_s: float = 3.0) -> dic
     n_avg = max(1, round(min(AVERAGE_S, duration_s) / backend.dt))
     avg = StandAverages(from_s=(round(duration_s / backend.dt) - n_avg) * backend.dt
                         - backend.dt / 2)
-    res = run_episode(backend, robot, HoldPosture(), duration_s=duration_s, seed=0,
-                      settle_s=0.0, observers=[avg])
+    res = run(backend, robot, HoldPosture(), duration_s=duration_s, seed=0,
+              settle_s=0.0, observers=[avg])
     out = {"backend": backend.name, "robot": robot.name}
     if res.diverged:
         return out | {"failed": True, "error": res.diverged, "fell": True}

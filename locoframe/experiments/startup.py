@@ -29,8 +29,8 @@ from locoframe.controller import Controller, Observation
 from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError
-from locoframe.experiments.open_loop import run_unobserved
 from locoframe.robot import Robot
+from locoframe.run import run
 from locoframe.session import Session, resolve_gait
 
 GROUPS = ("lateral", "hip_pitch", "knee", "ankle_pitch")  # Table 4.2's column order
@@ -119,7 +119,7 @@ def evaluate_startup(session: Session, job: dict[str, Any]) -> dict[str, Any]:
     runs, scores = [], []
     for name, posture in postures(robot):
         ctrl = StartupController(gait, posture, params)
-        res = run_unobserved(backend, robot, ctrl, duration_s=horizon, seed=job["seed"])
+        res = run(backend, robot, ctrl, duration_s=horizon, seed=job["seed"])
         failed = res.diverged is not None
         scores.append(0.0 if failed else max(res.forward_m, 0.0) * res.sim_time_s / horizon)
         runs.append({"posture": name, "forward_m": None if failed else res.forward_m,

@@ -10,12 +10,12 @@ from locoframe.analysis.sampler import PoincareSampler
 from locoframe.analysis.search_plots import TrajectoryRecorder
 from locoframe.backend import Backend
 from locoframe.controller import Controller
-from locoframe.experiments.episode import EpisodeResult, Observer, run_episode
-from locoframe.experiments.open_loop import run_unobserved
 from locoframe.experiments.record import write_run
+from locoframe.observer import Observer
 from locoframe.perturbation import Perturbation
 from locoframe.render.recording import DEFAULT_FPS, PoseRecorder, Recording, finish_recording
 from locoframe.robot import Robot
+from locoframe.run import EpisodeResult, run
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 
 
@@ -23,14 +23,10 @@ def run_walk(backend: Backend, robot: Robot, controller: Controller, *, gait: st
              duration_s: float = 20.0, seed: int = 0,
              perturbations: Sequence[Perturbation] = (),
              observers: Sequence[Observer] = ()) -> dict:
-    """Walk for ``duration_s`` (controller time, after settling) and summarise. An open-loop
-    walk with nothing observed or pushed runs through the backend's rollout where it has one
-    (MuJoCo; :func:`~locoframe.experiments.open_loop.run_unobserved`, the same result)."""
-    if not perturbations and not observers:
-        res = run_unobserved(backend, robot, controller, duration_s=duration_s, seed=seed)
-    else:
-        res = run_episode(backend, robot, controller, duration_s=duration_s, seed=seed,
-                          perturbations=perturbations, observers=observers)
+    """Walk for ``duration_s`` (controller time, after settling) and summarise, on the plan
+    its parts allow (:func:`locoframe.run.plan_run`; every plan gives the same result)."""
+    res = run(backend, robot, controller, duration_s=duration_s, seed=seed,
+              perturbations=perturbations, observers=observers)
     return walk_summary(res, backend, robot, controller, gait=gait)
 
 
@@ -43,6 +39,7 @@ def walk_summary(res: EpisodeResult, backend: Backend, robot: Robot, controller:
         "fall_time_s": res.fall_time_s, "distance_m": res.distance_m,
         "forward_m": res.forward_m, "lateral_m": res.lateral_m, "steps": res.steps,
         "wall_time_s": res.wall_time_s, "steps_per_second": res.steps_per_second,
+        "plan": res.plan.stepping if res.plan is not None else None,
     }
     if res.diverged:  # a failed run: no numbers that could be mistaken for results
         out.update(error=res.diverged, failed=True, distance_m=None, forward_m=None,

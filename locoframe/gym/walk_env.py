@@ -1,10 +1,10 @@
 """``locoframe/Walk-v0``: a biped walking on any engine, as a Gymnasium environment.
 
 One env step is ``control_dt`` of simulated time (default 0.02 s: 20 physics steps at the
-default 1 ms), each physics step exactly the body of the episode loop
-(:func:`locoframe.experiments.episode.run_episode`): controller (residual mode), target filter,
-pushes, step, fall check. With a zero residual the env walks the same walk as
-``locoframe walk`` with the same seed, step for step (tests/test_gym.py).
+default 1 ms) of the run's episode (:class:`locoframe.run.Episode`, its ``step`` plan): the
+env's controller gives the agent's targets (residual mode: the gait's plus the residual), then
+the target filter, pushes, step, fall check. With a zero residual the env walks the same walk
+as ``locoframe walk`` with the same seed, step for step (tests/test_gym.py).
 
 Action (``Box(-1, 1, (n,), float32)``, n = the robot's roles in role order):
 
@@ -26,7 +26,7 @@ Reward, per env step (weights in :class:`RewardWeights`):
 root's displacement along the initial heading over the step divided by ``control_dt`` (m/s).
 ``info["reward_terms"]`` has each term.
 
-Termination: the robot's fall criterion (:class:`~locoframe.experiments.episode.FallCheck`,
+Termination: the robot's fall criterion (:class:`~locoframe.run.FallCheck`,
 checked after every physics step), the engine diverging, or an action with a NaN or Inf entry
 (not stepped: the engine never sees it); the last two set ``info["diverged"]`` (the reason)
 and pay the fall term, the action term counting a non-finite entry as |a| = 1, so the reward
@@ -43,8 +43,8 @@ one costs 0.5 to 1 ms, a quarter to a half of an env step's physics on MuJoCo
 (``benchmarks/bench_gym.py``).
 
 Seeding follows Gymnasium: ``reset(seed=s)`` seeds ``self.np_random``; each reset draws an
-episode seed from it, and the episode is :func:`run_episode`'s with that seed (controller and
-perturbation generators spawned from it the same way).
+episode seed from it, and the episode is :func:`locoframe.run.run`'s with that seed
+(controller and perturbation generators spawned from it the same way).
 
 ``render_mode="rgb_array"``: :class:`~locoframe.render.video.LiveRenderer` (the default
 renderer, the same picture as ``walk --video``), ``render_size`` pixels.
@@ -65,16 +65,17 @@ from locoframe.analysis.support_polygon import signed_distances, support_polygon
 from locoframe.backend import GRAVITY
 from locoframe.backend_core import MAX_ROOT_SPEED, MAX_SPEED
 from locoframe.config import validate
-from locoframe.controller import Observation
-from locoframe.errors import ConfigError, SimulationDivergedError
-from locoframe.experiments.episode import FallCheck, hold, place_standing
+from locoframe.controller import Controller, Observation
+from locoframe.errors import ConfigError
 from locoframe.indicators.points import LOAD_FRACTION
+from locoframe.observer import Observer
 from locoframe.perturbation import Perturbation
 from locoframe.registry import get_registry
 from locoframe.render.recording import frame_row, point_indicators, recording_from_rows
+from locoframe.robot import Robot
 from locoframe.rotations import yaw
+from locoframe.run import Episode, place_standing
 from locoframe.sensors import RobotSensors
-from locoframe.servo import TargetFilter
 from locoframe.session import Session, make_controller, resolve_gait
 
 #: Observation bounds per block (low, high): beyond them a reading is clipped. Joint speeds
@@ -136,6 +137,51 @@ def _perturbations(spec: Any) -> list[Perturbation]:
         return [reg.get("perturbations", spec["name"])(params)]
     raise ConfigError(f"perturbation {spec!r}: expected a name, {{'name': ..., params}}, a "
                       "Perturbation or a list of them", field="perturbation")
+
+
+class AgentTargets(Controller):
+    """The env's controller, closed loop: the agent's role targets ``role`` (set before each
+    env step), or in residual mode the gait controller's targets plus ``residual``."""
+
+    name = "agent"
+
+    def __init__(self, gait: Controller | None):
+        super().__init__({})
+        self.gait = gait
+        self.role: np.ndarray | None = None
+        self.residual: np.ndarray | None = None
+
+    def reset(self, robot: Robot, rng: np.random.Generator, *, dt: float,
+              q0: np.ndarray) -> None:
+        """Reset the gait controller (residual mode)."""
+        self._buf = np.empty(len(robot.roles))
+        if self.gait is not None:
+            self.gait.reset(robot, rng, dt=dt, q0=q0)
+
+    def step(self, t: float, obs: Observation) -> np.ndarray:
+        """The agent's targets, or the gait's plus the residual."""
+        if self.gait is None:
+            return self.role  # type: ignore[return-value] - set by the env before stepping
+        return np.add(self.gait.step(t, obs), self.residual, out=self._buf)
+
+    def state(self) -> dict[str, float]:
+        """The gait controller's state (residual mode)."""
+        return self.gait.state() if self.gait is not None else {}
+
+    def phase(self) -> float:
+        """The gait controller's phase (residual mode), else NaN."""
+        return self.gait.phase() if self.gait is not None else math.nan
+
+
+class _SnapshotAt(Observer):
+    """Prepares the snapshot of the physics step that starts at controller time ``at``."""
+
+    at = -1.0
+
+    def before_step(self, t: float, backend: Any, controller: Controller) -> None:
+        """Prepare the snapshot of the chosen step."""
+        if t == self.at:
+            backend.prepare_snapshot()
 
 
 class WalkEnv(gym.Env):
@@ -205,7 +251,6 @@ class WalkEnv(gym.Env):
             + [f"imu.gyro.{c}" for c in "xyz"] + [f"imu.accel.{c}" for c in "xyz"])
         self._indicators = point_indicators(r, b.body_names)
         self._f_min = LOAD_FRACTION * r.mass * GRAVITY
-        self._fallen = FallCheck(r)
         self._renderer = None
         self._render_size = render_size
         self._k = 0
@@ -220,34 +265,20 @@ class WalkEnv(gym.Env):
         super().reset(seed=seed)
         episode_seed = int(self.np_random.integers(2**63 - 1))
         r, b = self.robot, self.backend
-        rng = np.random.default_rng(episode_seed)
-        ctrl_rng, *pert_rngs = rng.spawn(1 + len(self.perturbations))
         self.diverged: str | None = None
-        world = b.base_world
-        for p, g in zip(self.perturbations, pert_rngs, strict=True):
-            world = p.world(world, g, r)
-        b.set_world(world)  # the ground perturbations make (docs/physics.md §5)
-        try:
-            place_standing(b, r)
-            hold(b, r.standing_joints, self.settle_s)
-        except SimulationDivergedError as exc:  # nothing to walk from
-            raise ConfigError(f"the robot does not stand on {b.name}: {exc}") from exc
-        q_start = b.joint_state()[0]
-        if self.controller is not None:
-            self.controller.reset(r, ctrl_rng, dt=self.dt, q0=r.sign * q_start)
-        for p, g in zip(self.perturbations, pert_rngs, strict=True):
-            p.reset(g, b, r)
-        self._start, quat0 = b.base_pose()
+        self._agent = AgentTargets(self.controller)
+        self._snap = _SnapshotAt()
+        observers = [self._snap] if self.indicator_every > 0 or self.render_mode else []
+        self._episode = Episode(b, r, self._agent, perturbations=self.perturbations,
+                                observers=observers)
+        failed = self._episode.start(seed=episode_seed, settle_s=self.settle_s)
+        if failed is not None:  # nothing to walk from
+            raise ConfigError(f"the robot does not stand on {b.name}: {failed.diverged}")
+        self._start, quat0 = self._episode.start_pose
         self._start = self._start.copy()
         heading = yaw(quat0)
         self._cos, self._sin = math.cos(heading), math.sin(heading)
-        sensors = RobotSensors(b, r)
-        for p in self.perturbations:
-            sensors = p.sensors(sensors)
-        self._obs = Observation(sensors)  # the controller's view (perturbed sensors)
         self._sensors = RobotSensors(b, r)  # the policy's view (its own IMU differencing)
-        self._targets = TargetFilter(r, self.dt, q_start)
-        self._buf = np.empty(len(r.roles))
         self._k = 0
         self._env_steps = 0
         self._done = False
@@ -272,40 +303,27 @@ class WalkEnv(gym.Env):
                              "step was not taken")
             a[bad] = 1.0  # the action term counts them at the bound, |a| = 1
         np.minimum(np.maximum(a, -1.0, out=a), 1.0, out=a)  # np.clip without its wrapper
-        b, ctrl = self.backend, self.controller
-        ctrl_step = ctrl.step if ctrl is not None else None
-        obs, targets, perts = self._obs, self._targets, self.perturbations
-        set_targets, step, base_pose = b.set_targets, b.step, b.base_pose
-        fallen, dt = self._fallen, self.dt
-        residual = self.residual_scale * self._half * a if ctrl is not None else None
-        role = None if ctrl is not None else self._mid + self._half * a
+        b, agent, perts, dt = self.backend, self._agent, self.perturbations, self.dt
+        if self.controller is not None:
+            agent.residual = self.residual_scale * self._half * a
+        else:
+            agent.role = self._mid + self._half * a
         self._env_steps += 1
         every = self.indicator_every
         measure = every > 0 and self._env_steps % every == 0
         snap_at = self.frame_skip - 1 if (measure or self.render_mode) else -1
-        buf = self._buf
+        self._snap.at = (self._k + snap_at) * dt if snap_at >= 0 else -1.0
         fell = False
         k = self._k
-        try:
-            for i in range(self.frame_skip if self.diverged is None else 0):  # run_episode's
-                t = k * dt
-                obs.advance(t)
-                if ctrl_step is not None:
-                    set_targets(targets(np.add(ctrl_step(t, obs), residual, out=buf)))
-                else:
-                    set_targets(targets(role))
-                for p in perts:
-                    p.apply(t, b)
-                if i == snap_at:
-                    b.prepare_snapshot()
-                step()
-                k += 1
-                pos, quat = base_pose()
-                if fallen(pos, quat):
-                    fell = True
-                    break
-        except SimulationDivergedError as exc:
-            self.diverged = str(exc)
+        if self.diverged is None:
+            ep = self._episode
+            ep.steps(self.frame_skip)
+            fell = ep.fell_at is not None
+            if ep.diverged is not None:
+                self.diverged = ep.diverged
+                k = ep.k - 1  # the diverged step is not taken
+            else:
+                k = ep.k
         steps = k - self._k
         self._k = k
         self._row = None
@@ -318,7 +336,7 @@ class WalkEnv(gym.Env):
         if diverged:
             v_forward = 0.0
         else:
-            d = base_pose()[0][:2] - self._start[:2]
+            d = b.base_pose()[0][:2] - self._start[:2]
             forward = self._cos * d[0] + self._sin * d[1]
             self._lateral = -self._sin * d[0] + self._cos * d[1]
             v_forward = (forward - self._forward) / (steps * dt) if steps else 0.0

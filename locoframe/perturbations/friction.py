@@ -27,6 +27,7 @@ class Friction(Perturbation):
     """The floor's Coulomb friction coefficient μ for the whole run; level: μ (no unit)."""
 
     name = "friction"
+    ahead = "none"  # apply does nothing to the engine
     level = "mu"
     unit = "mu"
     harsher = -1  # the lower μ, the harder to walk

@@ -45,6 +45,12 @@ class RandomPush(Perturbation):
     Params = PushParams
     params: PushParams
 
+    @property
+    def ahead(self) -> str:  # type: ignore[override]
+        """Horizontal pushes are drawn ahead in blocks; perpendicular ones read the torso's
+        orientation from the engine."""
+        return "blocks" if self.params.direction == "horizontal" else "engine"
+
     def reset(self, rng: np.random.Generator, backend: Backend, robot: Robot) -> None:
         """Draw the first pause; pushes act on the torso link."""
         self._rng = rng
@@ -82,11 +88,9 @@ class RandomPush(Perturbation):
 
     def apply_block(self, ts: np.ndarray, forces: np.ndarray) -> bool:
         """:meth:`apply` at each of the ascending times ``ts`` (m,) at once, adding the COM
-        forces into ``forces`` (m, nb, 3): the same draws, log and sums. False (and nothing
-        done) for pushes whose direction needs the backend (``perpendicular``)."""
+        forces into ``forces`` (m, nb, 3): the same draws, log and sums (horizontal pushes:
+        ``ahead`` is ``"blocks"``); True."""
         p = self.params
-        if p.direction != "horizontal":
-            return False
         i, m = int(np.searchsorted(ts, p.start_s, "left")), len(ts)  # first t >= start_s
         while i < m:
             j = max(i, int(np.searchsorted(ts, self._until, "left")))  # first t >= until
@@ -113,6 +117,7 @@ class ConstantPush(Perturbation):
     """The same force on the torso COM at every step (the ``check`` experiment's push)."""
 
     name = "constant-push"
+    ahead = "forces"
     Params = ConstantPushParams
     params: ConstantPushParams
 

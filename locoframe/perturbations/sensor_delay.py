@@ -33,6 +33,7 @@ class SensorDelay(Perturbation):
     """The controller's readings ``steps`` physics steps late; level: steps."""
 
     name = "sensor-delay"
+    ahead = "none"  # apply does nothing to the engine
     level = "steps"
     unit = "steps"
     Params = SensorDelayParams

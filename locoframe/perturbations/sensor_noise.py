@@ -42,6 +42,7 @@ class SensorNoise(Perturbation):
     """Gaussian noise on the controller's readings; level: sd / nominal range (no unit)."""
 
     name = "sensor-noise"
+    ahead = "none"  # apply does nothing to the engine
     level = "sd"
     unit = "fraction of range"
     Params = SensorNoiseParams

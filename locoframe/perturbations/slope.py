@@ -30,6 +30,7 @@ class Slope(Perturbation):
     """An incline of ``angle_deg`` degrees for the whole run; level: degrees."""
 
     name = "slope"
+    ahead = "none"  # apply does nothing to the engine
     level = "angle_deg"
     unit = "deg"
     Params = SlopeParams

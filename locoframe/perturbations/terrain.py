@@ -34,6 +34,7 @@ class Terrain(Perturbation):
     """Random static boxes ahead of the robot; level: their height, m."""
 
     name = "terrain"
+    ahead = "none"  # apply does nothing to the engine
     level = "height_m"
     unit = "m"
     Params = TerrainParams

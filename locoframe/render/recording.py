@@ -27,6 +27,7 @@ from locoframe.controller import Controller
 from locoframe.errors import ConfigError
 from locoframe.execution.files import write_atomic
 from locoframe.indicators.points import CMP, LOAD_FRACTION, ZMP, CoPContacts
+from locoframe.observer import Needs, Observer
 from locoframe.physics import com
 from locoframe.render.recording_check import FORMAT, SHAPES, read_recording_file
 from locoframe.robot import Robot
@@ -107,12 +108,15 @@ def load_recording(path: str | Path) -> Recording:
     return Recording(meta=meta, fall_time_s=meta.get("fall_time_s"), **arrays)
 
 
-class PoseRecorder:
-    """Episode observer: one frame every ``1 / fps`` simulated seconds, from step 0 on.
+class PoseRecorder(Observer):
+    """Episode observer: one frame every ``1 / fps`` simulated seconds, from step 0 on; it
+    plans its steps and counts its quiet ones (:class:`~locoframe.observer.Needs`).
 
     ``overlays=False`` reads only the root pose and joint angles (no snapshot): enough to show
     the robot, not the CoP/ZMP/CMP, support polygon or pushes.
     """
+
+    needs = Needs(plan=True, quiet=True)
 
     def __init__(self, robot: Robot, backend: Backend, *, fps: float = DEFAULT_FPS,
                  overlays: bool = True):
@@ -140,7 +144,7 @@ class PoseRecorder:
             backend.prepare_snapshot()
 
     def plan(self, t: float, controller: Controller) -> bool:
-        """``before_step`` without the backend (open-loop runner): is this a frame step?"""
+        """``before_step`` without the backend (the rollout plans): is this a frame step?"""
         self._due = self._k(t) >= self._next_k
         return self._due
 

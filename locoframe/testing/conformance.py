@@ -33,7 +33,7 @@ from locoframe.backend import GRAVITY, Backend, Snapshot
 from locoframe.controllers.sine import SineController
 from locoframe.experiments.check import run_check
 from locoframe.experiments.check_scale import time_scale
-from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing, run_episode
+from locoframe.run import IDENTITY_QUAT, hold, place_standing, run
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com
 from locoframe.registry import get_registry
@@ -111,10 +111,10 @@ class BackendConformance(WorldConformance, VelocityServoChecks):
         probe = WalkProbe(robot, backend, stride=max(1, round(time_scale(robot))))
         push = RandomPush({"force_n": walk_push_n(robot), "start_s": 0.5, "pause_s": (0.0, 0.3)})
         probe.duration_s = walk_s = WALK_S * time_scale(robot)
-        probe.result = run_episode(backend, robot,
-                                   SineController({"gait": walk_gait(robot, cls.walk_gait_name)}),
-                                   duration_s=walk_s, seed=3, perturbations=[push],
-                                   observers=[probe])
+        probe.result = run(backend, robot,
+                           SineController({"gait": walk_gait(robot, cls.walk_gait_name)}),
+                           duration_s=walk_s, seed=3, perturbations=[push],
+                           observers=[probe])
         return probe
 
     # -- loading -------------------------------------------------------------------------

@@ -35,7 +35,7 @@ from locoframe.experiments.check import (
     evaluate,
 )
 from locoframe.experiments.check_scale import time_scale
-from locoframe.experiments.episode import hold, place_standing, run_episode
+from locoframe.run import hold, place_standing, run
 from locoframe.perturbations.slope import Slope
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
@@ -70,11 +70,11 @@ def incline_static(backend: Backend, robot: Robot, angle_deg: float) -> dict[str
     k = time_scale(robot)
     window = WINDOW_S * k
     observer = ResidualObserver(robot, window_s=window, wait_for_decay=True)
-    res = run_episode(backend, robot, HoldPosture(), duration_s=k * STATIC_SETTLE_S + window,
-                      seed=0, settle_s=0.0, perturbations=[Slope({"angle_deg": angle_deg})],
-                      observers=[observer])
-    run = ScenarioRun(observer.samples, 0.0, res.fell, None, observer.settled_s)
-    return {t.name: evaluate(t, run) for t in TOLERANCES if t.scenario == "static"}
+    res = run(backend, robot, HoldPosture(), duration_s=k * STATIC_SETTLE_S + window,
+              seed=0, settle_s=0.0, perturbations=[Slope({"angle_deg": angle_deg})],
+              observers=[observer])
+    scenario = ScenarioRun(observer.samples, 0.0, res.fell, None, observer.settled_s)
+    return {t.name: evaluate(t, scenario) for t in TOLERANCES if t.scenario == "static"}
 
 
 class WorldConformance:

@@ -14,7 +14,7 @@ from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.experiments.check import TOLERANCES
 from locoframe.experiments.check_scale import HOAP2_MASS_KG
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import cop, fri, zmp
 from locoframe.registry import get_registry
@@ -140,8 +140,8 @@ def trajectory_digest(backend_name: str, robot_spec: str) -> dict:
                 h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
 
     push = RandomPush({"force_n": 3.0, "start_s": 0.2, "pause_s": (0.0, 0.3)})
-    res = run_episode(backend, robot, SineController({"gait": demo_gait()}), duration_s=1.5,
-                      seed=7, perturbations=[push], observers=[Recorder()])
+    res = run(backend, robot, SineController({"gait": demo_gait()}), duration_s=1.5,
+              seed=7, perturbations=[push], observers=[Recorder()])
     return {"digest": h.hexdigest(), "steps": res.steps, "pushes": len(res.perturbation_log)}
 
 

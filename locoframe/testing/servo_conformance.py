@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from locoframe.backend import Backend
-from locoframe.experiments.episode import IDENTITY_QUAT
+from locoframe.run import IDENTITY_QUAT
 from locoframe.robot import Robot
 from locoframe.servo import velocity_command
 

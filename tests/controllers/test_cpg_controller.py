@@ -17,7 +17,7 @@ from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError
 from locoframe.experiments.cpg_plots import plot_cpg, simulate_cpg
-from locoframe.experiments.episode import run_episode
+from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
 from locoframe.sensors import RobotSensors
@@ -296,7 +296,7 @@ def lean(engine, robot: Robot, gains: tuple[float, float]) -> tuple[LoadErrors, 
     ctrl = CpgController({"gait": LEANING, "offset_trim": LEAN_TRIM, "feedback_gains": gains,
                           "feedback_td": 0.0, "feedback_filter_s": 0.5})
     rec = LoadErrors(robot)
-    res = run_episode(engine, robot, ctrl, duration_s=6.0, seed=0, observers=[rec])
+    res = run(engine, robot, ctrl, duration_s=6.0, seed=0, observers=[rec])
     assert not res.fell or gains[0] < 0
     return rec, ctrl
 
@@ -340,8 +340,8 @@ def walks(engine, hoap2, gait) -> dict[str, object]:
                                ("cpg euler", "cpg", {"form": "cartesian"}),
                                ("cpg rk4", "cpg", {"form": "cartesian", "integrator": "rk4"}),
                                ("cpg phase euler", "cpg", {})):  # the default
-        out[label] = run_episode(engine, hoap2, make_controller(name, hoap2, gait, extra),
-                                 duration_s=20.0, seed=0)
+        out[label] = run(engine, hoap2, make_controller(name, hoap2, gait, extra),
+                         duration_s=20.0, seed=0)
     return out
 
 
