@@ -88,6 +88,9 @@ def rollout_run(backend: Backend, robot: Robot, controller: Controller, plan: Ru
             break
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     k, fell_at, end, diverged = run.k, run.fell_at, run.end, run.diverged
+    if plan.blocks and n:  # the controller's time as the step plan leaves it
+        obs.advance(k * dt)
+        controller.step(k * dt, obs)
     if run.log_from is None:
         log = [e for p in perturbations for e in p.log()]
     else:  # the perturbations ran on past step k: replay copies up to it
