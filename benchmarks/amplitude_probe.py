@@ -16,9 +16,9 @@ import json
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import BOUNDS
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import load_backend, resolve_gait
 
 JOINTS = ("hip_pitch", "knee", "ankle_pitch")

@@ -5,7 +5,7 @@ Run: ``python benchmarks/bench_cpg.py [--steps N] [--repeats R] [--walk-s S] [--
 Prints the best of R runs of N steps each (dt = 1 ms), for both forms and both integrators, the
 encoding error of the Cartesian form against the sine gait over 20 s, µs per
 ``CpgController.step`` (HOAP-2 starter gait, after the start-up ramp, no feedback) next to
-``SineController.step``, and ``run_episode`` steps/s with sine, cpg Euler and cpg RK4, interleaved
+``SineController.step``, and step-loop steps/s with sine, cpg Euler and cpg RK4, interleaved
 R times; the ratios are of medians measured in this one run (the machine is shared and noisy).
 """
 
@@ -29,9 +29,9 @@ from locoframe.controllers.hopf import (
 )
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import load_gait
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.run import run
 
 DT = 1e-3
 NETWORK_FILE = Path(__file__).resolve().parents[1] / "robots" / "hoap2" / "cpg_network.toml"
@@ -110,13 +110,15 @@ def controller_variants(gait: object) -> dict[str, Controller]:
 
 
 def walk_rates(robot: Robot, gait: object, seconds: float, repeats: int) -> None:
-    """Print median run_episode steps/s per controller on MuJoCo and the ratios to sine."""
+    """Print median step-loop steps/s per controller on MuJoCo (the ``blocks`` plan where the
+    controller declares block targets, else ``step``) and the ratios to sine."""
     backend = get_registry().get("backends", "mujoco")()
     backend.load(robot)
     rates: dict[str, list[float]] = {}
     for _ in range(repeats):  # interleaved
         for label, ctrl in controller_variants(gait).items():
-            res = run(backend, robot, ctrl, duration_s=seconds, seed=0, settle_s=0.2)
+            res = run(backend, robot, ctrl, duration_s=seconds, seed=0, settle_s=0.2,
+                      stepping="blocks" if ctrl.block_targets else "step")
             rates.setdefault(label, []).append(res.steps_per_second)
     backend.close()
     sine = statistics.median(rates["sine"])

@@ -8,8 +8,8 @@ Per backend, interleaved and repeated, physics steps per CPU second of this proc
 the machine is shared and noisy, so only ratios measured side by side mean anything: each
 ``/walk`` column is the median of the ratios of runs made one right after the other):
 
-* ``walk``: :func:`run_episode` with the sine controller and the robot's default gait (the loop
-  of ``locoframe walk``);
+* ``walk``: the step loop (:func:`locoframe.run.run`, the ``blocks`` plan) with the sine
+  controller and the robot's default gait (the loop of ``locoframe walk`` on the step loop);
 * ``env``: ``env.step`` with a zero residual on the same sine gait (the same physics steps as
   ``walk``, step for step), the defaults: ``control_dt`` 0.02 s, no indicators in ``info``;
 * ``ind 5``, ``ind 1``: the same with the stability indicators in ``info`` every 5th
@@ -29,22 +29,23 @@ import time
 
 import numpy as np
 
-from locoframe.run import run
 from locoframe.gym import WalkEnv
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder, RenderOptions
 from locoframe.render.video import PaneRenderer, Scenes
+from locoframe.run import run
 from locoframe.session import make_controller, resolve_gait
 
 
 def walk_rate(env: WalkEnv, seconds: float, *, record: bool = False) -> float:
-    """Physics steps per CPU second of run_episode (settling excluded), sine gait; ``record``:
+    """Physics steps per CPU second of the step loop (settling excluded; the ``blocks`` plan),
+    sine gait; ``record``:
     with the video's PoseRecorder (30 frames per s, overlays)."""
     _, gait = resolve_gait(env.robot, None)
     ctrl = make_controller("sine", env.robot, gait)
     observers = [PoseRecorder(env.robot, env.backend)] if record else []
     res = run(env.backend, env.robot, ctrl, duration_s=seconds, seed=0, settle_s=0.1,
-              observers=observers)
+              observers=observers, stepping="blocks")
     return res.steps / res.cpu_time_s
 
 

@@ -3,7 +3,8 @@
     python benchmarks/bench_loop_cost.py [--backend mujoco] [--steps 3000] [--repeats 3]
     PYTHONPATH=/tmp/old:/tmp/old/plugins/mujoco_backend python benchmarks/bench_loop_cost.py
 
-Per kind, :func:`run_episode` from the standing posture (no settle) with the robot's default
+Per kind, the step loop (:func:`locoframe.run.run` on the ``blocks`` plan for the sine, else
+``step``) from the standing posture (no settle) with the robot's default
 gait, ``--steps`` steps, in CPU seconds of this process: ``sine`` (the sine controller),
 ``feedback`` (the CPG with load feedback, gains 0.01), ``sampled`` (the sine loop sampling every
 indicator at the six sections). The kinds are interleaved, a warm-up round is dropped, and the
@@ -18,9 +19,9 @@ import argparse
 import statistics
 
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import make_controller, make_indicators, resolve_gait
 
 
@@ -48,7 +49,8 @@ def main() -> None:
         for name, make in kinds.items():
             ctrl, observers = make()
             res = run(backend, robot, ctrl, duration_s=a.steps * backend.dt, seed=0,
-                      settle_s=0.0, observers=observers)
+                      settle_s=0.0, observers=observers,
+                      stepping="blocks" if ctrl.block_targets else "step")
             us[name].append(res.cpu_time_s / res.steps * 1e6)
     print(f"{a.backend}: CPU µs a step, median of {a.repeats}: " + ", ".join(
         f"{k} {statistics.median(v[1:]):.1f}" for k, v in us.items()))

@@ -2,10 +2,10 @@
 
     python benchmarks/bench_rollout.py [--duration 10] [--repeats 5] [--chunk 1.0]
 
-The same 10 s walk (sine controller, the robot's default gait, seed 0) through
-:func:`run_episode` and :func:`run_open_loop`; steps/s are those the results report (the
-stepping loop, settle excluded: for the open loop including the target computation), by
-wall clock and by CPU time of this process (less sensitive to other load on a shared machine).
+The same 10 s walk (sine controller, the robot's default gait, seed 0) on the step loop's
+``blocks`` plan and the ``rollout-blocks`` plan (:func:`locoframe.run.run`); steps/s are those
+the results report (the stepping loop, settle excluded: for the rollout including the target
+computation), by wall clock and by CPU time of this process (less sensitive to other load on a shared machine).
 Bare ``mujoco.mj_step`` on the same model is printed for reference. Runs are interleaved and
 repeated and the ratio is taken of medians from this one run, because the machine is shared and
 noisy; the two results are checked to be identical.
@@ -17,10 +17,9 @@ import argparse
 import statistics
 import time
 
-from locoframe.experiments.episode import hold, place_standing, run_episode
-from locoframe.experiments.open_loop import run_open_loop
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import hold, place_standing, run
 from locoframe.session import make_controller, resolve_gait
 
 FIELDS = ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps", "diverged",
@@ -55,13 +54,11 @@ def main() -> None:
     rates: dict[str, list[tuple[float, float]]] = {"loop": [], "open": [], "mj_step": []}
     identical = True
     for _ in range(a.repeats):
-        ref = run_episode(backend, robot, make_controller("sine", robot, gait),
-                          duration_s=a.duration, seed=0)
+        ref = run(backend, robot, make_controller("sine", robot, gait),
+                  duration_s=a.duration, seed=0, stepping="blocks")
         backend.forget_rollouts()  # timed as computed, not reused (rollout_memo)
-        res = run_open_loop(backend, robot, make_controller("sine", robot, gait),
-                            duration_s=a.duration, seed=0, chunk_s=a.chunk)
-        if res is None:
-            raise SystemExit("run_open_loop is not applicable here")
+        res = run(backend, robot, make_controller("sine", robot, gait),
+                  duration_s=a.duration, seed=0, chunk_s=a.chunk, stepping="rollout-blocks")
         identical &= all(getattr(ref, f) == getattr(res, f) for f in FIELDS)
         for key, r in (("loop", ref), ("open", res)):
             rates[key].append((r.steps / r.wall_time_s, r.steps / r.cpu_time_s))
@@ -70,11 +67,11 @@ def main() -> None:
           f"fell: {ref.fell}), {a.repeats} interleaved repeats, medians, steps/s")
     print(f"{'':14} {'wall':>9} {'CPU':>9}")
     med = {k: [statistics.median(r[i] for r in v) for i in (0, 1)] for k, v in rates.items()}
-    for name, key in (("run_episode", "loop"), ("run_open_loop", "open"),
+    for name, key in (("step loop", "loop"), ("rollout", "open"),
                       ("bare mj_step", "mj_step")):
         print(f"{name:14} {med[key][0]:9.0f} {med[key][1]:9.0f}")
     for i, clock in enumerate(("wall", "CPU")):
-        print(f"{clock}: open loop x{med['open'][i] / med['loop'][i]:.2f} vs run_episode, "
+        print(f"{clock}: rollout x{med['open'][i] / med['loop'][i]:.2f} vs the step loop, "
               f"at {med['open'][i] / med['mj_step'][i]:.0%} of bare mj_step")
     print(f"results identical: {identical}")
     backend.close()

@@ -8,9 +8,11 @@ only ratios measured side by side mean anything), in CPU seconds of this process
 * ``engine``: bare ``mujoco.mj_step`` on the backend's model standing with native servos
   (MuJoCo), or the backend's plain ``step()`` with fixed targets (PyBullet, DART: the servo law
   runs in Python there, docs/engines.md §1);
-* ``sine``: :func:`run_episode` with the sine controller and the robot's default gait;
-* ``walk cmd``: the same walk as ``locoframe walk`` runs it without ``--out``
-  (:func:`run_unobserved`: on MuJoCo through ``mujoco.rollout``, elsewhere the step loop);
+* ``sine``: :func:`locoframe.run.run` on the step loop (the ``blocks`` plan) with the sine
+  controller and the robot's default gait;
+* ``walk cmd``: the same walk as ``locoframe walk`` runs it without ``--out`` (the plan
+  :func:`~locoframe.run.plan_run` chooses: on MuJoCo ``mujoco.rollout``, elsewhere the step
+  loop);
 * ``feedback``: the CPG controller with load feedback (reads the foot sensors every step);
 * ``+indicators``: the sine loop sampling every registered indicator at the six sections;
 * ``walk engine`` (MuJoCo): bare ``mj_step`` replaying the sine walk's own servo targets, the
@@ -33,9 +35,10 @@ import statistics
 import time
 
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.experiments.episode import hold, place_standing, run_episode
-from locoframe.experiments.open_loop import run_unobserved
+from locoframe.observer import Needs, Observer
 from locoframe.registry import get_registry
+from locoframe.run import hold, place_standing
+from locoframe.run import run as run_episode
 from locoframe.session import make_controller, make_indicators, resolve_gait
 
 
@@ -69,16 +72,14 @@ def walk_engine_rate(backend, robot, steps: int) -> float:
     import mujoco
     import numpy as np
 
-    class Targets:
+    class Targets(Observer):
+        needs = Needs(targets=True)
+
         def __init__(self) -> None:
             self.rows: list[np.ndarray] = []
 
         def on_targets(self, t: float, q: np.ndarray) -> None:
             self.rows.append(q.copy())
-
-        def before_step(self, *a) -> None: ...
-
-        def on_step(self, *a) -> None: ...
 
     rec = Targets()
     _, gait = resolve_gait(robot, None)
@@ -97,13 +98,15 @@ def walk_engine_rate(backend, robot, steps: int) -> float:
 
 def loop_rate(backend, robot, steps: int, *, controller: str = "sine",
               params: dict | None = None, sample: bool = False) -> float:
-    """Steps per CPU second of run_episode (settling excluded) with one controller."""
+    """Steps per CPU second of the step loop (settling excluded) with one controller: the
+    ``blocks`` plan where the controller declares block targets, else ``step``."""
     _, gait = resolve_gait(robot, None)
     ctrl = make_controller(controller, robot, gait, params)
     observers = ([PoincareSampler(robot, backend, make_indicators(None), start_s=0.0)]
                  if sample else [])
     res = run_episode(backend, robot, ctrl, duration_s=steps * backend.dt, seed=0,
-                      settle_s=0.0, observers=observers)
+                      settle_s=0.0, observers=observers,
+                      stepping="blocks" if ctrl.block_targets else "step")
     cpu = res.cpu_time_s
     if res.steps < steps:
         print(f"  ({backend.name} {controller}: fell after {res.steps} steps)")
@@ -114,8 +117,8 @@ def walk_cmd_rate(backend, robot, steps: int) -> float:
     """Steps per CPU second of the walk as ``locoframe walk`` runs it (settling excluded)."""
     _, gait = resolve_gait(robot, None)
     getattr(backend, "forget_rollouts", lambda: None)()  # computed, as by one walk command
-    res = run_unobserved(backend, robot, make_controller("sine", robot, gait),
-                         duration_s=steps * backend.dt, seed=0)
+    res = run_episode(backend, robot, make_controller("sine", robot, gait),
+                      duration_s=steps * backend.dt, seed=0)
     return res.steps / res.cpu_time_s
 
 

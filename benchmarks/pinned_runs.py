@@ -27,9 +27,9 @@ from locoframe.backend import GRAVITY
 from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.experiments.cpg_plots import simulate_cpg
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.sensors import RobotSensors
 from locoframe.session import make_controller
 

@@ -21,9 +21,9 @@ import numpy as np
 
 from locoframe.backend import GRAVITY
 from locoframe.controllers.sine import SineController
-from locoframe.run import FallCheck, place_standing
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import FallCheck, place_standing
 from locoframe.servo import TargetFilter
 from locoframe.session import load_backend, resolve_gait
 

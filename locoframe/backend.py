@@ -32,7 +32,7 @@ from locoframe.world import GRAVITY, World
 __all__ = ["GRAVITY", "Backend", "BackendSettings", "Bodies", "Contacts", "ExternalForces",
            "Snapshot", "World"]
 #: An observer's plan for a step at which it needs only the contacts after the step
-#: (:func:`~locoframe.experiments.open_loop.run_open_loop`).
+#: (:class:`locoframe.observer.Needs`, the rollout plans of :mod:`locoframe.run.plan`).
 CONTACTS = "contacts"
 
 

@@ -21,10 +21,10 @@ import pytest
 
 from locoframe.backend import Backend
 from locoframe.controller import Controller, Observation
-from locoframe.run import run
 from locoframe.perturbation import Perturbation
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
+from locoframe.run import run
 
 from .conftest import installed_backends
 

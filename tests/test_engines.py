@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from locoframe.errors import ConfigError
-from locoframe.run import IDENTITY_QUAT
 from locoframe.experiments.walk import walk
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import IDENTITY_QUAT
 from locoframe.session import Session
 
 from .conftest import installed_backends

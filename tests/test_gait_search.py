@@ -116,8 +116,8 @@ def test_pick_rechecks_the_best_candidates_over_a_longer_horizon(tmp_path) -> No
     the one that does not fall and walks furthest, each figure the walk of that vector."""
     from locoframe.cli import run as cli_run
     from locoframe.controllers.sine import SineController, SineGait, robot_gait_defaults
-    from locoframe.run import run
     from locoframe.experiments.gait_pick import pick_gait
+    from locoframe.run import run
     from locoframe.session import Session, resolve_gait
 
     session = Session("mujoco", "hoap2")

@@ -1,5 +1,5 @@
 """``locoframe/Walk-v0``: Gymnasium's own checker on every installed engine, the env's step being
-the episode loop's (a zero residual walks ``run_episode``'s walk exactly), termination,
+the episode loop's (a zero residual walks ``locoframe.run.run``'s walk exactly), termination,
 seeding. Its speed against the walk loop: ``benchmarks/bench_gym.py``."""
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import locoframe.gym  # noqa: E402, F401  (registers locoframe/Walk-v0)
-from locoframe.run import run  # noqa: E402
 from locoframe.gym import WalkEnv  # noqa: E402
 from locoframe.perturbations.push import RandomPush  # noqa: E402
 from locoframe.registry import get_registry  # noqa: E402
+from locoframe.run import run  # noqa: E402
 from locoframe.session import make_controller, resolve_gait  # noqa: E402
 
 BACKENDS = sorted(get_registry().classes("backends"))
@@ -43,7 +43,7 @@ def test_check_env_passes(backend: str) -> None:
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_zero_residual_walks_the_episode_loop(backend: str) -> None:
-    """Residual mode with a zero action is ``run_episode`` with the episode seed: the same
+    """Residual mode with a zero action is ``locoframe.run.run`` with the episode seed: the same
     root pose and joint angles bit for bit, and the same pushes."""
     env = WalkEnv(backend, controller="sine", perturbation={"name": "push", **PUSH},
                   settle_s=0.1, duration_s=0.4, indicator_every=4)  # snapshots change nothing

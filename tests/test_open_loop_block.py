@@ -10,10 +10,10 @@ import pytest
 
 from locoframe.analysis.sampler import PoincareSampler
 from locoframe.controller import Observation
-from locoframe.run.rollout import _ForceRecorder
 from locoframe.perturbations.push import RandomPush
 from locoframe.registry import get_registry
 from locoframe.render.recording import PoseRecorder
+from locoframe.run.rollout import _ForceRecorder
 from locoframe.servo import TargetFilter
 from locoframe.session import Session, make_controller, make_indicators, resolve_gait
 

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from locoframe.run import hold, place_standing
 from locoframe.perturbations.friction import Friction
+from locoframe.run import hold, place_standing
 from locoframe.session import Session
 from locoframe.world import World
 

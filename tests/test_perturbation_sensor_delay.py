@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoframe.run import place_standing, run
 from locoframe.perturbations.sensor_delay import SensorDelay
+from locoframe.run import place_standing, run
 from locoframe.sensors import RobotSensors
 from locoframe.session import Session, make_controller, resolve_gait
 

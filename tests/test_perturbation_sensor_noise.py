@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from locoframe.run import hold, place_standing, run
 from locoframe.experiments.stability import pushed_walk
 from locoframe.perturbations.sensor_noise import SensorNoise
+from locoframe.run import hold, place_standing, run
 from locoframe.sensors import RobotSensors
 from locoframe.session import Session, make_controller, resolve_gait
 from locoframe.world import GRAVITY

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from locoframe.run import run
 from locoframe.perturbations.slope import Slope
+from locoframe.run import run
 from locoframe.session import Session, make_controller, resolve_gait
 from locoframe.world import GRAVITY, World
 
@@ -28,8 +28,8 @@ def test_the_imu_reads_the_incline_standing_on_it() -> None:
     """Standing (nearly still) on a 3° uphill incline, the accelerometer reads −g of the
     incline's world in the torso's axes, R^T (−g), not the flat world's R^T (0, 0, g): they
     differ by 2 g sin(1.5°) = 0.51 m/s²."""
-    from locoframe.run import hold, place_standing
     from locoframe.rotations import quat_to_matrix
+    from locoframe.run import hold, place_standing
     from locoframe.sensors import RobotSensors
 
     with Session("mujoco", "hoap2") as s:

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from locoframe.run import place_standing
 from locoframe.perturbations.terrain import Terrain
+from locoframe.run import place_standing
 from locoframe.session import Session
 from locoframe.world import Box, World
 

@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder, RenderOptions, load_recording
 from locoframe.render.camera import Camera, CameraSpec
+from locoframe.run import run
 from locoframe.session import Session, make_controller, resolve_gait
 
 if "tiny" not in get_registry().classes("renderers"):  # the default renderer (TinyRenderer)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from locoframe.controller import Observation
-from locoframe.run import hold, place_standing
 from locoframe.registry import get_registry
+from locoframe.run import hold, place_standing
 from locoframe.sensors import RobotSensors
 
 from .conftest import installed_backends
@@ -72,8 +72,8 @@ def test_cheap_foot_contacts_equal_the_full_decode_during_a_walk(backend_name, h
     (same points, normal force = force · normal), and the per-step sensor loads = the reference
     :func:`sensor_loads` on the full decode."""
     from locoframe.analysis.load_sensors import sensor_loads
-    from locoframe.run import run
     from locoframe.perturbations.push import RandomPush
+    from locoframe.run import run
     from locoframe.session import make_controller, resolve_gait
 
     backend = get_registry().get("backends", backend_name)()

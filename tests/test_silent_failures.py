@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 
 from locoframe import cli
-from locoframe.run import run
 from locoframe.experiments.stand import run_stand
 from locoframe.registry import get_registry
 from locoframe.render import PoseRecorder
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import Session, make_controller, resolve_gait
 
 HOAP2 = Path(get_registry().robot_path("hoap2")).parent

@@ -269,8 +269,8 @@ def test_sweep_records_poses_for_rendering_afterwards(tmp_path) -> None:
     in the step loop (the sweep runs it through the open-loop runner), rendered afterwards."""
     from locoframe.controllers.sine import SineController
     from locoframe.execution import run_seed
-    from locoframe.run import run
     from locoframe.render import PoseRecorder, load_recording
+    from locoframe.run import run
     from locoframe.session import Session, resolve_gait
 
     out = tmp_path / "sweep"

@@ -13,7 +13,6 @@ from locoframe.cli import run as cli_run
 from locoframe.config import load_toml
 from locoframe.controllers.cpg import CpgController
 from locoframe.errors import ConfigError
-from locoframe.run import run
 from locoframe.experiments.gait_search import run_search
 from locoframe.experiments.startup import (
     DEFAULT,
@@ -26,6 +25,7 @@ from locoframe.experiments.startup import (
 )
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import Session, resolve_gait
 
 pytestmark = pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),

@@ -7,9 +7,9 @@ import pytest
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import load_gait
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import load_backend
 
 PATH = "gaits/velocity_limited/dart-0.75hz.toml"

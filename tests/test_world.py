@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from locoframe.errors import ConfigError
-from locoframe.run import hold, place_standing, run
 from locoframe.perturbations.push import RandomPush
 from locoframe.perturbations.slope import Slope
 from locoframe.physics import fri, ground_com, residuals, zmp
+from locoframe.run import hold, place_standing, run
 from locoframe.session import Session, make_controller, resolve_gait
 from locoframe.world import GRAVITY, Box, World
 

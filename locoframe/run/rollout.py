@@ -121,7 +121,7 @@ def _plan(observer: Any, t: float, controller: Controller) -> bool | str:
 
 
 def _hold_rollout(backend: Backend, q_target: np.ndarray, seconds: float) -> None:
-    """:func:`~locoframe.experiments.episode.hold` through ``open_loop_rollout``: the same
+    """:func:`~locoframe.run.episode.hold` through ``open_loop_rollout``: the same
     steps, bit for bit (and the same settle for every run of a sweep: reused, rollout_memo)."""
     n = round(seconds / backend.dt)
     backend.open_loop_rollout(np.tile(np.asarray(q_target, float), (n, 1)),

@@ -33,11 +33,11 @@ from locoframe.backend import GRAVITY, Backend, Snapshot
 from locoframe.controllers.sine import SineController
 from locoframe.experiments.check import run_check
 from locoframe.experiments.check_scale import time_scale
-from locoframe.run import IDENTITY_QUAT, hold, place_standing, run
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import com
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.run import IDENTITY_QUAT, hold, place_standing, run
 from locoframe.testing.conformance_world import WorldConformance
 from locoframe.testing.probes import (  # noqa: F401  (make_backend, hoap2: for plugins' tests)
     CHECK_NAMES,

@@ -35,10 +35,10 @@ from locoframe.experiments.check import (
     evaluate,
 )
 from locoframe.experiments.check_scale import time_scale
-from locoframe.run import hold, place_standing, run
 from locoframe.perturbations.slope import Slope
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.run import hold, place_standing, run
 from locoframe.session import load_backend
 from locoframe.world import GRAVITY, World
 

@@ -14,12 +14,12 @@ from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.experiments.check import TOLERANCES
 from locoframe.experiments.check_scale import HOAP2_MASS_KG
-from locoframe.run import run
 from locoframe.perturbations.push import RandomPush
 from locoframe.physics import cop, fri, zmp
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
 from locoframe.rotations import quat_to_matrix
+from locoframe.run import run
 from locoframe.session import load_backend, resolve_gait
 from locoframe.urdf import UrdfModel
 

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from locoframe.backend import Backend
-from locoframe.run import IDENTITY_QUAT
 from locoframe.robot import Robot
+from locoframe.run import IDENTITY_QUAT
 from locoframe.servo import velocity_command
 
 #: rad/s: a constraint motor's velocity against its command after a step, 0.5 % of the

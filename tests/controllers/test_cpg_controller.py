@@ -17,9 +17,9 @@ from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import SineGait, load_gait
 from locoframe.errors import ConfigError
 from locoframe.experiments.cpg_plots import plot_cpg, simulate_cpg
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
+from locoframe.run import run
 from locoframe.sensors import RobotSensors
 from locoframe.session import make_controller
 
