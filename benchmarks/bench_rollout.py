@@ -5,7 +5,8 @@
 The same 10 s walk (sine controller, the robot's default gait, seed 0) on the step loop's
 ``blocks`` plan and the ``rollout-blocks`` plan (:func:`locoframe.run.run`); steps/s are those
 the results report (the stepping loop, settle excluded: for the rollout including the target
-computation), by wall clock and by CPU time of this process (less sensitive to other load on a shared machine).
+computation), by wall clock and by CPU time of this process (less sensitive to other load on a
+shared machine).
 Bare ``mujoco.mj_step`` on the same model is printed for reference. Runs are interleaved and
 repeated and the ratio is taken of medians from this one run, because the machine is shared and
 noisy; the two results are checked to be identical.
