@@ -83,18 +83,21 @@ class Controller(ABC):
     #:   controller's own state (an observer planning from the phase can then plan ahead);
     #: - ``block_targets``: ``open_loop_block(ts) -> (targets (m, n), phases (m,))`` gives
     #:   exactly what ``step`` and ``phase`` give one by one at the times ``ts`` (the same
-    #:   bits), without moving the controller's time. It is the one declaration a subclass
-    #:   does not inherit (``__init_subclass__`` sets it False unless the subclass states it):
-    #:   a subclass that changes ``step``, ``targets`` or ``phase`` would otherwise be run
-    #:   from its parent's block.
+    #:   bits), without moving the controller's time.
+    #:
+    #: A subclass inherits ``open_loop`` (one that reads the observation anyway is an error
+    #: when run ahead) but not the other two (``__init_subclass__`` sets them False unless the
+    #: subclass states them): a subclass that changes ``step``, ``targets`` or ``phase`` would
+    #: otherwise be run from its parent's phase or block.
     open_loop: ClassVar[bool] = False
     phase_ahead: ClassVar[bool] = False
     block_targets: ClassVar[bool] = False
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
-        if "block_targets" not in cls.__dict__:
-            cls.block_targets = False
+        for name in ("phase_ahead", "block_targets"):
+            if name not in cls.__dict__:
+                setattr(cls, name, False)
 
     def __init__(self, params: ControllerParams | dict[str, Any] | None = None):
         if isinstance(params, ControllerParams):

@@ -116,7 +116,7 @@ def test_the_plan_follows_the_declarations(session) -> None:
 
 
 def test_a_subclass_that_changes_what_the_block_gives_is_stepped(session) -> None:
-    """``block_targets`` is not inherited: a sine subclass whose phase is NaN (the sampler then
+    """``block_targets`` and ``phase_ahead`` are not inherited: a sine subclass whose phase is NaN (the sampler then
     finds it from the contacts) or whose targets differ is not run from ``open_loop_block``,
     which gives the sine's own phases and targets; one that declares it again is."""
 
@@ -134,11 +134,15 @@ def test_a_subclass_that_changes_what_the_block_gives_is_stepped(session) -> Non
 
     class Renamed(SineController):
         name = "renamed"
-        block_targets = True
+        phase_ahead = block_targets = True
 
     gait = resolve_gait(session.robot, None)[1]
     assert SineController.block_targets
     assert not NoPhase.block_targets and not Louder.block_targets and Renamed.block_targets
+    assert not NoPhase.phase_ahead and Renamed.phase_ahead and NoPhase.open_loop
+    sampler = PoincareSampler(session.robot, session.backend, [])
+    assert plan_run(session.backend, NoPhase({"gait": gait}), observers=[sampler]).stepping == (
+        "step")
     for ctrl in (NoPhase({"gait": gait}), Louder({"gait": gait})):
         plan = plan_run(session.backend, ctrl)
         assert not plan.blocks, ctrl.name
