@@ -173,3 +173,34 @@ def test_the_collector_is_paused_during_a_run_and_restored_after(session) -> Non
         assert not gc.isenabled()  # left off when it was off
     finally:
         gc.enable()
+
+
+def test_a_broken_declaration_ends_the_run_with_an_error_naming_the_part(session) -> None:
+    """A perturbation that declares ``forces`` but reads the engine in ``apply``, run ahead
+    through the rollout: one error naming it and what it used (never a silent wrong run)."""
+    from locoframe.errors import LocoframeError
+    from locoframe.perturbation import Perturbation
+
+    if not can_roll_out(session.backend):
+        pytest.skip(f"{session.backend.name} has no rollout")
+
+    class ReadsTorso(Perturbation):
+        name = "reads-torso"
+        ahead = "forces"
+
+        def reset(self, rng, backend, robot) -> None:
+            self._body = backend.body_index(robot.spec.torso_link)
+
+        def apply(self, t, backend) -> None:
+            backend.link_pose(self._body)
+
+    robot = session.robot
+    assert plan_run(session.backend, _sine(session),
+                    perturbations=[ReadsTorso()]).stepping == "rollout"
+    with pytest.raises(LocoframeError, match=r"perturbation 'reads-torso' declares "
+                       r"ahead='forces' but its apply used link_pose"):
+        run(session.backend, robot, _sine(session), duration_s=0.1, seed=0,
+            perturbations=[ReadsTorso()])
+    res = run(session.backend, robot, _sine(session), duration_s=0.1, seed=0,
+              perturbations=[ReadsTorso()], stepping="step")  # the step plan takes anything
+    assert res.steps == 100 and res.plan.stepping == "step"
