@@ -116,9 +116,10 @@ def test_the_plan_follows_the_declarations(session) -> None:
 
 
 def test_a_subclass_that_changes_what_the_block_gives_is_stepped(session) -> None:
-    """``block_targets`` and ``phase_ahead`` are not inherited: a sine subclass whose phase is NaN (the sampler then
-    finds it from the contacts) or whose targets differ is not run from ``open_loop_block``,
-    which gives the sine's own phases and targets; one that declares it again is."""
+    """``block_targets`` and ``phase_ahead`` are not inherited: a sine subclass whose phase
+    is NaN (the sampler then finds it from the contacts) or whose targets differ is not run
+    from ``open_loop_block``, which gives the sine's own phases and targets, nor planned from
+    its phase; one that declares them again is."""
 
     class NoPhase(SineController):
         name = "no_phase"
