@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import numpy as np
@@ -113,6 +114,15 @@ class Controller(ABC):
     @abstractmethod
     def step(self, t: float, obs: Observation) -> np.ndarray:
         """Targets (n,) for time ``t`` (s since the controller started), role order."""
+
+    @classmethod
+    def step_batch(cls, controllers: Sequence[Controller], t: float,
+                   observations: Sequence[Observation]) -> Sequence[np.ndarray]:
+        """The targets (n,) of several worlds' controllers of this class at time ``t``, one
+        row each, in order (a batch of worlds stepped together, :mod:`locoframe.run.batch`).
+        Default: each controller's ``step``; a class that shares work across the worlds
+        overrides it, giving exactly the rows ``step`` would."""
+        return [c.step(t, o) for c, o in zip(controllers, observations, strict=True)]
 
     def state(self) -> dict[str, float]:
         """Internal state (oscillator amplitudes, phases, offsets) for indicators."""

@@ -205,3 +205,48 @@ def test_a_broken_declaration_ends_the_run_with_an_error_naming_the_part(session
     res = run(session.backend, robot, _sine(session), duration_s=0.1, seed=0,
               perturbations=[ReadsTorso()], stepping="step")  # the step plan takes anything
     assert res.steps == 100 and res.plan.stepping == "step"
+
+
+def test_a_batch_of_worlds_is_each_world_run_alone() -> None:
+    """Four MuJoCo worlds (one backend each): three closed-loop CPG walks with load feedback,
+    their own seeds and pushes, advanced in lockstep (one falls early and drops out), and a
+    sine walk on its own plan; each result and each engine's final state are those of the
+    world run alone on the step plan."""
+    from locoframe.run import WorldRun, run_batch
+
+    if "mujoco" not in BACKENDS:
+        pytest.skip("the MuJoCo backend is not installed")
+    sessions = [Session("mujoco", "hoap2") for _ in range(4)]
+    gait = resolve_gait(sessions[0].robot, None)[1]
+
+    def worlds() -> list[WorldRun]:
+        out = []
+        for i, s in enumerate(sessions[:3]):
+            ctrl = make_controller("cpg", s.robot, gait, {"feedback_gains": (0.01, 0.01)})
+            push = RandomPush({"force_n": 3.0, "start_s": 0.3 + 0.1 * i} if i != 1 else
+                              {"force_n": 80.0, "start_s": 0.3, "pause_s": (0.0, 0.0),
+                               "duration_s": (0.3, 0.3)})
+            out.append(WorldRun(s.backend, s.robot, ctrl, seed=10 + i, perturbations=[push]))
+        s = sessions[3]
+        return [*out, WorldRun(s.backend, s.robot, _sine(s), seed=5)]
+
+    try:
+        got = run_batch(worlds(), duration_s=1.5, settle_s=0.2)
+        got_state = [(s.backend.time, *s.backend.base_pose(), *s.backend.joint_state())
+                     for s in sessions]
+        assert [r.plan.stepping for r in got] == ["step"] * 3 + ["rollout-blocks"]
+        assert got[1].fell and not got[0].fell  # the lockstep goes on without the fallen one
+        for w, g, state in zip(worlds(), got, got_state, strict=True):
+            want = run(w.backend, w.robot, w.controller, duration_s=1.5, seed=w.seed,
+                       settle_s=0.2, perturbations=w.perturbations, stepping="step")
+            for f in FIELDS:
+                assert _same(getattr(want, f), getattr(g, f)), f
+            if not want.fell:
+                now = (w.backend.time, *w.backend.base_pose(), *w.backend.joint_state())
+                for u, v in zip(now, state, strict=True):
+                    np.testing.assert_array_equal(u, v)
+        with pytest.raises(ConfigError, match="share a backend"):
+            run_batch([worlds()[0], worlds()[0]], duration_s=0.1)
+    finally:
+        for s in sessions:
+            s.close()

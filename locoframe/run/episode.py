@@ -190,6 +190,12 @@ class Episode:
             self._diverged(exc)
         return self.k - k0
 
+    def step_with(self, k: int, t: float, role_targets: np.ndarray) -> bool:
+        """Step ``k`` at time ``t`` from the controller's targets ``role_targets`` (n,), given
+        by the caller (a batch's lockstep; the observation advanced to ``t`` first); True if
+        the run ended. A divergence propagates."""
+        return self._observed_step(k, t, self.targets(role_targets))
+
     def blocks(self, n: int) -> None:
         """Steps 0..n-1 with the targets and phases drawn ``BLOCK_S`` at a time (the
         ``blocks`` plan; the same bits as :meth:`steps`): the steps every observer calls quiet
