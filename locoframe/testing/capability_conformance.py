@@ -27,9 +27,9 @@ import pytest
 
 from locoframe.backend import Backend, Capabilities, CapabilityError
 from locoframe.errors import ConfigError
-from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
+from locoframe.run import IDENTITY_QUAT, hold, place_standing
 from locoframe.sensors import RobotSensors
 from locoframe.testing.probes import MOMENTUM_RTOL
 from locoframe.world import BOXES_CHANGE, FRICTION_CHANGE, GRAVITY_CHANGE, Box, World

@@ -8,7 +8,7 @@ from locoframe_dart import DartBackend, DartSettings
 from pydantic import ValidationError
 
 from locoframe.errors import LocoframeError
-from locoframe.experiments.episode import IDENTITY_QUAT, hold, place_standing
+from locoframe.run import IDENTITY_QUAT, hold, place_standing
 from locoframe.testing.conformance import hoap2, make_backend
 
 

@@ -13,12 +13,12 @@ from locoframe_mujoco.backend import MujocoBackend
 
 from locoframe.controller import Controller, Observation
 from locoframe.errors import LocoframeError
-from locoframe.experiments.episode import EpisodeResult, hold, place_standing, run_episode
-from locoframe.experiments.open_loop import run_open_loop
 from locoframe.perturbation import Perturbation
 from locoframe.perturbations.push import RandomPush
 from locoframe.robot import Robot
+from locoframe.run import EpisodeResult, hold, place_standing
 from locoframe.session import make_controller, resolve_gait
+from locoframe.testing.plans import run_episode, run_open_loop
 
 FIELDS = ("sim_time_s", "fell", "fall_time_s", "forward_m", "lateral_m", "steps", "diverged",
           "perturbation_log")

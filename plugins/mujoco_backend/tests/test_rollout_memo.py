@@ -9,11 +9,10 @@ from locoframe_mujoco.backend import MujocoBackend
 from locoframe_mujoco.rollout_memo import INTEGRATION
 
 from locoframe.analysis.sampler import PoincareSampler
-from locoframe.experiments.episode import run_episode
-from locoframe.experiments.open_loop import run_open_loop
 from locoframe.perturbations.push import RandomPush
 from locoframe.robot import Robot
 from locoframe.session import make_controller, make_indicators, resolve_gait
+from locoframe.testing.plans import run_episode, run_open_loop
 
 
 @pytest.fixture()

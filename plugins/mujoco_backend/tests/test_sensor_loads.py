@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 from locoframe_mujoco.backend import MujocoBackend
 
-from locoframe.experiments.episode import run_episode
 from locoframe.perturbations.push import RandomPush
 from locoframe.robot import Robot
 from locoframe.sensors import RobotSensors
 from locoframe.session import make_controller, resolve_gait
+from locoframe.testing.plans import run_episode
 
 
 class _Compare:

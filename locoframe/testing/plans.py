@@ -1,5 +1,6 @@
-"""The rollout plans under the name the engine plugins' tests use: :func:`run_open_loop`
-(docs/architecture.md §4)."""
+"""Runs on a named plan, for the engines' equality tests (docs/architecture.md §4):
+:func:`run_episode` is :func:`locoframe.run.run` on the ``step`` plan, the reference every other
+plan equals bit for bit; :func:`run_open_loop` runs the fastest rollout plan the parts allow."""
 
 from __future__ import annotations
 
@@ -12,7 +13,12 @@ from locoframe.perturbation import Perturbation
 from locoframe.robot import Robot
 from locoframe.run import EpisodeResult, plan_run, run
 
-__all__ = ["run_open_loop"]
+__all__ = ["run_episode", "run_open_loop"]
+
+
+def run_episode(*args: Any, **kwargs: Any) -> EpisodeResult:
+    """:func:`locoframe.run.run` on the ``step`` plan."""
+    return run(*args, stepping="step", **kwargs)
 
 
 def run_open_loop(backend: Backend, robot: Robot, controller: Controller, *,
