@@ -38,6 +38,13 @@ class RobotSensors:
                               else self._sensors + self._sole_xy[:, None, :])  # (2, 4, 2)
         self._foot_array = np.array(self._foot_bodies)
         self._sole_arr = np.array(self._sole)  # (2, 3) sole centres, link frame
+        # the engine's one-call reading and its fixed arguments, looked up once (it runs
+        # every step of a feedback run; docs/timing.md §3): None where the sole has its frame
+        # or the engine lacks the capability
+        self._engine_loads = (
+            (backend.foot_sensor_loads, self._foot_bodies, self._sensors_link, AT_SENSOR_TOL_M)
+            if self._sole_rot is None and backend.capabilities.foot_sensor_loads else None)
+        self._loads_shape = (2, self._sensors_link.shape[1])
 
     def q(self) -> np.ndarray:
         """(n,) joint angles, role convention."""
@@ -62,10 +69,11 @@ class RobotSensors:
     def engine_foot_loads(self) -> np.ndarray | None:
         """:meth:`foot_loads` through the engine's one call (capability ``foot_sensor_loads``,
         sensors in the link frames), or None where the engine does not read them here."""
-        if self._sole_rot is None and self.backend.capabilities.foot_sensor_loads:
-            out = np.empty((2, self._sensors_link.shape[1]))
-            if self.backend.foot_sensor_loads(self._foot_bodies, self._sensors_link,
-                                              AT_SENSOR_TOL_M, out):
+        engine = self._engine_loads
+        if engine is not None:
+            out = np.empty(self._loads_shape)
+            read, feet, sensors, tol = engine
+            if read(feet, sensors, tol, out):
                 return out
         return None
 

@@ -46,6 +46,7 @@ from pydantic import Field
 
 from locoframe.backend import GRAVITY as G
 from locoframe.controller import Controller, ControllerParams, Observation
+from locoframe.controllers import cpg_kernel as kernel
 from locoframe.controllers.cpg_network import CpgNetwork, Gain
 from locoframe.controllers.hopf import (
     CartesianHopfNetwork,
@@ -123,6 +124,7 @@ class CpgController(Controller):
         net, file = self._load_network(robot)
         idx = np.array([robot.role_index[r] for r in net.nodes], dtype=np.intp)
         self.nodes: tuple[str, ...] = tuple(net.nodes)
+        self._phase_node = self.nodes.index(PHASE_ROLE) if PHASE_ROLE in self.nodes else None
         self._net = self._build(net, file, amp[idx], phase[idx], offset[idx], q0[idx])
         self._idx, self._omega, self._phi0 = idx, gait.omega, phase[idx]
         self._q0 = np.array(q0, dtype=float)
@@ -135,6 +137,14 @@ class CpgController(Controller):
         self._hold = offset.copy()
         self._setup_feedback(robot, dt)
         self._t, self._dt = 0.0, dt
+        self._n = len(offset)
+        # the phase form with Euler runs each step after the ramp in one compiled call
+        self._fused = p.form == "phase" and p.integrator == "euler"
+        self._kargs = (kernel.CpgKernelArgs.build(
+            self._hold, sine, *self._sine[:2], idx, self._fb_targets, self._fb,
+            *self._net.kernel_arrays()).arrays()  # type: ignore[attr-defined]
+            if self._fused else ())
+        self._no_loads = np.zeros((2, 4))
 
     def _load_network(self, robot: Robot) -> tuple[CpgNetwork, str]:
         path = network_path(robot, self.params.network)
@@ -208,15 +218,38 @@ class CpgController(Controller):
         # four scalar writes a step beat any array update, docs/timing.md §3)
         self._fb_targets = [[(int(i), float(self._C0[i])) for i in rows]
                             for rows in self._fb_rows]
-        self._learned = [0.0, 0.0]  # (C_l, C_f), rad
-        self._eps = (0.0, 0.0)
-        self._eps_prev: tuple[float, float] | None = None
         self._weight = robot.mass * G
+        # learned offsets (C_l, C_f), ε and the previous ε, shared with the compiled path
+        self._fb = kernel.new_feedback_state(self._fb_gain, self.params.feedback_td,
+                                             self.params.feedback_filter_s, self._weight)
 
     # --- running -------------------------------------------------------------------------------
 
     def step(self, t: float, obs: Observation | None) -> np.ndarray:
-        """Targets (n,) for time t; reads ``obs.foot_loads`` only when feedback is on."""
+        """Targets (n,) for time t; reads ``obs.foot_loads`` only when feedback is on.
+
+        After the ramp, one network step of the phase form with Euler is one compiled call
+        (:func:`~locoframe.controllers.cpg_kernel.cpg_step`, the same bits as
+        :meth:`_step_python`); the other cases take :meth:`_step_python`."""
+        if self._fused and t >= self._startup and t >= self._t_on:
+            net = self._net
+            h = t - self._t_on - net.time
+            if h > 0.0 and h / self._dt - 1e-9 <= 1.0:  # one Euler step (no sub-steps)
+                self._t = t
+                fb = self._fb_on and obs is not None
+                q = np.empty(self._n)
+                bad = kernel.cpg_step(self._omega * (t - self._startup), h, fb, q,
+                                      obs.foot_loads if fb else self._no_loads, *self._kargs)
+                if bad >= 0:
+                    value = float(self._fb[kernel.FB_BAD])
+                    raise ConfigError(f"must be finite, got {value!r}", field=f"C[{bad}]")
+                net.time += h
+                return q
+        return self._step_python(t, obs)
+
+    def _step_python(self, t: float, obs: Observation | None) -> np.ndarray:
+        """:meth:`step` in numpy and Python floats: every form and integrator, sub-steps
+        when ``t`` jumped ahead; the reference of the compiled path."""
         self._t = t
         if t < self._startup:
             q = self._q0 + (t / self._startup) * (self._start - self._q0)
@@ -249,17 +282,23 @@ class CpgController(Controller):
         s1, s2, s3, s4 = l1 + r1, l2 + r2, l3 + r3, l4 + r4  # both feet
         w = self._weight
         eps = ((s1 + s3 - s2 - s4) / w, (s1 + s2 - s3 - s4) / w)  # eq. 5.8: (ε_l, ε_f)
-        prev = eps if self._eps_prev is None else self._eps_prev
+        fb = self._fb
+        has_prev = fb[kernel.FB_HAS_PREV] != 0.0
+        prev = (tuple(fb[kernel.FB_PREV:kernel.FB_PREV + 2].tolist()) if has_prev else eps)
         tau, td = self.params.feedback_filter_s, self.params.feedback_td
-        if tau > 0.0 and self._eps_prev is not None:  # backward-Euler low-pass
+        if tau > 0.0 and has_prev:  # backward-Euler low-pass
             a = h / (tau + h)
             eps = (prev[0] + a * (eps[0] - prev[0]), prev[1] + a * (eps[1] - prev[1]))
-        g, learned, net = self._fb_gain_list, self._learned, self._net
+        g, net = self._fb_gain_list, self._net
         for axis in (0, 1):
-            learned[axis] += g[axis] * (h * eps[axis] + td * (eps[axis] - prev[axis]))
+            learned = float(fb[kernel.FB_LEARNED + axis]) + g[axis] * (
+                h * eps[axis] + td * (eps[axis] - prev[axis]))
+            fb[kernel.FB_LEARNED + axis] = learned
             for node, c0 in self._fb_targets[axis]:
-                net.set_offset_target_at(node, c0 + learned[axis])
-        self._eps_prev = self._eps = eps
+                net.set_offset_target_at(node, c0 + learned)
+        fb[kernel.FB_EPS:kernel.FB_EPS + 2] = eps
+        fb[kernel.FB_PREV:kernel.FB_PREV + 2] = eps
+        fb[kernel.FB_HAS_PREV] = 1.0
 
     # --- inspection ----------------------------------------------------------------------------
 
@@ -280,18 +319,19 @@ class CpgController(Controller):
         out: dict[str, float] = {}
         for k, node in enumerate(self.nodes):
             out[f"{node}.r"], out[f"{node}.phase"], out[f"{node}.c"] = r[k], phi[k], c[k]
-        out["feedback.C_l"], out["feedback.C_f"] = self._learned
-        out["feedback.eps_l"], out["feedback.eps_f"] = self._eps
+        fb = self._fb.tolist()
+        out["feedback.C_l"], out["feedback.C_f"] = fb[kernel.FB_LEARNED:kernel.FB_LEARNED + 2]
+        out["feedback.eps_l"], out["feedback.eps_f"] = fb[kernel.FB_EPS:kernel.FB_EPS + 2]
         return {k: float(v) for k, v in out.items()}
 
     def phase(self) -> float:
         """s from the l_hip_roll oscillator (its clock before it starts or while r ≈ 0)."""
-        k = self.nodes.index(PHASE_ROLE) if PHASE_ROLE in self.nodes else None
-        if k is None or self._t < self._t_on or self._net.amplitudes()[k] < 1e-9:
+        k = self._phase_node  # the sampler asks every step: one oscillator's values read
+        if k is None or self._t < self._t_on or self._net.amplitude_at(k) < 1e-9:
             phi0 = self._phi0[k] if k is not None else -math.pi / 2
             phi = self._omega * (self._t - self._t_on) + phi0
         else:
-            phi = float(self._net.phases()[k])
+            phi = self._net.phase_at(k)
         return ((phi + math.pi / 2) / (2 * math.pi) + 0.25) % 1.0
 
     def describe(self) -> dict:

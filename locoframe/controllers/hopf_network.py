@@ -103,6 +103,14 @@ class HopfNetwork(ABC):
     def phases(self) -> FloatArray:
         """(N,) sine phases φ in [−π, π) with ``output = c + r sin φ``."""
 
+    def amplitude_at(self, i: int) -> float:
+        """Oscillator ``i``'s amplitude, ``amplitudes()[i]``."""
+        return float(self.amplitudes()[i])
+
+    def phase_at(self, i: int) -> float:
+        """Oscillator ``i``'s sine phase, ``phases()[i]``."""
+        return float(self.phases()[i])
+
     @abstractmethod
     def offsets(self) -> FloatArray:
         """(N,) current offsets c in rad."""

@@ -51,6 +51,15 @@ class PhaseHopfNetwork(HopfNetwork):
                           self._C, q, idx)
         self.time += dt
 
+    def kernel_arrays(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The arrays a compiled caller of the Euler step needs: the state (3, N) and the
+        offset targets C (N,) (the network's own, updated in place), the coupling matrix
+        (N, N) and the rows ω, μ², γ_r, γ_c (4, N) (copies: the parameters are fixed)."""
+        p = self.params
+        par = np.ascontiguousarray(np.stack([p.omega, self._mu2, p.gamma_r, p.gamma_c]),
+                                   dtype=np.float64)
+        return self._s, self._B, par, self._C
+
     @property
     def state(self) -> FloatArray:
         """A copy of the (3, N) state (r, φ, c); φ is not wrapped."""
@@ -65,6 +74,15 @@ class PhaseHopfNetwork(HopfNetwork):
 
     def phases(self) -> FloatArray:
         return wrap_angle(self._s[1])
+
+    def amplitude_at(self, i: int) -> float:
+        """Oscillator ``i``'s amplitude r (no array made)."""
+        return float(self._s[0, i])
+
+    def phase_at(self, i: int) -> float:
+        """Oscillator ``i``'s phase wrapped as :func:`wrap_angle` does (the same operations
+        on a Python float: ``%`` is numpy's floored remainder, so the same bits)."""
+        return (float(self._s[1, i]) + math.pi) % (2.0 * math.pi) - math.pi
 
     def offsets(self) -> FloatArray:
         return self._s[2].copy()
