@@ -18,6 +18,12 @@ by side mean anything):
 ``--parts`` also times the per-step calls of the loop one by one (a copy of its per-step
 body with a clock between the calls; the clock adds its own cost): the sensor reading, the
 controller step, the target filter, ``set_targets``, ``step()``, the root pose and fall check.
+
+``--sweep-runs R`` also times a feedback sweep's runs as ``locoframe stability`` runs them
+(``pushed_walk``: pushes of 0, 1, ..., 5 N, R seeds each, 5 s then 10 cycles, every indicator
+at the six sections) in CPU s a run, and extrapolates the thesis-size sweep (51 x 100 runs) on
+2 workers from it (no parallel loss counted: with two processes each runs about 20 % slower,
+docs/timing.md §6).
 """
 
 from __future__ import annotations
@@ -123,6 +129,31 @@ def parts_us(backend, robot: Robot, params: dict, steps: int, first: int) -> dic
     return {k: v / (steps - first) * 1e6 for k, v in total.items()}
 
 
+def sweep_cpu(robot_name: str, gains: tuple[float, float], runs: int) -> tuple[float, int]:
+    """Mean CPU s of a feedback sweep's run (``pushed_walk``, forces 0..5 N x ``runs``), and
+    how many of the runs fell."""
+    from locoframe.experiments.stability import pushed_walk
+    from locoframe.session import Session
+    from locoframe.spec import run_spec
+
+    params = {"feedback_gains": gains}
+    run = run_spec(backend="mujoco", robot=robot_name, gait=None, controller="cpg",
+                   controller_params=params)
+    spec = {"backend": "mujoco", "robot": robot_name, "controller": "cpg", "gait": None,
+            "controller_params": params, "settings": {}, "indicators": None, "start_s": 5.0,
+            "cycles": 10, "seed": 0, "duration_s": 5.0 + 10 / run.gait.frequency_hz + 0.5}
+    forces = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    with Session("mujoco", robot_name) as session:
+        pushed_walk(session, {"spec": spec, "run": run, "k": 0, "r": 0, "force": 0.0})  # warm
+        t, falls = time.process_time(), 0
+        for k, f in enumerate(forces):
+            for r in range(runs):
+                record, _ = pushed_walk(session, {"spec": spec, "run": run, "k": k, "r": r,
+                                                  "force": f})
+                falls += bool(record["fell"])
+        return (time.process_time() - t) / (len(forces) * runs), falls
+
+
 def main() -> None:
     """Print the rates and ratios."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -130,6 +161,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--gains", default="0.01,0.01", help="γ_l,γ_f of the load feedback")
     ap.add_argument("--parts", action="store_true", help="time the per-step calls too")
+    ap.add_argument("--sweep-runs", type=int, default=0, help="time a feedback sweep's runs")
     a = ap.parse_args()
     reg = get_registry()
     robot = load_robot(reg.robot_path("hoap2"))
@@ -172,6 +204,11 @@ def main() -> None:
         us = parts_us(backend, robot, params, steps, first)
         print("  per-step calls, µs: " + ", ".join(f"{k} {v:.1f}" for k, v in us.items()))
     backend.close()
+    if a.sweep_runs:
+        per, falls = sweep_cpu("hoap2", params["feedback_gains"], a.sweep_runs)
+        print(f"  feedback sweep run (pushed_walk, 6 x {a.sweep_runs} runs, {falls} fell): "
+              f"{per:.2f} CPU s; "
+              f"thesis-size sweep (51 x 100) on 2 workers: {51 * 100 * per / 2 / 60:.0f} min")
 
 
 if __name__ == "__main__":
