@@ -15,10 +15,13 @@ setup: $(BIN)/python
 	@echo "setup: locoframe, its engine plugins ($(notdir $(BACKENDS))) and the test tools into $(VENV)/"
 	@$(BIN)/pip install -e ".[test,ray,gym,video]" $(foreach b,$(BACKENDS),-e $(b)) \
 		> $(VENV)/setup.log 2>&1 || (cat $(VENV)/setup.log; exit 1)
-	@# compile the numba kernels once (cached beside their modules), not in the first walk
+	@# compile the numba kernels once (cached beside their modules), not in the first walk:
+	@# 2 s reach past the default gait's start-up ramp, where the CPG and the sensors run
 	@for b in mujoco pybullet dart; do $(BIN)/locoframe walk --backend $$b --controller cpg \
-		--feedback-gains 0.5,0.5 --duration 0.1 --json > $(VENV)/warm.log 2>&1 \
+		--feedback-gains 0.01,0.01 --duration 2 --json > $(VENV)/warm.log 2>&1 \
 		|| { cat $(VENV)/warm.log; exit 1; }; done
+	@$(BIN)/locoframe walk --duration 0.1 --json > $(VENV)/warm.log 2>&1 \
+		|| { cat $(VENV)/warm.log; exit 1; }
 
 # The main job on the defaults: stand, physics check and a 20 s HOAP-2 walk on every installed
 # engine, side by side.

@@ -5,8 +5,10 @@ Run: ``python benchmarks/bench_cpg.py [--steps N] [--repeats R] [--walk-s S] [--
 Prints the best of R runs of N steps each (dt = 1 ms), for both forms and both integrators, the
 encoding error of the Cartesian form against the sine gait over 20 s, µs per
 ``CpgController.step`` (HOAP-2 starter gait, after the start-up ramp, no feedback) next to
-``SineController.step``, and step-loop steps/s with sine, cpg Euler and cpg RK4, interleaved
-R times; the ratios are of medians measured in this one run (the machine is shared and noisy).
+``SineController.step``, the same with load feedback on fixed foot loads (the compiled step and
+the controller's Python path) with ``phase()``, and step-loop steps/s with sine, cpg Euler and
+cpg RK4, interleaved R times; the ratios are of medians measured in this one run (the machine
+is shared and noisy).
 """
 
 from __future__ import annotations
@@ -83,9 +85,20 @@ def encoding_error(params: HopfParams, phase: np.ndarray, integrator: str) -> np
     return np.abs(out - (params.mu * np.sin(params.omega * t + phase) + params.C)).max(axis=0)
 
 
-def controller_us_per_step(ctrl: Controller, robot: Robot, steps: int, repeats: int) -> float:
-    """Best-of-``repeats`` wall time of one ``ctrl.step`` (no observation) after the ramp, µs."""
+class _Loads:
+    """An observation with fixed foot loads (N): a tenth of the weight on each sensor."""
+
+    def __init__(self, robot: Robot):
+        self.foot_loads = np.full((2, 4), robot.mass * 9.81 / 8)
+
+
+def controller_us_per_step(ctrl: Controller, robot: Robot, steps: int, repeats: int,
+                           obs: object = None, python_path: bool = False) -> float:
+    """Best-of-``repeats`` wall time of one ``ctrl.step`` (observation ``obs``) after the
+    ramp, µs; ``python_path``: the CPG controller held to its Python path."""
     ctrl.reset(robot, np.random.default_rng(0), dt=DT, q0=robot.standing_roles)
+    if python_path:
+        ctrl._fused = False  # type: ignore[attr-defined]
     k = 0
     for _ in range(3000):  # through the start-up ramp (≤ one period of a 1 Hz gait)
         ctrl.step(k * DT, None)
@@ -94,8 +107,19 @@ def controller_us_per_step(ctrl: Controller, robot: Robot, steps: int, repeats: 
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(steps):
-            ctrl.step(k * DT, None)
+            ctrl.step(k * DT, obs)
             k += 1
+        best = min(best, (time.perf_counter() - t0) / steps)
+    return best * 1e6
+
+
+def phase_us(ctrl: Controller, steps: int, repeats: int) -> float:
+    """Best-of-``repeats`` wall time of one ``ctrl.phase()`` (the sampler asks every step)."""
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            ctrl.phase()
         best = min(best, (time.perf_counter() - t0) / steps)
     return best * 1e6
 
@@ -155,6 +179,12 @@ def main() -> None:
     for label, ctrl in controller_variants(gait).items():
         us = controller_us_per_step(ctrl, robot, args.steps, args.repeats)
         print(f"controller step, HOAP-2 starter  {label:26s} {us:6.2f} us/step")
+    loads = _Loads(robot)
+    for label, python_path in (("compiled", False), ("Python path", True)):
+        ctrl = CpgController({"gait": gait, "feedback_gains": (0.01, 0.01)})
+        us = controller_us_per_step(ctrl, robot, args.steps, args.repeats, loads, python_path)
+        print(f"controller step with load feedback, phase euler, {label:11s} {us:6.2f} us/step; "
+              f"phase() {phase_us(ctrl, args.steps, args.repeats):5.2f} us")
     if not args.no_walk and "mujoco" in get_registry().classes("backends"):
         walk_rates(robot, gait, args.walk_s, args.repeats)
 
