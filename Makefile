@@ -43,6 +43,7 @@ test-fast: setup
 bench: setup
 	$(BIN)/python benchmarks/bench_step_rate.py
 	$(BIN)/python benchmarks/bench_cpg.py
+	$(BIN)/python benchmarks/bench_feedback.py
 	$(BIN)/python benchmarks/bench_gym.py
 
 lint: setup
