@@ -2,10 +2,10 @@
 
 After the start-up ramp, a step of :class:`~locoframe.controllers.cpg.CpgController` with the
 phase form and Euler is: the roles outside the network (their sine), the load feedback law
-(eq. 5.8 and corrected 5.9), one Euler step of the network and its outputs. In Python that was
-a dozen numpy calls and a scalar law of 1–5 µs each; here it is one call, with the same
-operations in the same order as the Python path (``CpgController._step_python`` and
-``_feedback``, which stay the reference and the path of the other forms), so the same bits
+(eq. 5.8 and corrected 5.9), one Euler step of the network and its outputs. The Python path
+(``CpgController._step_python`` and ``_feedback``: the reference, and the path of the other
+forms) spends a dozen numpy calls and a scalar law of 1–5 µs each on it; here it is one call,
+with the same operations in the same order, so the same bits
 (tests/controllers/test_cpg_kernel.py).
 
 The constants travel packed, so that the call has few array arguments (numba's dispatch costs
