@@ -6,14 +6,14 @@ HOAP-2, the robot's default gait, dt = 1 ms, CPU seconds of this process, interl
 repeated (medians of the per-repeat ratios: the machine is shared, only rates measured side
 by side mean anything):
 
-* ``feedback``: :func:`run_episode` with the CPG controller and load feedback (no settle), over
-  the steps after the start-up ramp: a run of ``--seconds`` minus a run that ends with the
-  ramp, so that only closed-loop steps count (the ramp reads no sensor);
+* ``feedback``: :func:`locoframe.run.run` with the CPG controller and load feedback (no
+  settle), over the steps after the start-up ramp: a run of ``--seconds`` minus a run that
+  ends with the ramp, so that only closed-loop steps count (the ramp reads no sensor);
 * ``mj_step walking``: bare ``mujoco.mj_step`` replaying the same run's servo targets over the
   same steps (the engine's own cost of this motion: the same contacts come and go);
 * ``mj_step standing``: bare ``mj_step`` standing with fixed targets (``bench_step_rate.py``'s
   ``engine``);
-* ``sine``: the sine step loop over the same steps.
+* ``sine``: the sine gait in the step loop (its ``blocks`` plan) over the same steps.
 
 ``--parts`` also times the per-step calls of the loop one by one (a copy of its per-step
 body with a clock between the calls; the clock adds its own cost): the sensor reading, the
@@ -36,16 +36,19 @@ import mujoco
 import numpy as np
 
 from locoframe.controller import Observation
-from locoframe.experiments.episode import FallCheck, hold, place_standing, run_episode
+from locoframe.observer import Needs, Observer
 from locoframe.registry import get_registry
 from locoframe.robot import Robot, load_robot
+from locoframe.run import FallCheck, hold, place_standing, run
 from locoframe.sensors import RobotSensors
 from locoframe.servo import TargetFilter
 from locoframe.session import make_controller, resolve_gait
 
 
-class _Targets:
+class _Targets(Observer):
     """Records the servo targets of a run (``on_targets``)."""
+
+    needs = Needs(targets=True)
 
     def __init__(self) -> None:
         self.rows: list[np.ndarray] = []
@@ -53,16 +56,14 @@ class _Targets:
     def on_targets(self, t: float, q: np.ndarray) -> None:
         self.rows.append(q.copy())
 
-    def before_step(self, *a: object) -> None: ...
-
-    def on_step(self, *a: object) -> None: ...
-
 
 def loop_cpu(backend, robot: Robot, controller: str, params: dict, steps: int) -> float:
-    """CPU seconds of one run_episode of ``steps`` steps from standing (no settle)."""
+    """CPU seconds of one run of ``steps`` steps from standing (no settle), in the step loop
+    (the sine gait's ``blocks`` plan, not the rollout)."""
     _, gait = resolve_gait(robot, None)
-    res = run_episode(backend, robot, make_controller(controller, robot, gait, params),
-                      duration_s=steps * backend.dt, seed=0, settle_s=0.0)
+    res = run(backend, robot, make_controller(controller, robot, gait, params),
+              duration_s=steps * backend.dt, seed=0, settle_s=0.0,
+              stepping="blocks" if controller == "sine" else "step")
     if res.steps < steps:
         raise SystemExit(f"the {controller} run fell after {res.steps} steps: pick other gains")
     return res.cpu_time_s
@@ -174,8 +175,8 @@ def main() -> None:
     if first >= steps:
         raise SystemExit(f"--seconds must exceed the ramp ({gait.startup_s:.2f} s)")
     rec = _Targets()
-    run_episode(backend, robot, make_controller("cpg", robot, gait, params),
-                duration_s=steps * backend.dt, seed=0, settle_s=0.0, observers=[rec])
+    run(backend, robot, make_controller("cpg", robot, gait, params),
+        duration_s=steps * backend.dt, seed=0, settle_s=0.0, observers=[rec])
     n = steps - first
     loop_cpu(backend, robot, "cpg", params, steps)  # first calls (caches, compiled kernels)
     rates: dict[str, list[float]] = {k: [] for k in ("fb", "walk", "stand", "sine")}

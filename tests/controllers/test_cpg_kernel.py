@@ -17,9 +17,9 @@ from locoframe.controllers.cpg import CpgController
 from locoframe.controllers.hopf import PhaseHopfNetwork, wrap_angle
 from locoframe.controllers.sine_gait import load_gait
 from locoframe.errors import ConfigError
-from locoframe.experiments.episode import run_episode
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
+from locoframe.run import run
 
 DT = 1e-3
 FEEDBACK = {"feedback_gains": (0.3, 0.2), "feedback_td": 0.05, "feedback_filter_s": 0.2}
@@ -75,7 +75,7 @@ def test_a_feedback_walk_gives_the_python_paths_bits(hoap2, start) -> None:
     backend.load(hoap2)
     try:
         twin = Twin(hoap2, start=start, **FEEDBACK)
-        res = run_episode(backend, hoap2, twin, duration_s=3.0, seed=0, settle_s=0.2)
+        res = run(backend, hoap2, twin, duration_s=3.0, seed=0, settle_s=0.2)
     finally:
         backend.close()
     assert res.steps == twin.steps == 3000 and not res.fell
