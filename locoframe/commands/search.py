@@ -33,10 +33,22 @@ class SearchConfig(ExecutorOptions, SeedOption, EngineOptions, CommandConfig):
     optimizer: str = Field("pso", description="pso (the thesis') or cma (CMA-ES)")
     initial_gaits: list[str] | None = Field(
         None, description="gait names or .toml paths that seed the first particles")
-    protocol: Literal["thesis"] | None = Field(
+    protocol: Literal["thesis", "continuation"] | None = Field(
         None, description="a preset: thesis = §2.3 as written (Table 2.1 bounds, 100 particles "
         "x 400 iterations, 60 s, distance fitness, the PSO of eq. 2.1 without velocity clamp "
-        "or seeding); --particles, --iterations, --duration given with it replace its values")
+        "or seeding); continuation = CMA-ES from --initial-gaits with small steps and restarts "
+        "from the best so far, Table 2.1 bounds, 12 x 300, 20 s; options given with it "
+        "replace its values")
+    amplitude_scale: float | None = Field(
+        None, gt=0, le=1, description="the amplitudes' upper bounds times this (default 0.5; "
+        "1 = Table 2.1)")
+    sigma0: float | None = Field(None, gt=0, le=1, description="--optimizer cma: initial step "
+                                 "size, a fraction of every range (default 0.25)")
+    restarts: int | None = Field(None, ge=0, description="--optimizer cma: restarts from the "
+                                 "best so far, at most (default 0)")
+    stall: int | None = Field(None, ge=1, description="--optimizer cma: restart after this "
+                              "many iterations without a better strategy best (default: "
+                              "only when cma stops)")
     servo: Literal["pd", "velocity-limited"] | None = Field(
         None, description="servo model of every evaluation (default: the robot's)")
 
@@ -46,14 +58,21 @@ def _budget(cfg: SearchConfig) -> dict[str, Any]:
     options given on the command line (or in ``--config``) over it."""
     from locoframe.experiments.gait_search import search_preset
 
+    given = cfg.model_fields_set
+    cma = {k: getattr(cfg, k) for k in ("sigma0", "restarts", "stall")
+           if getattr(cfg, k) is not None}
     if cfg.protocol is None:
         return {"particles": cfg.particles, "iterations": cfg.iterations,
-                "horizon_s": cfg.duration}
-    given = cfg.model_fields_set
-    return search_preset(cfg.protocol, **{
+                "horizon_s": cfg.duration,
+                **({"amplitude_scale": cfg.amplitude_scale}
+                   if cfg.amplitude_scale is not None else {}),
+                **({"cma": cma} if cma else {})}
+    return search_preset(cfg.protocol, amplitude_scale=cfg.amplitude_scale,
+                         cma=cma or None, **{
         key: getattr(cfg, opt) for opt, key in (("particles", "particles"),
                                                 ("iterations", "iterations"),
-                                                ("duration", "horizon_s")) if opt in given})
+                                                ("duration", "horizon_s"),
+                                                ("optimizer", "optimizer")) if opt in given})
 
 
 def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
@@ -79,6 +98,19 @@ class Search(Command):
         from locoframe.preflight import check_options, check_search_task
 
         check_options(cfg, lambda reg, robot, dt: check_search_task(cfg, robot))
+        if cfg.protocol == "continuation" and not cfg.initial_gaits:
+            from locoframe.errors import ConfigError
+
+            raise ConfigError("--protocol continuation continues from known gaits: give "
+                              "--initial-gaits (e.g. mujoco-0.75hz)", field="initial_gaits")
+        budget = _budget(cfg)
+        if budget.get("cma") and budget.get("optimizer", cfg.optimizer) != "cma":
+            from locoframe.errors import ConfigError
+
+            raise ConfigError(f"--sigma0, --restarts and --stall set the CMA-ES optimiser, "
+                              f"not {budget.get('optimizer', cfg.optimizer)!r} (give "
+                              "--optimizer cma)",
+                              file=cfg.file_of("optimizer"), field="optimizer")
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
         from locoframe.experiments.gait_search import run_search
@@ -86,10 +118,10 @@ class Search(Command):
         pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
                          frequency=cfg.frequency, seed=cfg.seed, workers=cfg.workers,
                          executor=cfg.executor, address=cfg.address, backends=cfg.backends,
-                         initial=_initial_vectors(cfg), optimizer=cfg.optimizer,
+                         initial=_initial_vectors(cfg),
                          settings=cfg.backend_settings, quiet=cfg.json_output,
                          task=cfg.task, gait=cfg.gait, provenance=how.provenance(),
-                         servo=cfg.servo, **_budget(cfg))
+                         servo=cfg.servo, **{"optimizer": cfg.optimizer, **_budget(cfg)})
         best = "best_startup.toml" if cfg.task == "startup" else "best.toml"
         result = {"out": cfg.out, "iterations": pso.iteration, "best_fitness": pso.g_fit,
                   "best_gait" if cfg.task == "gait" else "best": str(Path(cfg.out) / best)}

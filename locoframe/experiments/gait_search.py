@@ -61,6 +61,14 @@ THESIS_PROTOCOL: dict[str, Any] = {
     "fitness": "distance", "seeded_fraction": 0.0,
     "pso": {"inertia0": 1.2, "inertia_decay": 0.998, "c1": 2.0, "c2": 2.0,
             "wall_damping": 0.6, "v_max_fraction": None}}
+#: Continuation (docs/servo_and_gaits.md §16): CMA-ES started at a known gait
+#: (``--initial-gaits``), small steps, restarts from the best so far when a strategy stalls,
+#: Table 2.1's full amplitude bounds, a 20 s horizon (re-check over 60 s with ``pick``).
+CONTINUATION_PROTOCOL: dict[str, Any] = {
+    "amplitude_scale": 1.0, "particles": 12, "iterations": 300, "horizon_s": 20.0,
+    "optimizer": "cma", "cma": {"sigma0": 0.05, "restarts": 100, "stall": 8}}
+#: The presets of ``--protocol``.
+PROTOCOLS = {"thesis": THESIS_PROTOCOL, "continuation": CONTINUATION_PROTOCOL}
 #: Fitness names: ``weighted`` = max(forward, 0) × fraction survived (the default);
 #: ``distance`` = the Euclidean distance from the start at the end or at the fall (thesis).
 FITNESSES = ("weighted", "distance")
@@ -68,14 +76,19 @@ FITNESSES = ("weighted", "distance")
 
 def search_preset(protocol: str | None, **given: Any) -> dict[str, Any]:
     """:class:`SearchRun` keywords of a preset (None: the defaults), with the ``given``
-    (particles, iterations, horizon_s) that are not None over it."""
+    (particles, iterations, horizon_s, amplitude_scale, optimizer, cma) that are not None over
+    it; a given ``cma`` is merged key by key into the preset's."""
     if protocol is None:
         base: dict[str, Any] = {"particles": 40, "iterations": 100, "horizon_s": 10.0}
-    elif protocol == "thesis":
-        base = {**THESIS_PROTOCOL, "protocol": "thesis"}
+    elif protocol in PROTOCOLS:
+        base = {**PROTOCOLS[protocol], "protocol": protocol}
     else:
-        raise ConfigError(f"search protocol {protocol!r}; allowed: thesis", field="protocol")
-    return {**base, **{k: v for k, v in given.items() if v is not None}}
+        raise ConfigError(f"search protocol {protocol!r}; allowed: {', '.join(PROTOCOLS)}",
+                          field="protocol")
+    out = {**base, **{k: v for k, v in given.items() if v is not None}}
+    if given.get("cma") is not None and "cma" in base:
+        out["cma"] = {**base["cma"], **given["cma"]}
+    return out
 
 
 def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]] | None = None
@@ -173,7 +186,8 @@ class SearchRun:
                  initial: list[list[float]] | None = None, optimizer: str = "pso",
                  task: str = "gait", gait: str | None = None, servo: str | None = None,
                  fitness: str = "weighted", seeded_fraction: float = 1 / 3,
-                 pso: dict[str, Any] | None = None, protocol: str | None = None):
+                 pso: dict[str, Any] | None = None, protocol: str | None = None,
+                 cma: dict[str, Any] | None = None):
         """``backends``: score each candidate on several engines, fitness = the minimum over
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
         ``initial``: start vectors for the first particles (e.g. known gaits).
@@ -185,7 +199,9 @@ class SearchRun:
         ``servo``: the servo model of every evaluation (the backend setting ``servo``; default
         the robot's). ``fitness``: one of :data:`FITNESSES`. ``seeded_fraction``: the share of
         the swarm started with small amplitudes. ``pso``: :class:`PSOSettings` fields for the
-        ``pso`` optimiser. ``protocol``: the preset's name, recorded (``thesis``)."""
+        ``pso`` optimiser. ``cma``: :class:`~locoframe.optimize.cmaes.CMASettings` fields for the
+        ``cma`` optimiser (step size, restarts). ``protocol``: the preset's name, recorded
+        (``thesis``, ``continuation``)."""
         if fitness not in FITNESSES:
             raise ConfigError(f"fitness {fitness!r}; allowed: {', '.join(FITNESSES)}",
                               field="fitness")
@@ -226,6 +242,15 @@ class SearchRun:
             raise ConfigError(f"search task {task!r}; allowed: gait, startup", field="task")
         if initial:
             start = np.vstack([np.clip(np.array(initial, float), lo, hi), start])[:particles]
+        if cma is not None:
+            if optimizer != "cma":
+                raise ConfigError(f"CMA-ES settings ({', '.join(cma)}) given to the "
+                                  f"{optimizer!r} optimiser; they need --optimizer cma",
+                                  field="optimizer")
+            from locoframe.config import validate
+            from locoframe.optimize.cmaes import CMASettings
+
+            cma = validate(CMASettings, cma).model_dump()  # every field recorded
         if pso is not None and optimizer == "pso":
             from locoframe.optimize.pso import PSO, PSOSettings
 
@@ -233,7 +258,8 @@ class SearchRun:
                            periodic=periodic, initial=start if len(start) else None)
         else:
             self.pso = get_registry().get("optimizers", optimizer).create(
-                lo, hi, rng, population=particles, periodic=periodic, initial=start)
+                lo, hi, rng, population=particles, periodic=periodic, initial=start,
+                **(cma or {}))
         self.backends = list(backends) if backends else [backend]
         multi = backends is not None
         servo_setting = {"servo": servo} if servo else {}
@@ -256,6 +282,7 @@ class SearchRun:
                   **({"seeded_fraction": seeded_fraction} if seeded_fraction != 1 / 3
                      else {}),
                   **({"pso": pso} if pso is not None else {}),
+                  **({"cma": cma} if cma is not None else {}),
                   **({"backends": self.backends, "fitness": "min over engines"} if multi
                      else {}), **({"initial": initial} if initial else {})}
         self._suffix = multi

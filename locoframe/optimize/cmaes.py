@@ -6,6 +6,12 @@ handling), starting from the first ``initial`` vector (else the centre) with ste
 keeps that generator's state as its own (set before, saved after ``ask`` and ``tell``), so a run is
 reproducible.
 
+Restarts (``restarts`` > 0): when ``cma`` stops (its own termination criteria) or the strategy's
+best has not improved for ``stall`` iterations, a new strategy starts from the best found so far
+with the step size ``sigma0`` again and the next seed (seed + restart number); the population
+size stays (the search's run ids are per particle). Several local searches from the best so far:
+continuation from a known gait keeps its neighbourhood (docs/servo_and_gaits.md §16).
+
 Resuming replays the search (docs/execution.md §2): the state is plain data, the seed and every
 iteration's fitness values, and :meth:`restore` makes a fresh strategy from the same seed ask and
 be told those values, iteration by iteration. That is the computation of the uninterrupted run,
@@ -23,10 +29,23 @@ from collections.abc import Iterator
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, PositiveInt
 
 from locoframe.config import validate
 from locoframe.errors import ConfigError
+
+
+class CMASettings(BaseModel):
+    """Options of the CMA-ES optimiser (a search's ``cma`` in config.json)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    sigma0: float = Field(0.25, gt=0, le=1, description="initial step size, a fraction of "
+                          "every range")
+    restarts: int = Field(0, ge=0, description="restarts from the best so far, at most")
+    stall: PositiveInt | None = Field(None, description="restart after this many iterations "
+                                      "without a better strategy best (None: only when cma "
+                                      "stops)")
 
 
 class CMAState(BaseModel):
@@ -42,6 +61,7 @@ class CMAState(BaseModel):
     asked_sha256: str  # of every population asked, in order (:meth:`CMAES.tell`)
     g_best: list[float]
     g_fit: float | None
+    restarts: int = Field(0, ge=0)  # for readers: the replay recomputes it
 
 
 class CMAES:
@@ -51,27 +71,26 @@ class CMAES:
 
     def __init__(self, lower: np.ndarray, upper: np.ndarray, rng: np.random.Generator, *,
                  population: int, periodic: np.ndarray | None = None,
-                 initial: np.ndarray | None = None, sigma0: float = 0.25):
+                 initial: np.ndarray | None = None, sigma0: float = 0.25,
+                 restarts: int = 0, stall: int | None = None):
+        settings = validate(CMASettings, {"sigma0": sigma0, "restarts": restarts,
+                                          "stall": stall})
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         span = self.upper - self.lower
         self._x0 = (np.full(self.lower.size, 0.5) if initial is None or not len(initial)
                     else (np.clip(np.asarray(initial[0], float), self.lower, self.upper)
                           - self.lower) / span)
         self.seed = int(rng.integers(1, 2**31 - 1))
-        self.sigma0 = sigma0
+        self.sigma0, self.restarts, self.stall = (settings.sigma0, settings.restarts,
+                                                  settings.stall)
         self.population = population
         self._start()
 
     def _start(self) -> None:
         """A fresh strategy from the seed: the state before the first ``ask``."""
-        import cma
-
         self._np_state = np.random.RandomState(self.seed).get_state()
-        with self._own_random():  # cma seeds numpy's global generator: only ours
-            # numbers only: cma evaluates options given as strings (its defaults are expressions)
-            self.es = cma.CMAEvolutionStrategy(self._x0.tolist(), float(self.sigma0), {
-                "bounds": [0.0, 1.0], "popsize": int(self.population), "seed": self.seed,
-                "verbose": -9})
+        self._strategy(self._x0, self.seed)
+        self.restarted = 0
         self._asked: list[np.ndarray] | None = None
         self._digest = hashlib.sha256()
         self._told: list[list[float]] = []
@@ -79,13 +98,42 @@ class CMAES:
         self.g_fit = -np.inf
         self.iteration = 0
 
+    def _strategy(self, x0: np.ndarray, seed: int) -> None:
+        """A new ``cma`` strategy from ``x0`` (normalised) with step ``sigma0``."""
+        import cma
+
+        with self._own_random():  # cma seeds numpy's global generator: only ours
+            # numbers only: cma evaluates options given as strings (its defaults are expressions)
+            self.es = cma.CMAEvolutionStrategy(np.asarray(x0, float).tolist(),
+                                               float(self.sigma0), {
+                "bounds": [0.0, 1.0], "popsize": int(self.population), "seed": int(seed),
+                "verbose": -9})
+        self._es_best, self._es_since = -np.inf, 0
+
+    def _maybe_restart(self, fitness: np.ndarray) -> None:
+        """Restart from the best so far when ``cma`` stops or the strategy stalls (module
+        doc), while restarts are left."""
+        if fitness.max() > self._es_best:
+            self._es_best, self._es_since = float(fitness.max()), 0
+        else:
+            self._es_since += 1
+        if self.restarted >= self.restarts:
+            return
+        with self._own_random():
+            stopped = bool(self.es.stop())
+        if stopped or (self.stall is not None and self._es_since >= self.stall):
+            self.restarted += 1
+            x0 = (self.g_best - self.lower) / (self.upper - self.lower)
+            self._strategy(np.clip(x0, 0.0, 1.0), self.seed + self.restarted)
+
     @classmethod
     def create(cls, lower: np.ndarray, upper: np.ndarray, rng: np.random.Generator, *,
                population: int, periodic: np.ndarray | None = None,
-               initial: np.ndarray | None = None) -> CMAES:
-        """The optimiser-plugin constructor (the search's common signature)."""
+               initial: np.ndarray | None = None, **settings: Any) -> CMAES:
+        """The optimiser-plugin constructor (the search's common signature); ``settings``:
+        :class:`CMASettings` fields."""
         return cls(lower, upper, rng, population=population, periodic=periodic,
-                   initial=initial)
+                   initial=initial, **settings)
 
     def ask(self) -> np.ndarray:
         """This iteration's candidates (population, d); the same until :meth:`tell`."""
@@ -107,6 +155,7 @@ class CMAES:
             self.g_fit, self.g_best = float(fitness[best]), xs[best].copy()
         self._asked = None
         self.iteration += 1
+        self._maybe_restart(fitness)
 
     @contextlib.contextmanager
     def _own_random(self) -> Iterator[None]:
@@ -124,8 +173,8 @@ class CMAES:
         return CMAState(optimizer="cma", seed=self.seed, iteration=self.iteration,
                         fitness=self._told, asked_sha256=self._digest.hexdigest(),
                         g_best=self.g_best.tolist(),
-                        g_fit=float(self.g_fit) if np.isfinite(self.g_fit) else None
-                        ).model_dump()
+                        g_fit=float(self.g_fit) if np.isfinite(self.g_fit) else None,
+                        restarts=self.restarted).model_dump()
 
     def restore(self, state: dict[str, Any]) -> None:
         """Continue from :meth:`state`'s output by replaying its iterations (module doc);
