@@ -152,7 +152,10 @@ def _provenance(search: Path, config: dict[str, Any], manifest: dict[str, Any],
         f"search: {search.name}, {config.get('optimizer', 'pso')}, "
         f"{config['particles']} particles, {config['iterations']} iterations, "
         f"{config['horizon_s']:g} s horizon, seed {config['seed']}, amplitude scale "
-        f"{config['amplitude_scale']:g}",
+        f"{config['amplitude_scale']:g}"
+        + "".join(f"; {k} {v}" for k, v in (config.get("cma") or {}).items()),
+        *([f"search command: {' '.join(manifest['command'])}"]
+          if isinstance(manifest.get("command"), list) else []),
         f"engines: {versions}; settings {config.get('settings') or 'default'}; servo "
         f"{config.get('servo', 'the robot spec')}; protocol {config.get('protocol', 'default')}",
         f"locoframe {manifest.get('locoframe_version', '?')}",
