@@ -167,6 +167,8 @@ def test_amplitude_scale_option_sets_the_bounds(tmp_path, capsys) -> None:
     (["--protocol", "continuation"], "initial_gaits"),
     (["--amplitude-scale", "0"], "amplitude_scale"),
     (["--optimizer", "cma", "--stall", "0"], "stall"),
+    (["--bound", "hip_roll.amplitude=0.2:0.5"], "bounds.hip_roll.amplitude"),
+    (["--bound", "hip_roll.amplitude"], "bound"),
 ])
 def test_bad_options_are_one_line_and_run_nothing(tmp_path, capsys, words, field) -> None:
     from locoframe import cli
@@ -198,3 +200,36 @@ def test_search_with_restarts_resumes_identically(tmp_path) -> None:
         return {r["run_id"]: (r["x"], r["fitness"]) for r in rows}
 
     assert candidates(tmp_path / "b") == candidates(tmp_path / "a")
+
+
+@mujoco
+def test_a_narrowed_bound_is_recorded_and_kept(tmp_path, capsys) -> None:
+    """--bound puts a floor under the hip-roll amplitude: recorded in config.json, every
+    candidate inside it, and a start gait below it is lifted onto it."""
+    out = tmp_path / "b"
+    code = cli_run(["search", "--optimizer", "cma", "--initial-gaits", "mujoco-0.75hz",
+                    "--bound", "hip_roll.amplitude=0.12:0.3", "--frequency", "0.75",
+                    "--amplitude-scale", "1", "--particles", "4", "--iterations", "1",
+                    "--duration", "0.2", "--executor", "serial", "--out", str(out), "--json"])
+    assert code == 0, capsys.readouterr().err
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["bounds"]["hip_roll.amplitude"] == [0.12, 0.3]
+    assert cfg["bounds"]["hip_pitch.amplitude"] == [0.0, pytest.approx(np.radians(60))]
+    xs = np.array([json.loads(p.read_text())["x"] for p in (out / "runs").glob("*.json")])
+    assert np.all((xs[:, 0] >= 0.12) & (xs[:, 0] <= 0.3))
+
+
+@pytest.mark.parametrize("given, field", [
+    ({"hip_roll.amplitude": [0.2, 0.5]}, "bounds.hip_roll.amplitude"),  # beyond 20 degrees
+    ({"hip_roll.amplitude": [0.3, 0.2]}, "bounds.hip_roll.amplitude"),  # low > high
+    ({"hip_rol.amplitude": [0.1, 0.2]}, "bounds"),
+    ({"knee.offset": [0.1]}, "bounds.knee.offset"),
+])
+def test_narrowed_bounds_refuse_what_is_not_a_narrower_range(given, field) -> None:
+    from locoframe.controllers.sine_gait import BOUNDS
+    from locoframe.experiments.gait_search import narrowed_bounds
+
+    with pytest.raises(ConfigError) as exc:
+        narrowed_bounds(BOUNDS, given)
+    assert exc.value.field == field
+    assert narrowed_bounds(BOUNDS, {"knee.offset": [0.1, 0.2]})["knee.offset"] == (0.1, 0.2)

@@ -42,6 +42,9 @@ class SearchConfig(ExecutorOptions, SeedOption, EngineOptions, CommandConfig):
     amplitude_scale: float | None = Field(
         None, gt=0, le=1, description="the amplitudes' upper bounds times this (default 0.5; "
         "1 = Table 2.1)")
+    bound: list[str] | None = Field(
+        None, description="narrow a gait bound: KEY=LOW:HIGH in rad, e.g. "
+        "hip_roll.amplitude=0.12:0.35 (a floor under the sway); within the robot's bounds")
     sigma0: float | None = Field(None, gt=0, le=1, description="--optimizer cma: initial step "
                                  "size, a fraction of every range (default 0.25)")
     restarts: int | None = Field(None, ge=0, description="--optimizer cma: restarts from the "
@@ -75,6 +78,25 @@ def _budget(cfg: SearchConfig) -> dict[str, Any]:
                                                 ("optimizer", "optimizer")) if opt in given})
 
 
+def _bounds(cfg: SearchConfig) -> dict[str, list[float]] | None:
+    """``--bound KEY=LOW:HIGH`` options as key -> [low, high] (rad)."""
+    if not cfg.bound:
+        return None
+    from locoframe.errors import ConfigError
+
+    out: dict[str, list[float]] = {}
+    for item in cfg.bound:
+        key, _, rng = item.partition("=")
+        lo, _, hi = rng.partition(":")
+        try:
+            out[key.strip()] = [float(lo), float(hi)]
+        except ValueError:
+            raise ConfigError(f"--bound {item!r}: expected KEY=LOW:HIGH (rad), e.g. "
+                              "hip_roll.amplitude=0.12:0.35", file=cfg.file_of("bound"),
+                              field="bound") from None
+    return out
+
+
 def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
     """Search vectors of the ``--initial-gaits`` (the robot's gait names or .toml paths)."""
     if not cfg.initial_gaits:
@@ -103,6 +125,15 @@ class Search(Command):
 
             raise ConfigError("--protocol continuation continues from known gaits: give "
                               "--initial-gaits (e.g. mujoco-0.75hz)", field="initial_gaits")
+        bounds = _bounds(cfg)
+        if bounds:
+            from locoframe.controllers.sine import robot_gait_defaults
+            from locoframe.experiments.gait_search import narrowed_bounds
+            from locoframe.registry import get_registry
+            from locoframe.robot import load_robot
+
+            robot = load_robot(get_registry().robot_path(cfg.robot))
+            narrowed_bounds(robot_gait_defaults(robot)["bounds"], bounds)
         budget = _budget(cfg)
         if budget.get("cma") and budget.get("optimizer", cfg.optimizer) != "cma":
             from locoframe.errors import ConfigError
@@ -118,7 +149,7 @@ class Search(Command):
         pso = run_search(Path(cfg.out), backend=cfg.backend, robot=cfg.robot,
                          frequency=cfg.frequency, seed=cfg.seed, workers=cfg.workers,
                          executor=cfg.executor, address=cfg.address, backends=cfg.backends,
-                         initial=_initial_vectors(cfg),
+                         initial=_initial_vectors(cfg), bounds=_bounds(cfg),
                          settings=cfg.backend_settings, quiet=cfg.json_output,
                          task=cfg.task, gait=cfg.gait, provenance=how.provenance(),
                          servo=cfg.servo, **{"optimizer": cfg.optimizer, **_budget(cfg)})

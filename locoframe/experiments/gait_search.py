@@ -105,6 +105,31 @@ def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]]
     return lo, hi, periodic
 
 
+def narrowed_bounds(bounds: dict[str, tuple[float, float]], given: dict[str, Any]
+                    ) -> dict[str, tuple[float, float]]:
+    """``bounds`` with some ranges narrowed (``given``: key -> [low, high], rad; each within
+    the robot's range, low < high), e.g. a floor under the hip-roll amplitude that keeps a
+    search among gaits that sway onto one foot (docs/servo_and_gaits.md §16)."""
+    out = dict(bounds)
+    for key, value in given.items():
+        if key not in bounds:
+            raise ConfigError(f"unknown gait bound {key!r}; allowed: {', '.join(bounds)}",
+                              field="bounds")
+        if (not isinstance(value, list | tuple) or len(value) != 2
+                or not all(isinstance(v, int | float) and not isinstance(v, bool)
+                           for v in value)):
+            raise ConfigError(f"{key}: expected [low, high] in rad (got {value!r})",
+                              field=f"bounds.{key}")
+        lo, hi = (float(v) for v in value)
+        base_lo, base_hi = bounds[key]
+        if not (base_lo - 1e-12 <= lo < hi <= base_hi + 1e-12):
+            raise ConfigError(f"{key}: [{lo:.6g}, {hi:.6g}] rad is not a range within the "
+                              f"robot's [{base_lo:.6g}, {base_hi:.6g}] (low < high)",
+                              field=f"bounds.{key}")
+        out[key] = (lo, hi)
+    return out
+
+
 #: The search's default frequency on the HOAP-2 (the thesis' searches at 1.0 Hz), Hz.
 SEARCH_HZ = 1.0
 
@@ -187,7 +212,8 @@ class SearchRun:
                  task: str = "gait", gait: str | None = None, servo: str | None = None,
                  fitness: str = "weighted", seeded_fraction: float = 1 / 3,
                  pso: dict[str, Any] | None = None, protocol: str | None = None,
-                 cma: dict[str, Any] | None = None):
+                 cma: dict[str, Any] | None = None,
+                 bounds: dict[str, Any] | None = None):
         """``backends``: score each candidate on several engines, fitness = the minimum over
         them (a gait that walks everywhere); ``settings`` then maps engine -> its settings.
         ``initial``: start vectors for the first particles (e.g. known gaits).
@@ -199,7 +225,9 @@ class SearchRun:
         ``servo``: the servo model of every evaluation (the backend setting ``servo``; default
         the robot's). ``fitness``: one of :data:`FITNESSES`. ``seeded_fraction``: the share of
         the swarm started with small amplitudes. ``pso``: :class:`PSOSettings` fields for the
-        ``pso`` optimiser. ``cma``: :class:`~locoframe.optimize.cmaes.CMASettings` fields for the
+        ``pso`` optimiser. ``bounds``: ranges narrowed within the robot's
+        (:func:`narrowed_bounds`; recorded as the search's ``bounds``). ``cma``:
+        :class:`~locoframe.optimize.cmaes.CMASettings` fields for the
         ``cma`` optimiser (step size, restarts). ``protocol``: the preset's name, recorded
         (``thesis``, ``continuation``)."""
         if fitness not in FITNESSES:
@@ -215,6 +243,9 @@ class SearchRun:
         inputs = robot_inputs(robot, gaits=[gait] if task == "startup" else [],
                               controller="cpg" if task == "startup" else None)
         self._gait_defaults = robot_gait_defaults(model)
+        if bounds:
+            self._gait_defaults["bounds"] = narrowed_bounds(self._gait_defaults["bounds"],
+                                                            bounds)
         rng = np.random.default_rng(seed)
         if task == "startup":
             from locoframe.experiments import startup
