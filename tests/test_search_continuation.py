@@ -226,8 +226,8 @@ def test_a_narrowed_bound_is_recorded_and_kept(tmp_path, capsys) -> None:
     ({"knee.offset": [0.1]}, "bounds.knee.offset"),
 ])
 def test_narrowed_bounds_refuse_what_is_not_a_narrower_range(given, field) -> None:
+    from locoframe.controllers.gait_bounds import narrowed_bounds
     from locoframe.controllers.sine_gait import BOUNDS
-    from locoframe.experiments.gait_search import narrowed_bounds
 
     with pytest.raises(ConfigError) as exc:
         narrowed_bounds(BOUNDS, given)

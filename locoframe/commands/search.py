@@ -127,8 +127,8 @@ class Search(Command):
                               "--initial-gaits (e.g. mujoco-0.75hz)", field="initial_gaits")
         bounds = _bounds(cfg)
         if bounds:
+            from locoframe.controllers.gait_bounds import narrowed_bounds
             from locoframe.controllers.sine import robot_gait_defaults
-            from locoframe.experiments.gait_search import narrowed_bounds
             from locoframe.registry import get_registry
             from locoframe.robot import load_robot
 

@@ -175,3 +175,28 @@ def _given_bound(robot: Robot, key: str, pair: Any) -> tuple[float, float]:
         raise ConfigError(f"expected [low, high] with low < high (amplitudes ≥ 0), rad "
                           f"(got {pair!r})", file=str(robot.spec_path), field=field)
     return float(pair[0]), float(pair[1])
+
+
+def narrowed_bounds(bounds: dict[str, tuple[float, float]], given: dict[str, Any]
+                    ) -> dict[str, tuple[float, float]]:
+    """``bounds`` with some ranges narrowed (``given``: key -> [low, high], rad; each within
+    the robot's range, low < high), e.g. a floor under the hip-roll amplitude that keeps a
+    search among gaits that sway onto one foot (docs/servo_and_gaits.md §16)."""
+    out = dict(bounds)
+    for key, value in given.items():
+        if key not in bounds:
+            raise ConfigError(f"unknown gait bound {key!r}; allowed: {', '.join(bounds)}",
+                              field="bounds")
+        if (not isinstance(value, list | tuple) or len(value) != 2
+                or not all(isinstance(v, int | float) and not isinstance(v, bool)
+                           for v in value)):
+            raise ConfigError(f"{key}: expected [low, high] in rad (got {value!r})",
+                              field=f"bounds.{key}")
+        lo, hi = (float(v) for v in value)
+        base_lo, base_hi = bounds[key]
+        if not (base_lo - 1e-12 <= lo < hi <= base_hi + 1e-12):
+            raise ConfigError(f"{key}: [{lo:.6g}, {hi:.6g}] rad is not a range within the "
+                              f"robot's [{base_lo:.6g}, {base_hi:.6g}] (low < high)",
+                              field=f"bounds.{key}")
+        out[key] = (lo, hi)
+    return out

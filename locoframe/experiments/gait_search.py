@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from locoframe.analysis.search_plots import plot_convergence
-from locoframe.controllers.gait_bounds import froude_frequency
+from locoframe.controllers.gait_bounds import froude_frequency, narrowed_bounds
 from locoframe.controllers.sine import SineController, require_sine_roles, robot_gait_defaults
 from locoframe.controllers.sine_gait import BOUNDS, SEARCH_KEYS, SineGait
 from locoframe.errors import ConfigError, LocoframeWarning
@@ -103,31 +103,6 @@ def search_bounds(amplitude_scale: float, bounds: dict[str, tuple[float, float]]
     hi = np.where(amp, hi * amplitude_scale, hi)
     periodic = np.array([k in ("knee.phase", "ankle_pitch.phase") for k in SEARCH_KEYS])
     return lo, hi, periodic
-
-
-def narrowed_bounds(bounds: dict[str, tuple[float, float]], given: dict[str, Any]
-                    ) -> dict[str, tuple[float, float]]:
-    """``bounds`` with some ranges narrowed (``given``: key -> [low, high], rad; each within
-    the robot's range, low < high), e.g. a floor under the hip-roll amplitude that keeps a
-    search among gaits that sway onto one foot (docs/servo_and_gaits.md §16)."""
-    out = dict(bounds)
-    for key, value in given.items():
-        if key not in bounds:
-            raise ConfigError(f"unknown gait bound {key!r}; allowed: {', '.join(bounds)}",
-                              field="bounds")
-        if (not isinstance(value, list | tuple) or len(value) != 2
-                or not all(isinstance(v, int | float) and not isinstance(v, bool)
-                           for v in value)):
-            raise ConfigError(f"{key}: expected [low, high] in rad (got {value!r})",
-                              field=f"bounds.{key}")
-        lo, hi = (float(v) for v in value)
-        base_lo, base_hi = bounds[key]
-        if not (base_lo - 1e-12 <= lo < hi <= base_hi + 1e-12):
-            raise ConfigError(f"{key}: [{lo:.6g}, {hi:.6g}] rad is not a range within the "
-                              f"robot's [{base_lo:.6g}, {base_hi:.6g}] (low < high)",
-                              field=f"bounds.{key}")
-        out[key] = (lo, hi)
-    return out
 
 
 #: The search's default frequency on the HOAP-2 (the thesis' searches at 1.0 Hz), Hz.
@@ -226,8 +201,8 @@ class SearchRun:
         the robot's). ``fitness``: one of :data:`FITNESSES`. ``seeded_fraction``: the share of
         the swarm started with small amplitudes. ``pso``: :class:`PSOSettings` fields for the
         ``pso`` optimiser. ``bounds``: ranges narrowed within the robot's
-        (:func:`narrowed_bounds`; recorded as the search's ``bounds``). ``cma``:
-        :class:`~locoframe.optimize.cmaes.CMASettings` fields for the
+        (:func:`~locoframe.controllers.gait_bounds.narrowed_bounds`; recorded as the search's
+        ``bounds``). ``cma``: :class:`~locoframe.optimize.cmaes.CMASettings` fields for the
         ``cma`` optimiser (step size, restarts). ``protocol``: the preset's name, recorded
         (``thesis``, ``continuation``)."""
         if fitness not in FITNESSES:
