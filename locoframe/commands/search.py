@@ -109,6 +109,31 @@ def _initial_vectors(cfg: SearchConfig) -> list[list[float]] | None:
     return [resolve_gait(robot, g)[1].to_vector() for g in cfg.initial_gaits]
 
 
+def _check_search_options(cfg: SearchConfig) -> None:
+    """What the options ask must fit together: continuation has gaits to start from, a
+    ``--bound`` narrows the robot's bounds, CMA-ES settings go to CMA-ES."""
+    from locoframe.errors import ConfigError
+
+    if cfg.protocol == "continuation" and not cfg.initial_gaits:
+        raise ConfigError("--protocol continuation continues from known gaits: give "
+                          "--initial-gaits (e.g. mujoco-0.75hz)", field="initial_gaits")
+    bounds = _bounds(cfg)
+    if bounds:
+        from locoframe.controllers.gait_bounds import narrowed_bounds
+        from locoframe.controllers.sine import robot_gait_defaults
+        from locoframe.registry import get_registry
+        from locoframe.robot import load_robot
+
+        robot = load_robot(get_registry().robot_path(cfg.robot))
+        narrowed_bounds(robot_gait_defaults(robot)["bounds"], bounds)
+    budget = _budget(cfg)
+    if budget.get("cma") and budget.get("optimizer", cfg.optimizer) != "cma":
+        raise ConfigError(f"--sigma0, --restarts and --stall set the CMA-ES optimiser, "
+                          f"not {budget.get('optimizer', cfg.optimizer)!r} (give "
+                          "--optimizer cma)",
+                          file=cfg.file_of("optimizer"), field="optimizer")
+
+
 class Search(Command):
     """The search in ``--out`` (resumes); the best fitness and gait."""
 
@@ -120,28 +145,7 @@ class Search(Command):
         from locoframe.preflight import check_options, check_search_task
 
         check_options(cfg, lambda reg, robot, dt: check_search_task(cfg, robot))
-        if cfg.protocol == "continuation" and not cfg.initial_gaits:
-            from locoframe.errors import ConfigError
-
-            raise ConfigError("--protocol continuation continues from known gaits: give "
-                              "--initial-gaits (e.g. mujoco-0.75hz)", field="initial_gaits")
-        bounds = _bounds(cfg)
-        if bounds:
-            from locoframe.controllers.gait_bounds import narrowed_bounds
-            from locoframe.controllers.sine import robot_gait_defaults
-            from locoframe.registry import get_registry
-            from locoframe.robot import load_robot
-
-            robot = load_robot(get_registry().robot_path(cfg.robot))
-            narrowed_bounds(robot_gait_defaults(robot)["bounds"], bounds)
-        budget = _budget(cfg)
-        if budget.get("cma") and budget.get("optimizer", cfg.optimizer) != "cma":
-            from locoframe.errors import ConfigError
-
-            raise ConfigError(f"--sigma0, --restarts and --stall set the CMA-ES optimiser, "
-                              f"not {budget.get('optimizer', cfg.optimizer)!r} (give "
-                              "--optimizer cma)",
-                              file=cfg.file_of("optimizer"), field="optimizer")
+        _check_search_options(cfg)
 
     def run(self, cfg: Any, how: Invocation) -> dict[str, Any]:
         from locoframe.experiments.gait_search import run_search
