@@ -29,6 +29,7 @@ def test_the_file_records_its_search(path) -> None:
     assert "re-checked: 60 s, seed 0, no fall" in text
 
 
+@pytest.mark.slow
 @pytest.mark.skipif("mujoco" not in get_registry().classes("backends"), reason="no MuJoCo")
 @pytest.mark.parametrize("path", FAST, ids=[p.stem for p in FAST])
 def test_it_walks_60_s_further_than_the_gait_it_continued(path) -> None:
