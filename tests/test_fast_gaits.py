@@ -34,7 +34,7 @@ def test_the_file_records_its_search(path) -> None:
 @pytest.mark.parametrize("path", FAST, ids=[p.stem for p in FAST])
 def test_it_walks_60_s_further_than_the_gait_it_continued(path) -> None:
     gait = load_gait(path)
-    shipped = resolve_gait(ROBOT, f"mujoco-{gait.frequency_hz:g}hz")[1]
+    shipped = resolve_gait(ROBOT, path.stem)[1]  # the same name, one folder up
     b = load_backend("mujoco", ROBOT)
     walks = {name: run_unobserved(b, ROBOT, SineController({"gait": g}), duration_s=60.0,
                                   seed=0) for name, g in (("fast", gait), ("shipped", shipped))}
