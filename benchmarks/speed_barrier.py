@@ -125,8 +125,8 @@ def rewalk(folder: Path, run: dict) -> dict:
 def observed(session, gait, duration_s: float, seed: int) -> dict:
     """One walk of ``gait`` with the :class:`Recorder`: its figures."""
     from locoframe.controllers.sine import SineController
-    from locoframe.run import run as run_episode
     from locoframe.rotations import roll_pitch
+    from locoframe.run import run as run_episode
 
     robot, backend = session.robot, session.backend
     rec = Recorder(robot)

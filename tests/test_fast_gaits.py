@@ -8,9 +8,9 @@ import pytest
 
 from locoframe.controllers.sine import SineController
 from locoframe.controllers.sine_gait import load_gait
-from locoframe.run import run
 from locoframe.registry import get_registry
 from locoframe.robot import load_robot
+from locoframe.run import run
 from locoframe.session import load_backend, resolve_gait
 
 ROBOT = load_robot(get_registry().robot_path("hoap2"))
