@@ -22,7 +22,8 @@ Every rule is in ``docs/robots.md`` §2; in short:
   package's model (:mod:`locoframe.model.foot_boxes`);
 * torque and velocity limits: the model's, else TAU_PER_MGH · M g h and 5 rad/s (noted);
 * fall criterion: torso origin below half its standing height, or tilted more than 1 rad;
-* engine settings: DART's contact CFM 1e-3 (:data:`ENGINES`);
+* engine settings: DART's contact CFM 1e-3 (:data:`ENGINES`); at a step below 1 ms CFM 1e-4
+  and a contact error allowance of 0.1 mm (:data:`ENGINES_FINE_STEP`);
 * inertias that no rigid body has are a load error, or repaired on request
   (:mod:`locoframe.model.inertia`);
 * a CPG network over the leg roles (:mod:`locoframe.robot_cpg`).
@@ -86,8 +87,12 @@ VERIFY_S = 3.0  # the verifying stand, s
 #: after 9 s; with 1e-3 both stand as on MuJoCo and PyBullet, and the HOAP-2 passes the check.
 ENGINES = {"dart": {"contact_cfm": 1e-3}}
 #: ... and at a step below 1 ms: there DART's CoP stands off the ground COM at 1e-3 (the H1
-#: standing at 0.5 ms: 3.4 mm; at 1e-4: 0.15 mm; docs/robots.md §6).
-ENGINES_FINE_STEP = {"dart": {"contact_cfm": 1e-4}}
+#: standing at 0.5 ms: 3.4 mm; at 1e-4: 0.15 mm), and the contact error allowance is 0.1 mm: a
+#: landing foot digs in up to 0.4 mm, DART pushes it out at up to 1 mm/s, and that lifts the
+#: other foot, resting a few µm deep at this CFM and step, out of contact for a step; its
+#: ankle servo then whips the unloaded foot (the H1-2: 7 rad/s in one step, I1_push 2.4e-3 M g).
+#: Digs below the allowance are left alone (docs/robots.md §6).
+ENGINES_FINE_STEP = {"dart": {"contact_cfm": 1e-4, "contact_error_allowance": 1e-4}}
 ENGINE_NAMES = ("dart", "mujoco", "pybullet")  # the bundled engines, given a draft's timestep
 
 

@@ -52,6 +52,7 @@ def test_top_heavy_biped_gets_half_a_millisecond(tmp_path, monkeypatch) -> None:
     assert {b: s["timestep"] for b, s in d.engines.items()} == {
         "dart": 5e-4, "mujoco": 5e-4, "pybullet": 5e-4}
     assert d.engines["dart"]["contact_cfm"] == 1e-4
+    assert d.engines["dart"]["contact_error_allowance"] == 1e-4
     assert any("physics step 0.5 ms" in n for n in d.notes)
     monkeypatch.setattr(robot_init, "TIMESTEPS", (1e-3,))
     d1 = draft(model, name="tall")
