@@ -8,6 +8,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from locoframe import robot_init
@@ -76,3 +77,33 @@ def test_small_biped_keeps_one_millisecond(tmp_path) -> None:
     assert _zeta(d) >= ANKLE_ZETA_MIN
     assert d.engines == {"dart": {"contact_cfm": 1e-3}}
     assert not any("physics step" in n for n in d.notes)
+
+
+def test_fine_step_dart_leaves_a_shallow_dig_alone(tmp_path) -> None:
+    """At the draft's 0.5 ms and CFM 1e-4 a robot dug in 60 µm (as a landing digs a foot in)
+    is pushed out by DART at up to 1 mm/s (on the H1-2 that lifts the other foot out of
+    contact); with the draft's 0.1 mm error allowance it stays where it is. Recovered: how much
+    less deep than the dig it ends, against the same robot placed without the dig."""
+    from locoframe.experiments.episode import IDENTITY_QUAT, hold
+    from locoframe.session import load_backend
+
+    spec = write_package(draft(top_heavy(tmp_path / "t.urdf"), name="tall"), tmp_path / "pkg")
+    robot = load_robot(str(spec))
+    dig, hold_s = 60e-6, 0.02
+    recovered = {}
+    for allowance in (0.0, None):  # DART's own 0, the draft's
+        settings = {} if allowance is None else {"contact_error_allowance": allowance}
+        backend = load_backend("dart", robot, settings)
+        assert backend.settings.contact_error_allowance == (
+            robot_init.ENGINES_FINE_STEP["dart"]["contact_error_allowance"]
+            if allowance is None else 0.0)
+        end = []
+        for d in (0.0, dig):
+            z0 = robot.standing_base_height() - d
+            backend.reset(robot.standing_joints, np.array([0.0, 0.0, z0]), IDENTITY_QUAT)
+            hold(backend, robot.standing_joints, hold_s)
+            end.append(backend.base_pose()[0][2])
+        recovered[allowance] = dig + end[1] - end[0]
+        backend.close()
+    assert recovered[0.0] > 0.5 * 1e-3 * hold_s  # pushed out at about DART's 1 mm/s cap
+    assert abs(recovered[None]) < 0.2 * recovered[0.0]  # measured: 2.5 µm against 20.9 µm
