@@ -95,6 +95,7 @@ def robot_row(name: str, model: Path, options: list[str], work: Path,
         w = walk["json"] or {}
         row["walk"] = {k: w.get(k) for k in ("forward_m", "distance_m", "fell", "fall_time_s")}
         row["walk"]["error"] = walk.get("error")
+        row["walk"]["wall_s"] = walk["wall_s"]
     else:
         row["gait_error"] = gait.get("error") or g.get("note")
     row["check"] = {b: check_row(spec, b) for b in cfg.backends.split(",")}
