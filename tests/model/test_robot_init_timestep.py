@@ -84,7 +84,7 @@ def test_fine_step_dart_leaves_a_shallow_dig_alone(tmp_path) -> None:
     is pushed out by DART at up to 1 mm/s (on the H1-2 that lifts the other foot out of
     contact); with the draft's 0.1 mm error allowance it stays where it is. Recovered: how much
     less deep than the dig it ends, against the same robot placed without the dig."""
-    from locoframe.experiments.episode import IDENTITY_QUAT, hold
+    from locoframe.run import IDENTITY_QUAT, hold
     from locoframe.session import load_backend
 
     spec = write_package(draft(top_heavy(tmp_path / "t.urdf"), name="tall"), tmp_path / "pkg")
