@@ -1,4 +1,4 @@
-"""Are the stored results of two locoframe checkouts equal? (docs/execution.md, "Comparing two checkouts")
+"""Are the stored results of two locoframe checkouts equal? (docs/execution.md §7)
 
 Runs one benchmark set of commands with each checkout — on every engine a sine walk, a pushed
 walk, a CPG walk with load feedback and a small stability sweep of pushed sampled walks; on
@@ -24,6 +24,7 @@ import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -111,7 +112,7 @@ class Diff:
         return s
 
     def number(self, a: float, b: float, where: str) -> None:
-        if math.isnan(a) and math.isnan(b) or a == b:
+        if (math.isnan(a) and math.isnan(b)) or a == b:
             return
         d = abs(a - b)
         self.max_abs = max(self.max_abs, d if math.isfinite(d) else math.inf)
@@ -130,7 +131,7 @@ class Diff:
         elif isinstance(a, list) and isinstance(b, list):
             if len(a) != len(b):
                 self.bad.append(f"{where}: length {len(a)} != {len(b)}")
-            for i, (x, y) in enumerate(zip(a, b)):
+            for i, (x, y) in enumerate(zip(a, b, strict=False)):
                 self.value(x, y, f"{where}[{i}]")
         elif _num(a) and _num(b):
             self.number(float(a), float(b), where)
@@ -258,10 +259,15 @@ def main() -> int:
     return 0 if all(r.get("equal") for r in rows) else 1
 
 
+def _keys(one_side: list[str]) -> str:
+    """Keys on one side only, a run's id as ``*`` (``+runs/*.json:plan``)."""
+    return " ".join(sorted({re.sub(r"runs/[^/:]+\.", "runs/*.", k) for k in one_side})) or "-"
+
+
 def _line(r: dict) -> str:
     if "error" in r:
         return f"{r['command']:<24} {r['engine']:<9} FAILED {r['error']}"
-    keys = " ".join(r["one_side"]) or "-"
+    keys = _keys(r["one_side"])
     return (f"{r['command']:<24} {r['engine']:<9} files {r['files']:>3}  max|d| "
             f"{r['max_abs']:.3g}  equal {'yes' if r['equal'] else 'NO'}  keys {keys}")
 

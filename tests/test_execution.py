@@ -183,6 +183,20 @@ def test_a_second_writer_is_refused_naming_the_holder(tmp_path) -> None:
         pass
 
 
+def test_a_tuple_setting_resumes_against_its_stored_list(tmp_path) -> None:
+    """config.json stores a tuple as a JSON list: the same settings given again (a gain
+    grid's feedback_gains pair) resume; a changed value is still refused naming the key."""
+    config = {"controller_params": {"feedback_gains": (0.0, 0.01)}}
+    with RunStore(tmp_path, config):
+        pass
+    stored = json.loads((tmp_path / "config.json").read_text())
+    assert stored["controller_params"]["feedback_gains"] == [0.0, 0.01]  # a list on disk
+    with RunStore(tmp_path, config):  # the same tuple again: resumes
+        pass
+    with pytest.raises(ConfigError, match="controller_params"):
+        RunStore(tmp_path, {"controller_params": {"feedback_gains": (0.0, 0.02)}}).__enter__()
+
+
 def test_a_job_that_raises_is_a_failed_run_and_the_batch_goes_on(tmp_path) -> None:
     s = run_stability(tmp_path, **{**SWEEP, "runs": 1, "indicators": ["no-such-indicator"]})
     assert s["failed"] == 2 and all(r["runs"] == 0 for r in s["success"])

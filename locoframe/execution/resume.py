@@ -10,12 +10,14 @@ is the experiment's to say (:func:`locoframe.experiments.resume.robot_inputs`).
 from __future__ import annotations
 
 import hashlib
+import json
 import warnings
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 from locoframe.errors import ConfigError, LocoframeWarning
+from locoframe.json_safe import json_safe
 
 
 def sha256(path: Path) -> str:
@@ -36,8 +38,10 @@ def check_same_config(path: Path, old: dict[str, Any], config: dict[str, Any], *
                       ignore: Iterable[str] = ()) -> None:
     """Every key of ``config`` and of the earlier configuration ``old`` (read from ``path``)
     but ``ignore`` and ``inputs`` must have the same value in both (absent: None); otherwise
-    a :class:`ConfigError` naming the key and both values."""
+    a :class:`ConfigError` naming the key and both values. ``config`` is compared as
+    ``config.json`` stores it (JSON: a tuple is a list, a non-finite float null)."""
     skip = {*ignore, "inputs"}
+    config = json.loads(json.dumps(json_safe(config)))
     for key in [*config, *(k for k in old if k not in config)]:
         if key not in skip and old.get(key) != config.get(key):
             raise ConfigError(f"cannot resume: {key} was {old.get(key)!r}, now "
