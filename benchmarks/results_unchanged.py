@@ -1,4 +1,4 @@
-"""Are the stored results of two locoframe checkouts equal? (docs/execution.md §7)
+"""Are the stored results of two locoframe checkouts equal? (docs/execution.md §6)
 
 Runs one benchmark set of commands with each checkout — on every engine a sine walk, a pushed
 walk, a CPG walk with load feedback and a small stability sweep of pushed sampled walks; on
@@ -104,6 +104,7 @@ class Diff:
         self.max_abs = 0.0
         self.bad: list[str] = []
         self.one_side: set[str] = set()
+        self.ignored: set[str] = set()  # the IGNORED keys met
         self.files = 0
 
     def text(self, s: str) -> str:
@@ -126,7 +127,9 @@ class Diff:
             for k in b.keys() - a.keys():
                 self.one_side.add(f"+{where.split(':')[0]}:{k}")
             for k in a.keys() & b.keys():
-                if k not in IGNORED:
+                if k in IGNORED:
+                    self.ignored.add(k)
+                else:
                     self.value(a[k], b[k], f"{where}.{k}")
         elif isinstance(a, list) and isinstance(b, list):
             if len(a) != len(b):
@@ -228,6 +231,7 @@ def main() -> int:
         a, b = (p.resolve() for p in o.compare)
         d = Diff(o.tol, [(str(a), "<out>"), (str(b), "<out>")])
         compare(a, b, d)
+        print(HEADER)
         print(_line({"command": "compare", "engine": "-", "files": d.files, "max_abs": d.max_abs,
                      "equal": not d.bad, "one_side": sorted(d.one_side)}))
         print("\n".join(d.bad[:20]))
@@ -235,6 +239,7 @@ def main() -> int:
     if not (o.before and o.after and o.out):
         ap.error("--before, --after and --out are required (or --compare A B)")
     rows = []
+    print(HEADER, flush=True)
     for name, engine, args in cases(o.engines.split(",")):
         slug = f"{engine}-{name.replace(' ', '_').replace('-', '')}"
         side = {}
@@ -251,7 +256,7 @@ def main() -> int:
             compare(a, b, d)
             row.update(files=d.files, max_abs=d.max_abs, equal=not d.bad,
                        differences=d.bad[:20], n_differences=len(d.bad),
-                       one_side=sorted(d.one_side),
+                       one_side=sorted(d.one_side), ignored=sorted(d.ignored),
                        wall_s={k: s["wall_s"] for k, s in side.items()})
         rows.append(row)
         (o.out / "table.json").write_text(json.dumps(rows, indent=1))
@@ -264,12 +269,16 @@ def _keys(one_side: list[str]) -> str:
     return " ".join(sorted({re.sub(r"runs/[^/:]+\.", "runs/*.", k) for k in one_side})) or "-"
 
 
+HEADER = ("| command | engine | files | max abs diff | equal to tol | keys on one side "
+          "(+ B only, - A only) |\n|---|---|---|---|---|---|")
+
+
 def _line(r: dict) -> str:
+    """One row of the table (markdown)."""
     if "error" in r:
-        return f"{r['command']:<24} {r['engine']:<9} FAILED {r['error']}"
-    keys = _keys(r["one_side"])
-    return (f"{r['command']:<24} {r['engine']:<9} files {r['files']:>3}  max|d| "
-            f"{r['max_abs']:.3g}  equal {'yes' if r['equal'] else 'NO'}  keys {keys}")
+        return f"| {r['command']} | {r['engine']} | FAILED: {r['error']} | | | |"
+    return (f"| {r['command']} | {r['engine']} | {r['files']} | {r['max_abs']:.3g} | "
+            f"{'yes' if r['equal'] else 'NO'} | {_keys(r['one_side'])} |")
 
 
 if __name__ == "__main__":
