@@ -65,7 +65,7 @@ def cases(engines: list[str]) -> list[tuple[str, str, list[str]]]:
 # versions, the command line and provenance (which name paths and versions).
 IGNORED = {
     "wall_time_s", "steps_per_second", "elapsed_s", "wall_s", "seconds", "locoframe_version",
-    "engine_version", "engines", "commit", "git_commit", "provenance", "command", "created",
+    "engine_version", "engines", "commit", "git_commit", "command", "created",
     "started", "finished", "timestamp", "time_utc", "host", "hostname", "python", "pid",
 }
 TABLES = (".parquet", ".csv", ".npz")

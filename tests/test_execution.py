@@ -183,6 +183,31 @@ def test_a_second_writer_is_refused_naming_the_holder(tmp_path) -> None:
         pass
 
 
+def test_a_folder_of_records_without_a_plan_resumes_keeping_them(tmp_path, recwarn) -> None:
+    """Run records with no ``plan`` field (the field is optional: records written without
+    one) are finished runs: a resume keeps them as they are, runs only the missing ones, and
+    ends with the tables of an uninterrupted sweep (docs/execution.md §2)."""
+    kw = {**SWEEP, "runs": 1, "executor": "serial"}
+    old = tmp_path / "old"
+    run_stability(old, **kw)
+    for p in (old / "runs").glob("*.json"):
+        record = json.loads(p.read_text())
+        assert record.pop("plan")  # the sweep records its plan; the old records have none
+        p.write_text(json.dumps(record))
+    lines = [json.loads(x) for x in (old / "index.jsonl").read_text().splitlines()]
+    (old / "index.jsonl").write_text("".join(
+        json.dumps({k: v for k, v in x.items() if k != "plan"}) + "\n" for x in lines))
+    kept = {p.name: p.read_text() for p in (old / "runs").glob("*.json")}
+    run_stability(old, **{**kw, "runs": 2})
+    run_stability(tmp_path / "straight", **{**kw, "runs": 2})
+    assert not [w for w in recwarn if "left out" in str(w.message)]
+    assert all((old / "runs" / name).read_text() == text for name, text in kept.items())
+    a, b = _tables(old), _tables(tmp_path / "straight")
+    assert len(a[0]) == 4 and [_strip(r) | {"plan": None} for r in a[0]] == [
+        _strip(r) | {"plan": None} for r in b[0]]
+    pd.testing.assert_frame_equal(a[1], b[1])
+
+
 def test_a_tuple_setting_resumes_against_its_stored_list(tmp_path) -> None:
     """config.json stores a tuple as a JSON list: the same settings given again (a gain
     grid's feedback_gains pair) resume; a changed value is still refused naming the key."""
