@@ -249,8 +249,10 @@ def test_a_small_gain_grid_runs_paired_sweeps(tmp_path) -> None:
     from locoframe.experiments.gain_grid import run_gain_grid
     from locoframe.report import write_report
 
-    g = run_gain_grid(tmp_path, gains_l=[0.0], gains_f=[0.01], forces=[2.0], runs=2,
-                      cycles=1, start_s=1.0, indicators=["com"], executor="serial")
+    kw = {"gains_l": [0.0], "gains_f": [0.01], "forces": [2.0], "runs": 2, "cycles": 1,
+          "start_s": 1.0, "indicators": ["com"], "executor": "serial"}
+    g = run_gain_grid(tmp_path, **kw)
+    assert run_gain_grid(tmp_path, **kw)["pairs"] == g["pairs"]  # the same grid resumes
     write_report(tmp_path)  # as `locoframe stability --feedback-grid` does after the grid
     assert [(p["gamma_l"], p["gamma_f"]) for p in g["pairs"]] == [(0.0, 0.01)]
     pair = g["pairs"][0]
