@@ -265,8 +265,11 @@ def main() -> int:
 
 
 def _keys(one_side: list[str]) -> str:
-    """Keys on one side only, a run's id as ``*`` (``+runs/*.json:plan``)."""
-    return " ".join(sorted({re.sub(r"runs/[^/:]+\.", "runs/*.", k) for k in one_side})) or "-"
+    """Keys on one side only, a run's id and a sub-sweep's folder as ``*``
+    (``+runs/*.json:plan``, ``+*/index.jsonl:plan``)."""
+    keys = {re.sub(r"^([+-])[^/:]+/(?=index\.jsonl|runs/)", r"\1*/",
+                   re.sub(r"runs/[^/:]+\.", "runs/*.", k)) for k in one_side}
+    return " ".join(sorted(keys)) or "-"
 
 
 HEADER = ("| command | engine | files | max abs diff | equal to tol | keys on one side "
