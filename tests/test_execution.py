@@ -142,10 +142,13 @@ _FORKING_WRITER = """
 import os, sys, time
 from locoframe.execution import RunStore
 with RunStore(sys.argv[1], {"a": 1}):
+    r, w = os.pipe()
     child = os.fork()
     if child == 0:  # a worker that outlives its parent
+        os.write(w, b"x")  # running: fork() has returned, its at-fork handlers have run
         time.sleep(60)
         os._exit(0)
+    os.read(r, 1)
     print(child, flush=True)
     time.sleep(60)
 """
