@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, fields, replace
+from collections.abc import Callable
 from typing import Any, ClassVar, Literal
 
 import numpy as np
@@ -273,6 +274,12 @@ class Backend(ABC):
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root link position (3,) and orientation (4,) wxyz (cheap)."""
 
+    def base_pose_view(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`base_pose`, possibly as read-only views onto the engine's state that the next
+        step overwrites: for a caller that reads them at once and keeps nothing (the step
+        loop's fall check; docs/timing.md §3). Default: :meth:`base_pose`."""
+        return self.base_pose()
+
     @abstractmethod
     def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root link origin velocity (3,) and angular velocity (3,), world (cheap)."""
@@ -316,6 +323,15 @@ class Backend(ABC):
         :class:`~locoframe.sensors.RobotSensors` uses ``foot_contacts`` and ``link_frames``,
         which the loads must equal bit for bit; conformance suite)."""
         raise self._refuse("foot_sensor_loads")
+
+    def foot_sensor_reader(self, feet: tuple[int, int], sensors: np.ndarray, tol: float
+                           ) -> Callable[[np.ndarray], bool]:
+        """:meth:`foot_sensor_loads` with every argument but ``out`` bound, for a caller that
+        reads it every step (:class:`~locoframe.sensors.RobotSensors`): ``read(out) -> bool``.
+        An engine may bind more of its own arrays once here (docs/timing.md §3)."""
+        if not self.capabilities.foot_sensor_loads:
+            raise self._refuse("foot_sensor_loads")
+        return lambda out: self.foot_sensor_loads(feet, sensors, tol, out)
 
     def engine_joint_torques(self) -> np.ndarray:
         """Capability ``engine_joint_torques``: joint torques (nj,) the engine applied during

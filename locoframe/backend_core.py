@@ -18,6 +18,7 @@ from abc import abstractmethod
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from locoframe.backend import Backend, BackendSettings, Bodies, Contacts, ExternalForces, Snapshot
@@ -178,7 +179,22 @@ class BackendCore(Backend):
         self._want_pre = True
 
     def step(self) -> None:
-        """One engine step; queued forces act during it; raises on divergence."""
+        """One engine step; queued forces act during it; raises on divergence.
+
+        The common step (no snapshot asked for, no forces now or at the step before) is a
+        few attribute tests, the engine step and :meth:`_check_health`'s screen inlined: one
+        compiled call and the engine's fault check (docs/timing.md §3)."""
+        if self._want_pre or self._pending or self._applied is not _NO_FORCES:
+            self._step_inputs()
+        self._engine_step()
+        self._k += 1
+        self._cache = None
+        v, z = self._engine_health()
+        if not (_screen(v, z) and self._engine_fault() is None):
+            self._check_health()
+
+    def _step_inputs(self) -> None:
+        """The pre-step record and the queued forces of the next step."""
         if self._want_pre:
             self._want_pre = False
             pre = self._read_pre_step()
@@ -195,10 +211,6 @@ class BackendCore(Backend):
                                            np.array([f for _, f, _ in pending]))
         elif self._applied is not _NO_FORCES:
             self._applied = _NO_FORCES
-        self._engine_step()
-        self._k += 1
-        self._cache = None
-        self._check_health()
 
     # -- the servo law, for engines that evaluate it (docs/engines.md §1) ---------------------
     def _use_servo(self, robot: Robot) -> ServoLaw:
@@ -255,9 +267,10 @@ class BackendCore(Backend):
     def _check_health(self) -> None:
         """Raise :class:`SimulationDivergedError` if the state has left the physical (docs §1).
 
-        Per step: one dot product, two comparisons and the engine's fault check. A state past
-        the screen (generalised velocity >= MAX_ROOT_SPEED, or the root below MIN_ROOT_Z) goes
-        to ``_diagnose``, which applies the rest of the rule."""
+        Per step: one dot product, two comparisons and the engine's fault check (``step``
+        runs the same screen as :func:`_screen` first). A state past the screen (generalised
+        velocity >= MAX_ROOT_SPEED, or the root below MIN_ROOT_Z) goes to ``_diagnose``, which
+        applies the rest of the rule."""
         v, z = self._engine_health()
         vv = float(v.dot(v))
         if vv < _SCREEN2 and z > MIN_ROOT_Z:
@@ -374,3 +387,14 @@ def rotation_inertia(rot: np.ndarray, principal: np.ndarray) -> np.ndarray:
 def empty_contacts() -> Contacts:
     """No contact (shared helper for engines' decoders)."""
     return Contacts.empty()
+
+
+@numba.njit(cache=True, nogil=True)
+def _screen(v: np.ndarray, z: float) -> bool:  # pragma: no cover - compiled
+    """The per-step screen of :meth:`BackendCore._check_health`: |v|² < MAX_ROOT_SPEED² and
+    z > MIN_ROOT_Z (False for NaN). A state that fails it gets the whole rule, so the sum's
+    order (a loop here, BLAS's in ``v.dot(v)``) decides nothing."""
+    vv = 0.0
+    for x in v:
+        vv += x * x
+    return vv < _SCREEN2 and z > MIN_ROOT_Z

@@ -54,8 +54,12 @@ class Observation:
 
     @property
     def foot_loads(self) -> np.ndarray:
-        """(2, 4) foot load sensors, N."""
-        return self._get("foot_loads")
+        """(2, 4) foot load sensors, N (read every step by a feedback controller: the cache
+        look-up inlined)."""
+        loads = self._cache.get("foot_loads")
+        if loads is None:
+            loads = self._cache["foot_loads"] = self._sensors.foot_loads()
+        return loads
 
     @property
     def imu(self) -> dict[str, np.ndarray]:

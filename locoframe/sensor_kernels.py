@@ -34,34 +34,44 @@ def foot_loads(body: np.ndarray, right: int, position: np.ndarray, fn: np.ndarra
         tol: a contact closer than this to sensors loads only those, equally (m).
     """
     out[:, :] = 0.0
-    n_sensors = sensors.shape[1]
-    dist = np.empty(n_sensors)
+    dist = np.empty(sensors.shape[1])
     for i in range(body.shape[0]):
-        f = fn[i]
-        if not f > 0.0:
-            continue
         s = 1 if body[i] == right else 0
-        dx = position[i, 0] - origin[s, 0]
-        dy = position[i, 1] - origin[s, 1]
-        dz = position[i, 2] - origin[s, 2]
-        x = dx * rot[s, 0, 0] + dy * rot[s, 1, 0] + dz * rot[s, 2, 0]
-        y = dx * rot[s, 0, 1] + dy * rot[s, 1, 1] + dz * rot[s, 2, 1]
-        at = 0
+        add_contact(out, s, position[i], fn[i], origin[s], rot[s], sensors, tol, dist)
+
+
+@numba.njit(cache=True, nogil=True)
+def add_contact(out: np.ndarray, s: int, p: np.ndarray, f: float, origin: np.ndarray,
+                rot: np.ndarray, sensors: np.ndarray, tol: float, dist: np.ndarray
+                ) -> None:  # pragma: no cover - compiled
+    """One contact of foot ``s`` (at ``p`` (3,), normal force ``f``) added into ``out[s]``:
+    :func:`foot_loads`'s step per contact, for the engines' one-call readings (the same
+    operations, so the same bits). ``origin`` (3,), ``rot`` (3, 3): the foot's sensor frame;
+    ``dist`` (S,): scratch."""
+    if not f > 0.0:
+        return
+    n_sensors = sensors.shape[1]
+    dx = p[0] - origin[0]
+    dy = p[1] - origin[1]
+    dz = p[2] - origin[2]
+    x = dx * rot[0, 0] + dy * rot[1, 0] + dz * rot[2, 0]
+    y = dx * rot[0, 1] + dy * rot[1, 1] + dz * rot[2, 1]
+    at = 0
+    for j in range(n_sensors):
+        ex = sensors[s, j, 0] - x
+        ey = sensors[s, j, 1] - y
+        dist[j] = math.sqrt(ex * ex + ey * ey)
+        if dist[j] <= tol:
+            at += 1
+    if at:  # at one or more sensors: those only, equally
         for j in range(n_sensors):
-            ex = sensors[s, j, 0] - x
-            ey = sensors[s, j, 1] - y
-            dist[j] = math.sqrt(ex * ex + ey * ey)
             if dist[j] <= tol:
-                at += 1
-        if at:  # at one or more sensors: those only, equally
-            for j in range(n_sensors):
-                if dist[j] <= tol:
-                    out[s, j] += f / at
-            continue
-        total = 0.0
-        for j in range(n_sensors):
-            dist[j] = 1.0 / dist[j]
-            total += dist[j]
-        share = f / total
-        for j in range(n_sensors):
-            out[s, j] += dist[j] * share
+                out[s, j] += f / at
+        return
+    total = 0.0
+    for j in range(n_sensors):
+        dist[j] = 1.0 / dist[j]
+        total += dist[j]
+    share = f / total
+    for j in range(n_sensors):
+        out[s, j] += dist[j] * share

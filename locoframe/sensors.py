@@ -42,7 +42,7 @@ class RobotSensors:
         # every step of a feedback run; docs/timing.md §3): None where the sole has its frame
         # or the engine lacks the capability
         self._engine_loads = (
-            (backend.foot_sensor_loads, self._foot_bodies, self._sensors_link, AT_SENSOR_TOL_M)
+            backend.foot_sensor_reader(self._foot_bodies, self._sensors_link, AT_SENSOR_TOL_M)
             if self._sole_rot is None and backend.capabilities.foot_sensor_loads else None)
         self._loads_shape = (2, self._sensors_link.shape[1])
 
@@ -63,17 +63,21 @@ class RobotSensors:
         call (:mod:`locoframe.sensor_kernels`, docs/timing.md §3). An engine that can apply it
         to its contact arrays directly does (capability ``foot_sensor_loads``).
         """
-        out = self.engine_foot_loads()
-        return self.contact_foot_loads() if out is None else out
+        read = self._engine_loads
+        if read is not None:
+            out = np.empty(self._loads_shape)
+            if read(out):
+                return out
+        return self.contact_foot_loads()
 
     def engine_foot_loads(self) -> np.ndarray | None:
         """:meth:`foot_loads` through the engine's one call (capability ``foot_sensor_loads``,
-        sensors in the link frames), or None where the engine does not read them here."""
-        engine = self._engine_loads
-        if engine is not None:
+        sensors in the link frames; ``Backend.foot_sensor_reader`` bound once), or None where
+        the engine does not read them here."""
+        read = self._engine_loads
+        if read is not None:
             out = np.empty(self._loads_shape)
-            read, feet, sensors, tol = engine
-            if read(feet, sensors, tol, out):
+            if read(out):
                 return out
         return None
 

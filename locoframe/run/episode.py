@@ -172,7 +172,7 @@ class Episode:
         self.target_observers = [o for o in self.observers if needs_of(o).targets]
         self.finishing = [o for o in self.observers if needs_of(o).finishes]
         self._set_targets, self._step, self._base_pose = (be.set_targets, be.step,
-                                                          be.base_pose)
+                                                          be.base_pose_view)
         self.start_pose = be.base_pose()
         return None
 

@@ -17,6 +17,7 @@ the engine is :class:`locoframe.backend_core.BackendCore`'s.
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable
 from typing import Any, Literal
 
 import mujoco
@@ -244,6 +245,9 @@ class MujocoBackend(BackendCore):
         self.rollout_runner: Any = None
         # views held once: attribute reads on MjData cost more than the arithmetic
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._pose_view = (d.qpos[0:3], d.qpos[3:7])  # base_pose_view
+        for view in self._pose_view:
+            view.flags.writeable = False
         self._xpos, self._xmat = d.xpos[1:], d.xmat[1:].reshape(-1, 3, 3)  # without the world
         self._badctrl = d.warning[int(mujoco.mjtWarning.mjWARN_BADCTRL)]
         self._resets = [d.warning[int(w)] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
@@ -363,6 +367,10 @@ class MujocoBackend(BackendCore):
         qpos = self._qpos
         return qpos[0:3].copy(), qpos[3:7].copy()
 
+    def base_pose_view(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`base_pose` as read-only views onto ``qpos``, held since load."""
+        return self._pose_view
+
     def base_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Current root origin velocity and angular velocity, world (free joint: local ω)."""
         rot = np.empty(9)
@@ -394,6 +402,22 @@ class MujocoBackend(BackendCore):
         if not self.capabilities.foot_sensor_loads:
             raise self._refuse("foot_sensor_loads")
         return self._contacts.sensor_loads(feet, self._xpos, self._xmat, sensors, tol, out)
+
+    def foot_sensor_reader(self, feet: tuple[int, int], sensors: np.ndarray, tol: float
+                           ) -> Callable[[np.ndarray], bool]:
+        """:meth:`foot_sensor_loads` with its arguments bound (``ContactReader.loads_reader``
+        on views held since load); a model compiled since (``set_world``) is read through
+        :meth:`foot_sensor_loads`."""
+        if not self.capabilities.foot_sensor_loads:
+            raise self._refuse("foot_sensor_loads")
+        contacts = self._contacts
+        fast = contacts.loads_reader(feet, self._xpos, self._xmat, sensors, tol)
+
+        def read(out: np.ndarray) -> bool:
+            if self._contacts is contacts:
+                return fast(out)  # type: ignore[misc]
+            return self.foot_sensor_loads(feet, sensors, tol, out)
+        return read
 
     # -- kinematics ----------------------------------------------------------------------
     def _kinematics_at(self, qpos: np.ndarray, qvel: np.ndarray) -> mujoco.MjData:

@@ -9,12 +9,14 @@ fall back to ``mj_contactForce``. Only active contacts (with a constraint row) c
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
 import numba
 import numpy as np
 
 from locoframe.backend import Contacts
-from locoframe.sensor_kernels import foot_loads
+from locoframe.sensor_kernels import add_contact
 
 
 class ContactReader:
@@ -99,23 +101,43 @@ class ContactReader:
 
     def sensor_loads(self, feet: tuple[int, int], xpos: np.ndarray, xmat: np.ndarray,
                      sensors: np.ndarray, tol: float, out: np.ndarray) -> bool:
-        """The foot load sensors from the contact arrays in one compiled call (pyramidal cone):
-        :func:`_select`'s contacts on ``feet`` (left, right) and their link frames from
-        ``xpos`` (nb, 3) and ``xmat`` (nb, 3, 3) handed to
-        :func:`locoframe.sensor_kernels.foot_loads`, the same arguments as
-        ``RobotSensors.foot_loads`` builds (so the same bits); False where the cone is not
-        pyramidal or a contact has ``dim != 3``."""
+        """The foot load sensors into ``out`` (2, S) in one compiled call (pyramidal cone): the
+        active ground contacts on ``feet`` (left, right), as :meth:`on` selects them, through
+        :func:`locoframe.sensor_kernels.add_contact` in contact order on the feet's link
+        frames from ``xpos`` (nb, 3) and ``xmat`` (nb, 3, 3): the operations of
+        ``RobotSensors.contact_foot_loads`` (so the same bits). False, ``out`` untouched, where
+        the cone is not pyramidal or a contact on the feet has ``dim != 3``."""
+        read = self.loads_reader(feet, xpos, xmat, sensors, tol)
+        return read is not None and read(out)
+
+    def loads_reader(self, feet: tuple[int, int], xpos: np.ndarray, xmat: np.ndarray,
+                     sensors: np.ndarray, tol: float) -> Callable[[np.ndarray], bool] | None:
+        """:meth:`sensor_loads` with every argument but ``out`` bound: ``read(out) -> bool``,
+        six reads of MuJoCo's arrays and one compiled call of few arguments (a feedback
+        controller reads it every step; docs/timing.md §3). None where the cone is not
+        pyramidal. ``xpos``, ``xmat`` must be views onto this reader's data."""
         if not self._pyramidal:
-            return False
+            return None
         d = self.data
-        n = d.ncon
-        if n == 0:
-            out[:, :] = 0.0
-            return True
-        con, mask = d.contact, self._mask(feet)  # sets _mask_ids
-        return _sensor_loads(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force,
-                             mask, self._geom_body, self._mask_ids, xpos, xmat,
-                             sensors, tol, out)
+        geom_map = self._geom_map(feet)
+        left, right = int(feet[0]), int(feet[1])
+        dist = np.empty(sensors.shape[1])
+
+        def read(out: np.ndarray) -> bool:
+            n = d.ncon
+            if n == 0:
+                out[:, :] = 0.0
+                return True
+            con = d.contact
+            return _sensor_loads(n, con.geom, con.efc_address, con.dim, con.pos, d.efc_force,
+                                 geom_map, left, right, xpos, xmat, sensors, tol, dist, out)
+        return read
+
+    def _geom_map(self, feet: tuple[int, int]) -> np.ndarray:
+        """(ngeom,) int64: -1 for a ground geom (the world body's), the body index for a geom
+        of one of ``feet``, -2 for the robot's other geoms."""
+        gb = self._geom_body
+        return np.where(gb < 0, -1, np.where(np.isin(gb, feet), gb, -2)).astype(np.int64)
 
     def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
         """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple, with
@@ -183,21 +205,33 @@ def _select(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np
 
 @numba.njit(cache=True, nogil=True)
 def _sensor_loads(n: int, geom: np.ndarray, adr: np.ndarray, dim: np.ndarray, cpos: np.ndarray,
-                  efc_force: np.ndarray, mask: np.ndarray, geom_body: np.ndarray,
-                  feet: np.ndarray, xpos: np.ndarray, xmat: np.ndarray, sensors: np.ndarray,
-                  tol: float, out: np.ndarray) -> bool:  # pragma: no cover - compiled
-    """:func:`_select` then the load-sensor kernel on the feet's link frames (see
-    ``ContactReader.sensor_loads``); False at a contact with ``dim != 3``."""
-    owner, pos, fn = np.empty(n, np.int64), np.empty((n, 3)), np.empty(n)
-    k = _select(n, geom, adr, dim, cpos, efc_force, mask, geom_body, owner, pos, fn)
-    if k < 0:
-        return False
-    origin, rot = np.empty((2, 3)), np.empty((2, 3, 3))
-    for s in range(2):
-        origin[s] = xpos[feet[s]]
-        rot[s] = xmat[feet[s]]
-    if k == 0:
-        out[:, :] = 0.0
-    else:
-        foot_loads(owner[:k], feet[1], pos[:k], fn[:k], origin, rot, sensors, tol, out)
+                  efc_force: np.ndarray, geom_map: np.ndarray, left: int, right: int,
+                  xpos: np.ndarray, xmat: np.ndarray, sensors: np.ndarray, tol: float,
+                  dist: np.ndarray, out: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """``ContactReader.sensor_loads`` on the first ``n`` contacts: a contact counts where
+    exactly one geom is ground (``geom_map`` -1), the other is on a foot (``geom_map`` >= 0)
+    and it is active; its normal force is the pyramid's four edge forces summed (as
+    :func:`_select`). False, ``out`` untouched, at a counted contact with ``dim != 3``."""
+    for i in range(n):
+        g = _foot_geom(geom[i, 0], geom[i, 1], geom_map)
+        if g >= 0 and adr[i] >= 0 and dim[i] != 3:
+            return False
+    out[:, :] = 0.0
+    for i in range(n):
+        g = _foot_geom(geom[i, 0], geom[i, 1], geom_map)
+        if g >= 0 and adr[i] >= 0:
+            a = adr[i]
+            fn = efc_force[a] + efc_force[a + 1] + efc_force[a + 2] + efc_force[a + 3]
+            body = geom_map[g]
+            s = 1 if body == right else 0
+            foot = right if s else left
+            add_contact(out, s, cpos[i], fn, xpos[foot], xmat[foot], sensors, tol, dist)
     return True
+
+
+@numba.njit(cache=True, nogil=True)
+def _foot_geom(g1: int, g2: int, geom_map: np.ndarray) -> int:  # pragma: no cover - compiled
+    """The foot geom of a contact of a ground geom with a foot geom, else -1."""
+    f1, f2 = geom_map[g1] == -1, geom_map[g2] == -1
+    g = g2 if f1 and not f2 else g1 if f2 and not f1 else -1
+    return g if g >= 0 and geom_map[g] >= 0 else -1
