@@ -9,12 +9,15 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from locoframe.robot import Robot
+
+if TYPE_CHECKING:
+    from locoframe.servo import TargetFilter
 
 
 class Observation:
@@ -118,6 +121,12 @@ class Controller(ABC):
     @abstractmethod
     def step(self, t: float, obs: Observation) -> np.ndarray:
         """Targets (n,) for time ``t`` (s since the controller started), role order."""
+
+    def step_filtered(self, t: float, obs: Observation, targets: TargetFilter) -> np.ndarray:
+        """:meth:`step`'s targets through the run's target filter: the joint targets (n,),
+        ``targets``' own array (the step plan's call). A controller may run the filter
+        inside its own compiled step (the CPG's; docs/timing.md §3), with the same bits."""
+        return targets(self.step(t, obs))
 
     @classmethod
     def step_batch(cls, controllers: Sequence[Controller], t: float,

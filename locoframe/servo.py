@@ -110,6 +110,11 @@ class TargetFilter:
         self._lo, self._hi = robot.joint_lower.astype(float), robot.joint_upper.astype(float)
         self._step = robot.velocity_limit * dt
         self._q = np.array(q_start, dtype=float)  # joint convention
+        #: (sign, lo, hi, step) as rows (4, n), and the state: what a controller that runs the
+        #: filter inside its own compiled step hands to :func:`_filter`
+        self.kernel_arrays = (np.ascontiguousarray([self._sign, self._lo, self._hi,
+                                                    self._step * np.ones_like(self._lo)]),
+                              self._q)
 
     def __call__(self, role_targets: np.ndarray) -> np.ndarray:
         """Joint targets (n,) for role targets (n,); the array is the filter's own state."""

@@ -39,7 +39,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -58,6 +58,9 @@ from locoframe.controllers.sine import role_arrays
 from locoframe.controllers.sine_gait import SineGait
 from locoframe.errors import ConfigError
 from locoframe.robot import Robot
+
+if TYPE_CHECKING:
+    from locoframe.servo import TargetFilter
 
 FORMS: dict[str, type[HopfNetwork]] = {"cartesian": CartesianHopfNetwork,
                                        "phase": PhaseHopfNetwork}
@@ -145,6 +148,7 @@ class CpgController(Controller):
             *self._net.kernel_arrays()).arrays()  # type: ignore[attr-defined]
             if self._fused else ())
         self._no_loads = np.zeros((2, 4))
+        self._role_q = np.empty(self._n)  # step_filtered's role targets
 
     def _load_network(self, robot: Robot) -> tuple[CpgNetwork, str]:
         path = network_path(robot, self.params.network)
@@ -246,6 +250,27 @@ class CpgController(Controller):
                 net.time += h
                 return q
         return self._step_python(t, obs)
+
+    def step_filtered(self, t: float, obs: Observation, targets: TargetFilter) -> np.ndarray:
+        """:meth:`step` and the target filter: after the ramp (phase form, Euler) one compiled
+        call for both (:func:`~locoframe.controllers.cpg_kernel.cpg_step_filtered`, the same
+        bits as the two calls)."""
+        if self._fused and t >= self._startup and t >= self._t_on:
+            net = self._net
+            h = t - self._t_on - net.time
+            if h > 0.0 and h / self._dt - 1e-9 <= 1.0:  # one Euler step (no sub-steps)
+                self._t = t
+                fb = self._fb_on and obs is not None
+                limits, qj = targets.kernel_arrays
+                bad = kernel.cpg_step_filtered(
+                    self._omega * (t - self._startup), h, fb, self._role_q,
+                    obs.foot_loads if fb else self._no_loads, *self._kargs, limits, qj)
+                if bad >= 0:
+                    value = float(self._fb[kernel.FB_BAD])
+                    raise ConfigError(f"must be finite, got {value!r}", field=f"C[{bad}]")
+                net.time += h
+                return qj
+        return targets(self._step_python(t, obs))
 
     def _step_python(self, t: float, obs: Observation | None) -> np.ndarray:
         """:meth:`step` in numpy and Python floats: every form and integrator, sub-steps

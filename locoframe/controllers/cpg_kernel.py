@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from locoframe.controllers.hopf_phase import _phase_euler
+from locoframe.servo import _filter
 
 #: The feedback state vector ``fb``: gains, T_d, the ε filter's time constant and the weight
 #: (constants), then the learned offsets, ε, the previous ε, whether there is one, and the
@@ -131,3 +132,18 @@ def _feedback(h: float, loads: np.ndarray, k: int, c0: np.ndarray, nodes: np.nda
     fb[FB_PREV], fb[FB_PREV + 1] = e0, e1
     fb[FB_HAS_PREV] = 1.0
     return -1
+
+
+@numba.njit(cache=True, nogil=True)
+def cpg_step_filtered(w: float, h: float, feedback: bool, q: np.ndarray, loads: np.ndarray,
+                      m: int, k: int, kf: np.ndarray, ix: np.ndarray, fb: np.ndarray,
+                      s: np.ndarray, B: np.ndarray, par: np.ndarray, C: np.ndarray,
+                      limits: np.ndarray, qj: np.ndarray) -> int:  # pragma: no cover
+    """:func:`cpg_step` into the role targets ``q``, then the target filter
+    (:class:`locoframe.servo.TargetFilter`: ``limits`` its rows sign, lo, hi, step; ``qj`` its
+    joint targets, updated) in the same call; the same return (the filter is not run when
+    an offset target came out non-finite)."""
+    bad = cpg_step(w, h, feedback, q, loads, m, k, kf, ix, fb, s, B, par, C)
+    if bad < 0:
+        _filter(limits[0], q, limits[1], limits[2], limits[3], qj)
+    return bad

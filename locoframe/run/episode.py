@@ -179,12 +179,13 @@ class Episode:
     def steps(self, n: int) -> int:
         """Up to ``n`` steps from ``k``, each from the controller's ``step`` (the ``step``
         plan); stops when the run ends. How many ran."""
-        obs, ctrl_step, filt, dt, k0 = self.obs, self.controller.step, self.targets, self.dt, self.k
+        obs, filt, dt, k0 = self.obs, self.targets, self.dt, self.k
+        step_filtered = self.controller.step_filtered
         try:
             for k in range(k0, k0 + n):
                 t = k * dt
                 obs.advance(t)
-                if self._observed_step(k, t, filt(ctrl_step(t, obs))):
+                if self._observed_step(k, t, step_filtered(t, obs, filt)):
                     break
         except SimulationDivergedError as exc:
             self._diverged(exc)

@@ -20,6 +20,7 @@ from locoframe.errors import ConfigError
 from locoframe.registry import get_registry
 from locoframe.robot import Robot
 from locoframe.run import run
+from locoframe.servo import TargetFilter
 
 DT = 1e-3
 FEEDBACK = {"feedback_gains": (0.3, 0.2), "feedback_td": 0.05, "feedback_filter_s": 0.2}
@@ -67,14 +68,35 @@ class Twin(Controller):
         return a
 
 
+class FilteredTwin(Twin):
+    """A :class:`Twin` stepped through ``step_filtered`` (the step plan's call): the compiled
+    controller with the run's filter in its kernel, the Python one through a copy of the
+    filter; fails at the first bit of joint targets that differs."""
+
+    def step(self, t: float, obs: Observation) -> np.ndarray:
+        raise AssertionError("the step plan calls step_filtered")
+
+    def step_filtered(self, t: float, obs: Observation, targets: TargetFilter) -> np.ndarray:
+        if self.steps == 0:
+            self.ref = TargetFilter(self.robot, DT, targets.kernel_arrays[1].copy())
+        a = self.fused.step_filtered(t, obs, targets)
+        b = self.ref(self.python.step(t, obs))
+        assert a is targets.kernel_arrays[1]
+        assert np.array_equal(a, b), (t, np.abs(a - b).max())
+        assert self.fused.state() == self.python.state(), t
+        self.steps += 1
+        return a
+
+
 @pytest.mark.skipif("mujoco" not in get_registry().classes("backends"),
                     reason="the walk runs on MuJoCo")
-@pytest.mark.parametrize("start", ["limit_cycle", "posture"])
-def test_a_feedback_walk_gives_the_python_paths_bits(hoap2, start) -> None:
+@pytest.mark.parametrize(("start", "twin_class"), [("limit_cycle", Twin), ("posture", Twin),
+                                                   ("limit_cycle", FilteredTwin)])
+def test_a_feedback_walk_gives_the_python_paths_bits(hoap2, start, twin_class) -> None:
     backend = get_registry().get("backends", "mujoco")()
     backend.load(hoap2)
     try:
-        twin = Twin(hoap2, start=start, **FEEDBACK)
+        twin = twin_class(hoap2, start=start, **FEEDBACK)
         res = run(backend, hoap2, twin, duration_s=3.0, seed=0, settle_s=0.2)
     finally:
         backend.close()
@@ -97,6 +119,25 @@ def test_jumps_sub_steps_and_missing_observations_give_the_python_paths_bits(hoa
         assert np.array_equal(a, b), k
     assert fused.state() == python.state()
     assert fused.network.time == python.network.time
+
+
+def test_the_filter_in_the_kernel_gives_the_two_calls_bits(hoap2) -> None:
+    """``step_filtered`` against ``step`` then the filter, on jumps, repeats and missing
+    observations (the Python path) between ordinary steps, on random loads."""
+    fused, python = pair(hoap2, hoap2.standing_roles, **FEEDBACK)
+    fa = TargetFilter(hoap2, DT, hoap2.standing_joints)
+    fb = TargetFilter(hoap2, DT, hoap2.standing_joints)
+    rng = np.random.default_rng(3)
+    w = hoap2.mass * 9.81
+    t = 0.0
+    for k in range(4000):
+        t += DT * (3 if k % 97 == 0 else 0 if k % 89 == 0 else 1)
+        obs = None if k % 13 == 0 else Loads(rng.uniform(0, 0.25, (2, 4)) * w)
+        a, b = fused.step_filtered(t, obs, fa), fb(python.step(t, obs))
+        assert np.array_equal(a, b), k
+    assert fused.state() == python.state()
+    moved = fa.kernel_arrays[1] - hoap2.standing_joints
+    assert np.abs(moved).max() > 0.01  # the filter ran: the targets left the posture
 
 
 def test_a_non_finite_offset_target_is_refused_on_both_paths(hoap2) -> None:
