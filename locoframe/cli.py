@@ -130,7 +130,8 @@ def run(argv: list[str] | None = None) -> int:
     model = args.command_class.Config
     cfg = read_config(model, {k: getattr(args, k) for k in options(model)}, args.config)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # for provenance records
-    if isinstance(cfg, VideoOptions):  # before an engine is imported (docs/engines.md §2)
+    if isinstance(cfg, VideoOptions) and cfg.renders():  # before an engine is imported
+        # (docs/engines.md §2); a run without a video imports no renderer
         cfg.check_renderer()
     args.command_class().check(cfg)  # before anything is simulated
     if not cfg.json_output:

@@ -4,11 +4,8 @@ and joint trajectories, commanded against measured servo angle (Figs. 2.4–2.7)
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from locoframe.backend import Backend
@@ -18,9 +15,21 @@ from locoframe.observer import Needs, Observer
 from locoframe.robot import Robot
 
 
+def _pyplot() -> Any:
+    """matplotlib's pyplot on the Agg backend, imported when a plot is drawn (a walk that
+    plots nothing starts without it; docs/timing.md §6)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def plot_convergence(iterations: list[int], best: list[float], mean: list[float],
                      path: Path, *, title: str = "search") -> Path:
     """Best-so-far and mean fitness per iteration (one point each)."""
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 3.4))
     ax.plot(iterations, best, "-", color="C3", label="best so far")
     ax.plot(iterations, mean, ".-", color="0.5", ms=3, label="iteration mean")
@@ -66,6 +75,7 @@ class TrajectoryRecorder(Observer):
         t = np.array(self.t)
         cmd, meas = np.degrees(np.array(self.commanded)), np.degrees(np.array(self.measured))
         n = len(self.roles)
+        plt = _pyplot()
         fig, axes = plt.subplots(n, 1, figsize=(6.5, 1.6 * n), sharex=True, squeeze=False)
         for i, (ax, role) in enumerate(zip(axes[:, 0], self.roles, strict=True)):
             ax.plot(t, cmd[:, i], "--", color="C0", lw=1, label="commanded")

@@ -152,6 +152,10 @@ class VideoOptions(BaseModel):
         "tiny", description="a registered renderer (locoframe plugins): tiny (PyBullet's "
         "TinyRenderer, no GPU) or mujoco (MuJoCo's own renderer, needs EGL)")
 
+    def renders(self) -> bool:
+        """Whether this invocation renders a video (then :meth:`check_renderer` runs first)."""
+        return True
+
     def check_renderer(self) -> None:
         """The renderer's environment set (before its engine is imported), and the renderer
         looked up: one that is not installed is an error before anything runs (exit 2)."""

@@ -42,6 +42,10 @@ class WalkConfig(VideoOptions, ControlledOptions, CommandConfig):
         "show them side by side in --video")
     fps: float = Field(30.0, gt=0, le=1000, description="video frames per simulated second")
 
+    def renders(self) -> bool:
+        """A walk renders only with ``--video``."""
+        return self.video is not None
+
 
 def _pushes(cfg: Any) -> list[Any]:
     from locoframe.perturbations.push import RandomPush

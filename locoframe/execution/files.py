@@ -21,13 +21,15 @@ import secrets
 import stat
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import Any, BinaryIO, TypeVar
+from typing import TYPE_CHECKING, Any, BinaryIO, TypeVar
 
-import pandas as pd
 from pydantic import BaseModel
 
 from locoframe.config import validate
 from locoframe.errors import ConfigError, LocoframeError
+
+if TYPE_CHECKING:  # pandas is imported by the table functions: a command that writes no
+    import pandas as pd  # table starts without it (docs/timing.md §6)
 
 M = TypeVar("M", bound=BaseModel)
 _UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")

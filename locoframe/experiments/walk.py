@@ -6,11 +6,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from locoframe.analysis.sampler import PoincareSampler
-from locoframe.analysis.search_plots import TrajectoryRecorder
 from locoframe.backend import Backend
 from locoframe.controller import Controller
-from locoframe.experiments.record import write_run
 from locoframe.observer import Observer
 from locoframe.perturbation import Perturbation
 from locoframe.render.recording import DEFAULT_FPS, PoseRecorder, Recording, finish_recording
@@ -65,7 +62,10 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
     gait_name, sine = resolve_gait(robot, gait)
     ctrl = make_controller(controller, robot, sine, controller_params)
     observers, sampler, joints = [], None, None
-    if out is not None:
+    if out is not None:  # the sampler and plots import pandas and matplotlib: only here
+        from locoframe.analysis.sampler import PoincareSampler
+        from locoframe.analysis.search_plots import TrajectoryRecorder
+
         sampler = PoincareSampler(robot, backend, make_indicators(indicators),
                                   start_s=sample_after_s, max_cycles=max_cycles)
         joints = TrajectoryRecorder(robot, [r for r in LEG_ROLES if r in robot.role_index])
@@ -89,6 +89,8 @@ def walk(session: Session, *, controller: str, gait: str | None, duration_s: flo
                   "sample_after_s": sample_after_s, "max_cycles": max_cycles,
                   "perturbations": [{"name": p.name, **p.params.model_dump()}
                                     for p in perturbations or []]}
+        from locoframe.experiments.record import write_run
+
         record = write_run(out, summary, config, sampler)
         if joints is not None and joints.roles and joints.t:
             (out / "plots").mkdir(parents=True, exist_ok=True)
