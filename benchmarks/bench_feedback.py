@@ -17,7 +17,8 @@ by side mean anything):
 
 ``--parts`` also times the per-step calls of the loop one by one (a copy of its per-step
 body with a clock between the calls; the clock adds its own cost): the sensor reading, the
-controller step, the target filter, ``set_targets``, ``step()``, the root pose and fall check.
+controller step with the target filter (``step_filtered``, one compiled call), ``set_targets``,
+``step()``, the root pose (views) and fall check.
 
 ``--sweep-runs R`` also times a feedback sweep's runs as ``locoframe stability`` runs them
 (``pushed_walk``: pushes of 0, 1, ..., 5 N, R seeds each, 5 s then 10 cycles, every indicator
@@ -105,7 +106,7 @@ def parts_us(backend, robot: Robot, params: dict, steps: int, first: int) -> dic
     obs = Observation(RobotSensors(backend, robot))
     filt = TargetFilter(robot, backend.dt, backend.joint_state()[0])
     fallen, clock = FallCheck(robot), time.perf_counter
-    total = dict.fromkeys(("sensors", "controller", "filter", "set_targets", "step",
+    total = dict.fromkeys(("sensors", "controller+filter", "set_targets", "step",
                            "pose+fall"), 0.0)
     for k in range(steps):
         t = k * backend.dt
@@ -114,18 +115,16 @@ def parts_us(backend, robot: Robot, params: dict, steps: int, first: int) -> dic
         if k >= first:
             obs.foot_loads  # noqa: B018 - the reading, cached for the controller
         b = clock()
-        q = ctrl.step(t, obs)
-        c = clock()
-        qt = filt(q)
+        qt = ctrl.step_filtered(t, obs, filt)
         d = clock()
         backend.set_targets(qt)
         e = clock()
         backend.step()
         f = clock()
-        fallen(*backend.base_pose())
+        fallen(*backend.base_pose_view())
         g = clock()
         if k >= first:
-            for key, dt in zip(total, (b - a, c - b, d - c, e - d, f - e, g - f), strict=True):
+            for key, dt in zip(total, (b - a, d - b, e - d, f - e, g - f), strict=True):
                 total[key] += dt
     return {k: v / (steps - first) * 1e6 for k, v in total.items()}
 
