@@ -27,7 +27,6 @@ class ContactReader:
         self.model, self.data, self.floor = model, data, floor
         self._geom_body = model.geom_bodyid - 1
         self._mask_for: tuple[int, ...] | None = None
-        self._mask_ids = np.zeros(0, np.int64)
         self._geom_mask = np.zeros(model.ngeom, bool)
         self._pyramidal = model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
         self._edges = np.arange(4)
@@ -140,11 +139,9 @@ class ContactReader:
         return np.where(gb < 0, -1, np.where(np.isin(gb, feet), gb, -2)).astype(np.int64)
 
     def _mask(self, bodies: tuple[int, ...]) -> np.ndarray:
-        """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple, with
-        the bodies as an array, ``_mask_ids``)."""
+        """(ngeom,) bool: the geom belongs to one of ``bodies`` (kept for the last tuple)."""
         if self._mask_for != bodies:
-            self._mask_ids = np.asarray(bodies, dtype=np.int64)
-            self._geom_mask = np.isin(self._geom_body, self._mask_ids)
+            self._geom_mask = np.isin(self._geom_body, np.asarray(bodies, dtype=np.int64))
             self._mask_for = bodies
         return self._geom_mask
 
