@@ -182,6 +182,8 @@ def read_json(path: Path, model: type[M] | None = None, *, context: dict[str, An
 def read_table(path: Path, columns: Iterable[str] = ()) -> pd.DataFrame:
     """A ``.parquet`` table holding at least ``columns``; one that cannot be read is a
     :class:`ConfigError` naming it."""
+    import pandas as pd
+
     try:
         table = pd.read_parquet(io.BytesIO(read_bytes(path)))
     except (OSError, ValueError) as exc:  # pyarrow's errors derive from these
