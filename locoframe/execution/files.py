@@ -21,13 +21,15 @@ import secrets
 import stat
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import Any, BinaryIO, TypeVar
+from typing import TYPE_CHECKING, Any, BinaryIO, TypeVar
 
-import pandas as pd
 from pydantic import BaseModel
 
 from locoframe.config import validate
 from locoframe.errors import ConfigError, LocoframeError
+
+if TYPE_CHECKING:  # pandas is imported by the table functions: a command that writes no
+    import pandas as pd  # table starts without it (docs/timing.md §6)
 
 M = TypeVar("M", bound=BaseModel)
 _UNSAFE_FILE_CHAR = re.compile(r"[^A-Za-z0-9._-]")
@@ -180,6 +182,8 @@ def read_json(path: Path, model: type[M] | None = None, *, context: dict[str, An
 def read_table(path: Path, columns: Iterable[str] = ()) -> pd.DataFrame:
     """A ``.parquet`` table holding at least ``columns``; one that cannot be read is a
     :class:`ConfigError` naming it."""
+    import pandas as pd
+
     try:
         table = pd.read_parquet(io.BytesIO(read_bytes(path)))
     except (OSError, ValueError) as exc:  # pyarrow's errors derive from these
