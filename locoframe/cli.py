@@ -133,6 +133,8 @@ def run(argv: list[str] | None = None) -> int:
     if isinstance(cfg, VideoOptions) and cfg.renders():  # before an engine is imported
         # (docs/engines.md §2); a run without a video imports no renderer
         cfg.check_renderer()
+    elif isinstance(cfg, VideoOptions):
+        cfg.check_renderer_name()
     args.command_class().check(cfg)  # before anything is simulated
     if not cfg.json_output:
         return _run(args, cfg, None)

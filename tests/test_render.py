@@ -242,3 +242,20 @@ def test_a_renderer_not_installed_is_one_line_and_exit_2(recorded, tmp_path: Pat
         f"{', '.join(sorted(get_registry().classes('renderers')))}"]
     assert not video.exists()
 
+
+
+def test_a_misspelt_renderer_without_a_video_is_still_exit_2(tmp_path: Path) -> None:
+    """``walk --renderer`` without ``--video`` imports no renderer but still checks its name
+    among the registered ones: one line, exit 2, nothing simulated or written."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "w"
+    res = subprocess.run([sys.executable, "-m", "locoframe", "walk", "--duration", "0.1",
+                          "--renderer", "nosuch", "--out", str(out)], capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.strip().splitlines() == [
+        f"locoframe: error: unknown renderer 'nosuch'; known: "
+        f"{', '.join(sorted(get_registry().classes('renderers')))}"]
+    assert not out.exists()

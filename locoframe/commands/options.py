@@ -168,6 +168,18 @@ class VideoOptions(BaseModel):
             os.environ.setdefault(key, value)
         get_registry().get("renderers", self.renderer)
 
+    def check_renderer_name(self) -> None:
+        """The renderer's name among the ``renderers.<name>`` entry points, importing nothing
+        (a run without a video: a misspelt ``--renderer`` is still an error, exit 2)."""
+        import importlib.metadata as md
+
+        from locoframe.errors import UnknownNameError
+
+        known = {ep.name.split(".", 1)[1] for ep in md.entry_points(group="locoframe")
+                 if ep.name.startswith("renderers.")}
+        if self.renderer not in known:
+            raise UnknownNameError("renderer", self.renderer, known)
+
     def render_options(self) -> RenderOptions:
         """The video's :class:`~locoframe.render.video.RenderOptions`."""
         from locoframe.render.video import RenderOptions
