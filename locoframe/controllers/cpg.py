@@ -235,42 +235,48 @@ class CpgController(Controller):
         After the ramp, one network step of the phase form with Euler is one compiled call
         (:func:`~locoframe.controllers.cpg_kernel.cpg_step`, the same bits as
         :meth:`_step_python`); the other cases take :meth:`_step_python`."""
-        if self._fused and t >= self._startup and t >= self._t_on:
-            net = self._net
-            h = t - self._t_on - net.time
-            if h > 0.0 and h / self._dt - 1e-9 <= 1.0:  # one Euler step (no sub-steps)
-                self._t = t
-                fb = self._fb_on and obs is not None
-                q = np.empty(self._n)
-                bad = kernel.cpg_step(self._omega * (t - self._startup), h, fb, q,
-                                      obs.foot_loads if fb else self._no_loads, *self._kargs)
-                if bad >= 0:
-                    value = float(self._fb[kernel.FB_BAD])
-                    raise ConfigError(f"must be finite, got {value!r}", field=f"C[{bad}]")
-                net.time += h
-                return q
+        h = self._fused_step(t)
+        if h is not None:
+            fb = self._fb_on and obs is not None
+            q = np.empty(self._n)
+            self._after_kernel(h, kernel.cpg_step(
+                self._omega * (t - self._startup), h, fb, q,
+                obs.foot_loads if fb else self._no_loads, *self._kargs))
+            return q
         return self._step_python(t, obs)
 
     def step_filtered(self, t: float, obs: Observation, targets: TargetFilter) -> np.ndarray:
         """:meth:`step` and the target filter: after the ramp (phase form, Euler) one compiled
         call for both (:func:`~locoframe.controllers.cpg_kernel.cpg_step_filtered`, the same
         bits as the two calls)."""
-        if self._fused and t >= self._startup and t >= self._t_on:
-            net = self._net
-            h = t - self._t_on - net.time
-            if h > 0.0 and h / self._dt - 1e-9 <= 1.0:  # one Euler step (no sub-steps)
-                self._t = t
-                fb = self._fb_on and obs is not None
-                limits, qj = targets.kernel_arrays
-                bad = kernel.cpg_step_filtered(
-                    self._omega * (t - self._startup), h, fb, self._role_q,
-                    obs.foot_loads if fb else self._no_loads, *self._kargs, limits, qj)
-                if bad >= 0:
-                    value = float(self._fb[kernel.FB_BAD])
-                    raise ConfigError(f"must be finite, got {value!r}", field=f"C[{bad}]")
-                net.time += h
-                return qj
+        h = self._fused_step(t)
+        if h is not None:
+            fb = self._fb_on and obs is not None
+            limits, qj = targets.kernel_arrays
+            self._after_kernel(h, kernel.cpg_step_filtered(
+                self._omega * (t - self._startup), h, fb, self._role_q,
+                obs.foot_loads if fb else self._no_loads, *self._kargs, limits, qj))
+            return qj
         return targets(self._step_python(t, obs))
+
+    def _fused_step(self, t: float) -> float | None:
+        """The network time step h to time ``t`` when one compiled call takes it (after the
+        ramp, phase form with Euler, exactly one step: no sub-steps), else None."""
+        if not (self._fused and t >= self._startup and t >= self._t_on):
+            return None
+        h = t - self._t_on - self._net.time
+        if h > 0.0 and h / self._dt - 1e-9 <= 1.0:
+            self._t = t
+            return h
+        return None
+
+    def _after_kernel(self, h: float, bad: int) -> None:
+        """The network's clock advanced by ``h`` after a compiled step; a non-finite learnt
+        offset (``bad`` >= 0, its index) is an error naming it."""
+        if bad >= 0:
+            value = float(self._fb[kernel.FB_BAD])
+            raise ConfigError(f"must be finite, got {value!r}", field=f"C[{bad}]")
+        self._net.time += h
 
     def _step_python(self, t: float, obs: Observation | None) -> np.ndarray:
         """:meth:`step` in numpy and Python floats: every form and integrator, sub-steps
